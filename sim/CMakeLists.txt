@@ -28,7 +28,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     ${builtin_scenarios_cpp})
   target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)
   target_link_libraries(nanoservo_sim_runner PUBLIC nanoservo_sim_setup
-                        PRIVATE tomlplusplus::tomlplusplus nanoservo_host_flags)
+                        PRIVATE nanoservo_config nanoservo_host_flags)
 endif()
 
 if(NOT CMAKE_CROSSCOMPILING)

@@ -1,4 +1,5 @@
 # Host tools: the design toolchain, plotting, benchmarks and the `nanoservo` program.
+add_subdirectory(config)
 add_subdirectory(plot)
 add_subdirectory(design)
 add_subdirectory(bench)

@@ -102,7 +102,7 @@ TEST(Scenario, WrongTypesAndValuesAreRejected) {
   EXPECT_EQ(error_of("title = \"no name\"\n"),
             "bad.toml: name: missing (a scenario name is required)");
   EXPECT_EQ(error_of(std::string(kMinimal) + "aw_modes = [\"fast\"]\n"),
-            "bad.toml: aw_modes: 'fast' is not an antiwindup mode");
+            "bad.toml: aw_modes: 'fast' is not one of none, robust, wp");
   EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"a\"\n[[case]]\nlabel = \"a\"\n"),
             "bad.toml: [case] label: duplicate 'a'");
 }

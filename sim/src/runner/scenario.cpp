@@ -9,139 +9,13 @@
 #include <sstream>
 
 #include "builtin_scenarios.hpp"
+#include "nanoservo/config/toml_table_reader.hpp"
 
 namespace nanoservo::sim {
 namespace {
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-// Reads one table, remembers what was read; everything else is an unknown key.
-class Reader {
- public:
-  Reader(const toml::table& table, std::string file, std::string path)
-      : table_(table), file_(std::move(file)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    std::string where = file_;
-    if (!path_.empty()) where += ": [" + path_ + "]";
-    throw ScenarioError(where + (key.empty() ? "" : (path_.empty() ? ": " : " ") + key) + ": " +
-                        message);
-  }
-
-  bool has(const std::string& key) const { return table_.contains(key); }
-
-  double number_or(const std::string& key, double fallback) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    double v = 0.0;
-    if (node->is_floating_point()) {
-      v = node->as_floating_point()->get();
-    } else if (node->is_integer()) {
-      v = static_cast<double>(node->as_integer()->get());
-    } else {
-      fail(key, "must be a number");
-    }
-    if (!std::isfinite(v)) fail(key, "must be finite");
-    return v;
-  }
-  double non_negative_or(const std::string& key, double fallback) {
-    const double v = number_or(key, fallback);
-    if (v < 0.0) fail(key, "must not be negative, got " + number(v));
-    return v;
-  }
-  double positive_or(const std::string& key, double fallback) {
-    const double v = number_or(key, fallback);
-    if (!(v > 0.0)) fail(key, "must be positive, got " + number(v));
-    return v;
-  }
-  std::optional<double> optional_non_negative(const std::string& key) {
-    if (!has(key)) return std::nullopt;
-    return non_negative_or(key, 0.0);
-  }
-  bool boolean_or(const std::string& key, bool fallback) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_boolean()) fail(key, "must be true or false");
-    return node->as_boolean()->get();
-  }
-  long long integer_or(const std::string& key, long long lo, long long hi, long long fallback) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_integer()) fail(key, "must be an integer");
-    const long long v = node->as_integer()->get();
-    if (v < lo || v > hi) {
-      fail(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
-                    std::to_string(v));
-    }
-    return v;
-  }
-  std::string string_or(const std::string& key, const std::string& fallback) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_string()) fail(key, "must be a string");
-    return node->as_string()->get();
-  }
-  std::string one_of(const std::string& key, const std::string& fallback,
-                     const std::set<std::string>& allowed) {
-    const std::string v = string_or(key, fallback);
-    if (allowed.count(v) == 0) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(key, "'" + v + "' is not one of " + list);
-    }
-    return v;
-  }
-  std::vector<std::string> strings_or(const std::string& key, std::vector<std::string> fallback,
-                                      const std::set<std::string>& allowed) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    const toml::array* array = node->as_array();
-    if (array == nullptr || array->empty()) fail(key, "must be a non-empty array of strings");
-    std::vector<std::string> out;
-    for (const toml::node& element : *array) {
-      if (!element.is_string()) fail(key, "must be an array of strings");
-      const std::string v = element.as_string()->get();
-      if (allowed.count(v) == 0) fail(key, "'" + v + "' is not an antiwindup mode");
-      out.push_back(v);
-    }
-    return out;
-  }
-  std::optional<Reader> table(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return std::nullopt;
-    if (!node->is_table()) fail(key, "must be a table");
-    return Reader(*node->as_table(), file_, key);
-  }
-  const toml::array* array_of_tables(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return nullptr;
-    if (!node->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]])");
-    return node->as_array();
-  }
-  void reject_unknown_keys() const {
-    for (const auto& [key, node] : table_) {
-      const std::string name(key.str());
-      if (read_.count(name) == 0) fail(name, "unknown key");
-    }
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  const toml::node* take(const std::string& key) {
-    read_.insert(key);
-    return table_.get(key);
-  }
-
-  const toml::table& table_;
-  std::string file_;
-  std::string path_;
-  std::set<std::string> read_;
-};
+using config::format_number;
+using Reader = config::TomlTableReader<ScenarioError>;
 
 const std::set<std::string> kAwModes = {"none", "wp", "robust"};
 const std::set<std::string> kStagePresets = {"paper", "stress", "linear"};
@@ -159,15 +33,7 @@ void read_stage(Reader& r, StageSpec& s) {
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column
-        << ": TOML syntax error: " << e.description();
-    throw ScenarioError(msg.str());
-  }
+  const toml::table root = config::parse_toml<ScenarioError>(text, source);
   Reader top(root, source, "");
   Scenario s;
   s.source = source;
@@ -178,22 +44,22 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   s.controller = top.one_of("controller", s.controller, kControllers);
   s.aw_modes = top.strings_or("aw_modes", s.aw_modes, kAwModes);
 
-  if (auto run = top.table("run")) {
+  if (auto run = top.optional_table("run")) {
     s.duration_s = run->positive_or("duration_s", s.duration_s);
     s.sample_rate_hz = run->positive_or("sample_rate_hz", s.sample_rate_hz);
     run->reject_unknown_keys();
   }
-  if (auto window = top.table("window")) {
+  if (auto window = top.optional_table("window")) {
     s.t0_s = window->non_negative_or("t0_s", s.t0_s);
     s.tf_s = window->positive_or("tf_s", s.tf_s);
     window->reject_unknown_keys();
   }
   if (s.t0_s + s.tf_s > s.duration_s * (1.0 + 1e-12)) {
-    top.fail("window", "t0_s + tf_s = " + number(s.t0_s + s.tf_s) +
-                           " s lies beyond the run ([run] duration_s = " + number(s.duration_s) +
-                           " s)");
+    top.fail("window", "t0_s + tf_s = " + format_number(s.t0_s + s.tf_s) +
+                           " s lies beyond the run ([run] duration_s = " +
+                           format_number(s.duration_s) + " s)");
   }
-  if (auto ref = top.table("reference")) {
+  if (auto ref = top.optional_table("reference")) {
     ReferenceSpec& r = s.reference;
     r.amplitude_um = ref->non_negative_or("amplitude_um", r.amplitude_um);
     r.offset_um = ref->number_or("offset_um", r.offset_um);
@@ -202,15 +68,15 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     r.ramp_s = ref->non_negative_or("ramp_s", r.ramp_s);
     if (r.offset_um - r.amplitude_um < kStrokeMinUm - 1e-9 ||
         r.offset_um + r.amplitude_um > kStrokeMaxUm + 1e-9) {
-      ref->fail("", "reference " + number(r.offset_um) + " +- " + number(r.amplitude_um) +
-                        " um leaves the stroke [0, 100] um");
+      ref->fail("", "reference " + format_number(r.offset_um) + " +- " +
+                        format_number(r.amplitude_um) + " um leaves the stroke [0, 100] um");
     }
     if (r.frequency_hz >= 0.5 * s.sample_rate_hz) ref->fail("frequency_hz", "above Nyquist");
     if (r.ramp_s > s.t0_s) ref->fail("ramp_s", "the start ramp must end before the window (t0_s)");
     ref->reject_unknown_keys();
   }
-  if (auto stage = top.table("stage")) read_stage(*stage, s.stage);
-  if (auto act = top.table("actuator")) {
+  if (auto stage = top.optional_table("stage")) read_stage(*stage, s.stage);
+  if (auto act = top.optional_table("actuator")) {
     ActuatorSpec& a = s.actuator;
     a.sigma1_v = act->number_or("sigma1_v", a.sigma1_v);
     a.sigma2_v = act->number_or("sigma2_v", a.sigma2_v);
@@ -219,11 +85,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       act->fail("",
                 "saturation bounds must satisfy 0 <= sigma1_v < sigma2_v <= 10 V (the DAC "
                 "span), got [" +
-                    number(a.sigma1_v) + ", " + number(a.sigma2_v) + "]");
+                    format_number(a.sigma1_v) + ", " + format_number(a.sigma2_v) + "]");
     }
     act->reject_unknown_keys();
   }
-  if (auto sensor = top.table("sensor")) {
+  if (auto sensor = top.optional_table("sensor")) {
     SensorSpec& e = s.sensor;
     e.resolution_nm = sensor->positive_or("resolution_nm", e.resolution_nm);
     e.noise_rms_nm = sensor->non_negative_or("noise_rms_nm", e.noise_rms_nm);
@@ -234,7 +100,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     e.lost_for_s = sensor->non_negative_or("lost_for_s", e.lost_for_s);
     sensor->reject_unknown_keys();
   }
-  if (auto d = top.table("interference")) {
+  if (auto d = top.optional_table("interference")) {
     InterferenceSpec& i = s.interference;
     i.enabled = d->boolean_or("enabled", i.enabled);
     i.shape = d->one_of("shape", i.shape, {"pulse", "sine"});
@@ -245,7 +111,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     if (i.width_s * i.frequency_hz > 1.0) d->fail("width_s", "longer than the period");
     d->reject_unknown_keys();
   }
-  if (auto d = top.table("output_disturbance")) {
+  if (auto d = top.optional_table("output_disturbance")) {
     OutputDisturbanceSpec& o = s.output_disturbance;
     o.enabled = d->boolean_or("enabled", o.enabled);
     o.shape = d->one_of("shape", o.shape, {"step", "sine"});
@@ -255,7 +121,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     if (o.shape == "sine" && !(o.frequency_hz > 0.0)) d->fail("frequency_hz", "must be positive");
     d->reject_unknown_keys();
   }
-  if (auto t = top.table("targets")) {
+  if (auto t = top.optional_table("targets")) {
     TargetSpec& g = s.targets;
     if (t->has("e_m_nm")) g.e_m_nm = t->positive_or("e_m_nm", 0.0);
     if (t->has("l2_nm")) g.l2_nm = t->positive_or("l2_nm", 0.0);

@@ -12,7 +12,7 @@ add_library(nanoservo_design STATIC
 target_include_directories(nanoservo_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(nanoservo_design
   PUBLIC nanoservo_design_headers nanoservo_lti nanoservo_hinf nanoservo_realize nanoservo_plot
-  PRIVATE tomlplusplus::tomlplusplus nanoservo_host_flags)
+  PRIVATE nanoservo_config nanoservo_host_flags)
 # stage_physics.hpp (the load/resonance model of the robustness grid) without the firmware's
 # warning flags that nanoservo_sim_core carries.
 target_include_directories(nanoservo_design PRIVATE

@@ -1,6 +1,5 @@
 #include "nanoservo/design/model/design_spec.hpp"
 
-#include <toml++/toml.h>
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
@@ -8,136 +7,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include "nanoservo/config/toml_table_reader.hpp"
 
 namespace nanoservo::design::model {
 namespace {
 
-std::string number(double value) {
-  std::ostringstream s;
-  s.precision(6);
-  s << value;
-  return s.str();
-}
-
-// Reads one TOML table, remembers which keys were read, and rejects the rest: every message
-// names the file, the table and the key.
-class TableReader {
- public:
-  TableReader(const toml::table& table, std::string file, std::string path)
-      : table_(table), file_(std::move(file)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw DesignInputError(file_ + ": [" + path_ + "]" + (key.empty() ? "" : " " + key) + ": " +
-                           message);
-  }
-
-  [[nodiscard]] bool has(const std::string& key) const { return table_.contains(key); }
-
-  double number_value(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) fail(key, "missing (a number is required)");
-    return as_number(*node, key);
-  }
-
-  double number_or(const std::string& key, double fallback) {
-    return has(key) ? number_value(key) : fallback;
-  }
-
-  double positive(const std::string& key) {
-    const double v = number_value(key);
-    if (!(v > 0.0)) fail(key, "must be positive, got " + number(v));
-    return v;
-  }
-  double positive_or(const std::string& key, double fallback) {
-    return has(key) ? positive(key) : fallback;
-  }
-
-  bool boolean_or(const std::string& key, bool fallback) {
-    const toml::node* node = take(key);
-    if (node == nullptr) return fallback;
-    if (!node->is_boolean()) fail(key, "must be true or false");
-    return node->as_boolean()->get();
-  }
-
-  std::string string_value(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) fail(key, "missing (a string is required)");
-    if (!node->is_string()) fail(key, "must be a string");
-    return node->as_string()->get();
-  }
-  std::string string_or(const std::string& key, const std::string& fallback) {
-    return has(key) ? string_value(key) : fallback;
-  }
-
-  long long integer_value(const std::string& key, long long lo, long long hi) {
-    const toml::node* node = take(key);
-    if (node == nullptr) fail(key, "missing (an integer is required)");
-    if (!node->is_integer()) fail(key, "must be an integer");
-    const long long v = node->as_integer()->get();
-    if (v < lo || v > hi) {
-      fail(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " +
-                    std::to_string(v));
-    }
-    return v;
-  }
-  long long integer_or(const std::string& key, long long lo, long long hi, long long fallback) {
-    return has(key) ? integer_value(key, lo, hi) : fallback;
-  }
-
-  std::vector<double> numbers(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) fail(key, "missing (an array of numbers is required)");
-    const toml::array* array = node->as_array();
-    if (array == nullptr) fail(key, "must be an array of numbers");
-    std::vector<double> out;
-    for (const toml::node& element : *array) out.push_back(as_number(element, key));
-    if (out.empty()) fail(key, "must not be empty");
-    return out;
-  }
-
-  TableReader table(const std::string& key) {
-    const toml::node* node = take(key);
-    if (node == nullptr) fail(key, "missing table [" + child_path(key) + "]");
-    if (!node->is_table()) fail(key, "must be a table");
-    return TableReader(*node->as_table(), file_, child_path(key));
-  }
-
-  // Call when done: every key not read is unknown.
-  void reject_unknown_keys() const {
-    for (const auto& [key, node] : table_) {
-      const std::string name(key.str());
-      if (read_.count(name) == 0) fail(name, "unknown key");
-    }
-  }
-
-  [[nodiscard]] const std::string& path() const { return path_; }
-
- private:
-  const toml::node* take(const std::string& key) {
-    read_.insert(key);
-    return table_.get(key);
-  }
-  double as_number(const toml::node& node, const std::string& key) const {
-    double v = 0.0;
-    if (node.is_floating_point()) {
-      v = node.as_floating_point()->get();
-    } else if (node.is_integer()) {
-      v = static_cast<double>(node.as_integer()->get());
-    } else {
-      fail(key, "must be a number");
-    }
-    if (!std::isfinite(v)) fail(key, "must be finite, got " + number(v));
-    return v;
-  }
-  [[nodiscard]] std::string child_path(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-
-  const toml::table& table_;
-  std::string file_;
-  std::string path_;
-  std::set<std::string> read_;
-};
+using config::format_number;
+using TableReader = config::TomlTableReader<DesignInputError>;
 
 // Roots of a polynomial in descending powers (companion-matrix eigenvalues). Used only to
 // validate the weights' pole locations.
@@ -197,12 +73,13 @@ RationalWeight read_weight(TableReader reader, bool allow_improper = false) {
     // A pole counts as on the axis when its real part is below 1e-9 of its magnitude (or
     // exactly zero): the synthesis needs weights that are stable with margin.
     if (std::abs(p.real()) <= 1e-9 * std::max(std::abs(p), 1e-300) || p.real() == 0.0) {
-      reader.fail("denominator", "pole on the jω axis at s = " + number(p.real()) + " + j" +
-                                     number(p.imag()) + " rad/s (use a small negative real part)");
+      reader.fail("denominator", "pole on the jω axis at s = " + format_number(p.real()) + " + j" +
+                                     format_number(p.imag()) +
+                                     " rad/s (use a small negative real part)");
     }
     if (p.real() > 0.0) {
-      reader.fail("denominator", "unstable pole at s = " + number(p.real()) + " + j" +
-                                     number(p.imag()) + " rad/s (weights must be stable)");
+      reader.fail("denominator", "unstable pole at s = " + format_number(p.real()) + " + j" +
+                                     format_number(p.imag()) + " rad/s (weights must be stable)");
     }
   }
   (void)scale;
@@ -212,12 +89,12 @@ RationalWeight read_weight(TableReader reader, bool allow_improper = false) {
 // Routh–Hurwitz for the monic cubic s³ + a2 s² + a1 s + a0.
 void check_plant(TableReader& reader, const PlantSpec& p) {
   if (p.b0 == 0.0) reader.fail("b0", "must not be zero");
-  if (!(p.a2 > 0.0)) reader.fail("a2", "unstable plant: a2 = " + number(p.a2) + " ≤ 0");
-  if (!(p.a1 > 0.0)) reader.fail("a1", "unstable plant: a1 = " + number(p.a1) + " ≤ 0");
-  if (!(p.a0 > 0.0)) reader.fail("a0", "unstable plant: a0 = " + number(p.a0) + " ≤ 0");
+  if (!(p.a2 > 0.0)) reader.fail("a2", "unstable plant: a2 = " + format_number(p.a2) + " ≤ 0");
+  if (!(p.a1 > 0.0)) reader.fail("a1", "unstable plant: a1 = " + format_number(p.a1) + " ≤ 0");
+  if (!(p.a0 > 0.0)) reader.fail("a0", "unstable plant: a0 = " + format_number(p.a0) + " ≤ 0");
   if (!(p.a2 * p.a1 > p.a0)) {
     reader.fail("a0", "unstable plant: Routh condition a2·a1 > a0 fails (a2·a1 = " +
-                          number(p.a2 * p.a1) + ", a0 = " + number(p.a0) + ")");
+                          format_number(p.a2 * p.a1) + ", a0 = " + format_number(p.a0) + ")");
   }
 }
 
@@ -242,15 +119,7 @@ std::uint64_t fnv1a64(const std::string& bytes) {
 
 DesignSpec parse_design_text(const std::string& text, const std::string& label) {
   const std::string& source_name = label;
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& error) {
-    std::ostringstream s;
-    s << source_name << ":" << error.source().begin.line << ":" << error.source().begin.column
-      << ": TOML syntax error: " << error.description();
-    throw DesignInputError(s.str());
-  }
+  const toml::table root = config::parse_toml<DesignInputError>(text, source_name);
   DesignSpec spec;
   spec.source_name = std::filesystem::path(label).filename().string();
   spec.source_hash = fnv1a64(text);
@@ -290,7 +159,8 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     spec.sampling.computation_delay = t.boolean_or("computation_delay", true);
     t.reject_unknown_keys();
     if (spec.sampling.rate_hz < 1000.0 || spec.sampling.rate_hz > 1.0e6) {
-      t.fail("rate_hz", "must be between 1 kHz and 1 MHz, got " + number(spec.sampling.rate_hz));
+      t.fail("rate_hz",
+             "must be between 1 kHz and 1 MHz, got " + format_number(spec.sampling.rate_hz));
     }
   }
   {
@@ -302,12 +172,13 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     const double f = spec.reference.frequency_hz;
     const double fs = spec.sampling.rate_hz;
     if (f >= 0.5 * fs) {
-      t.fail("frequency_hz",
-             number(f) + " Hz is at or above the Nyquist frequency " + number(0.5 * fs) + " Hz");
+      t.fail("frequency_hz", format_number(f) + " Hz is at or above the Nyquist frequency " +
+                                 format_number(0.5 * fs) + " Hz");
     }
     if (f < 1.0 || f > 0.2 * fs) {
-      t.fail("frequency_hz", number(f) + " Hz is outside the supported range 1 Hz to 0.2·fs = " +
-                                 number(0.2 * fs) + " Hz");
+      t.fail("frequency_hz", format_number(f) +
+                                 " Hz is outside the supported range 1 Hz to 0.2·fs = " +
+                                 format_number(0.2 * fs) + " Hz");
     }
   }
   {
@@ -317,8 +188,9 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     spec.actuator.dac_bits = static_cast<int>(t.integer_or("dac_bits", 8, 32, 20));
     t.reject_unknown_keys();
     if (!(spec.actuator.sigma1_v < spec.actuator.sigma2_v)) {
-      t.fail("sigma1_v", "σ1 = " + number(spec.actuator.sigma1_v) +
-                             " V must be below σ2 = " + number(spec.actuator.sigma2_v) + " V");
+      t.fail("sigma1_v", "σ1 = " + format_number(spec.actuator.sigma1_v) +
+                             " V must be below σ2 = " + format_number(spec.actuator.sigma2_v) +
+                             " V");
     }
   }
   if (top.has("sensor")) {
@@ -348,8 +220,8 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     const auto& u = spec.uncertainty;
     for (const auto& p : roots_of({1.0, u.alpha2, u.alpha1, u.alpha0})) {
       if (std::abs(p.real()) <= 1e-9 * std::max(std::abs(p), 1e-300)) {
-        t.fail("alpha0", "W(s) (40) has a pole on the jω axis at s = " + number(p.real()) + " + j" +
-                             number(p.imag()) + " rad/s");
+        t.fail("alpha0", "W(s) (40) has a pole on the jω axis at s = " + format_number(p.real()) +
+                             " + j" + format_number(p.imag()) + " rad/s");
       }
     }
   }
@@ -370,7 +242,7 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     if (!(a.gamma_max > a.gamma_min)) t.fail("gamma_max", "must exceed gamma_min");
     if (!(a.beta_max_s > a.beta_min_s)) t.fail("beta_max_s", "must exceed beta_min_s");
     for (double b : a.fig10_betas_s) {
-      if (!(b > 0.0)) t.fail("fig10_betas_s", "every β must be positive, got " + number(b));
+      if (!(b > 0.0)) t.fail("fig10_betas_s", "every β must be positive, got " + format_number(b));
     }
     if (std::abs(a.alpha_s - spec.uncertainty.alpha_s) > 1e-12 * a.alpha_s) {
       t.fail("alpha_s", "must equal [uncertainty] alpha_s: (40) is chosen so that 1 + αs cancels");
@@ -399,20 +271,21 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     }
     s.epsilon = t.positive_or("epsilon", s.epsilon);
     s.rho = t.number_or("rho", s.rho);
-    if (s.rho < 0.0) t.fail("rho", "must not be negative, got " + number(s.rho));
+    if (s.rho < 0.0) t.fail("rho", "must not be negative, got " + format_number(s.rho));
     s.w3 = t.number_or("w3", s.w3);
-    if (s.w3 < 0.0) t.fail("w3", "must not be negative, got " + number(s.w3));
+    if (s.w3 < 0.0) t.fail("w3", "must not be negative, got " + format_number(s.w3));
     s.zeta = t.positive_or("zeta", s.zeta);
     if (!(s.zeta < 1.0)) t.fail("zeta", "must be below 1 (a light synthesis-only damping of Λ)");
     s.pade_order = static_cast<int>(t.integer_or("pade_order", 1, 6, s.pade_order));
     s.gamma_factor = t.number_or("gamma_factor", s.gamma_factor);
     if (!(s.gamma_factor >= 1.0) || !(s.gamma_factor <= 10.0)) {
-      t.fail("gamma_factor", "must be in [1, 10] (γ ≥ γ_opt), got " + number(s.gamma_factor));
+      t.fail("gamma_factor",
+             "must be in [1, 10] (γ ≥ γ_opt), got " + format_number(s.gamma_factor));
     }
     s.robust_g0 = t.positive_or("robust_g0", s.robust_g0);
     s.robust_hz = t.positive_or("robust_hz", s.robust_hz);
     if (!(s.robust_hz < 0.5 * spec.sampling.rate_hz)) {
-      t.fail("robust_hz", "must be below the Nyquist frequency, got " + number(s.robust_hz));
+      t.fail("robust_hz", "must be below the Nyquist frequency, got " + format_number(s.robust_hz));
     }
     s.robust_zeta = t.positive_or("robust_zeta", s.robust_zeta);
     t.reject_unknown_keys();
