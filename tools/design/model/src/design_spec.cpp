@@ -1,6 +1,6 @@
 #include "nanoservo/design/model/design_spec.hpp"
 
-#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include "nanoservo/config/toml_table_reader.hpp"
+#include "nanoservo/design/lti/polynomial.hpp"
 
 namespace nanoservo::design::model {
 namespace {
@@ -15,29 +16,9 @@ namespace {
 using config::format_number;
 using TableReader = config::TomlTableReader<DesignInputError>;
 
-// Roots of a polynomial in descending powers (companion-matrix eigenvalues). Used only to
-// validate the weights' pole locations.
-std::vector<std::complex<double>> roots_of(const std::vector<double>& descending) {
-  std::size_t first = 0;
-  while (first < descending.size() && descending[first] == 0.0) ++first;
-  const std::size_t degree = descending.size() - first - 1;
-  if (first >= descending.size() || degree == 0) return {};
-  std::size_t trailing_zeros = 0;
-  while (descending[descending.size() - 1 - trailing_zeros] == 0.0) ++trailing_zeros;
-  std::vector<std::complex<double>> roots(trailing_zeros, 0.0);
-  const std::size_t n = degree - trailing_zeros;
-  if (n == 0) return roots;
-  Eigen::MatrixXd companion =
-      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  for (std::size_t j = 0; j < n; ++j) {
-    companion(0, static_cast<Eigen::Index>(j)) = -descending[first + 1 + j] / descending[first];
-  }
-  for (std::size_t i = 1; i < n; ++i) {
-    companion(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
-  }
-  const Eigen::VectorXcd eig = companion.eigenvalues();
-  for (Eigen::Index i = 0; i < eig.size(); ++i) roots.push_back(eig(i));
-  return roots;
+// Roots of a polynomial in descending powers, only to validate the weights' pole locations.
+lti::ComplexVector roots_of(const std::vector<double>& descending) {
+  return lti::Polynomial::from_descending(descending).roots();
 }
 
 std::size_t degree_of(const std::vector<double>& descending) {
