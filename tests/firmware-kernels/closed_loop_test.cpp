@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/reference/injection_generator.hpp"
 #include "support/reference_filters.hpp"
 #include "support/test_loop.hpp"
 
@@ -106,8 +107,13 @@ struct IdentityResult {
 // gives its rounding error ε; with exact block algebra the identity residual must equal
 //   G_A (ε_sub - ε_1) + G_m (ε_IM + ε_dz) + ε_2 + ε_add      (derivation in the report)
 // where ε_sub, ε_dz, ε_add are the roundings of u_lin - u_d, u - u_m and y + y_d.
+// With a test signal d injected ahead of the saturation (step(r, y, d), pulse amplitude
+// `injection_v`) the identity becomes y_lin = G_A u_lin + G_m d: d reaches the plant like an
+// input disturbance and the antiwindup removes only what the saturation takes away; ε_IM then
+// also holds the rounding of the added d. `with_gm_d = false` leaves G_m d out of the identity
+// (negative control).
 template <class Format>
-IdentityResult lemma2(AntiwindupMode mode) {
+IdentityResult lemma2(AntiwindupMode mode, float injection_v = 0.0F, bool with_gm_d = true) {
   using U = UnitsOf<Format>;
   constexpr bool kQ = std::same_as<Format, Q31>;
   const auto coefficients = make_coefficients<Format>(5.0F);
@@ -124,6 +130,17 @@ IdentityResult lemma2(AntiwindupMode mode) {
   nominal.gain = prop_sub_1.gain = testing::kPlantB * g_scale;
   testing::PlantFilter prop_im_dz;
   prop_im_dz.gain = g_scale;
+  testing::PlantFilter injection_response;  // G_m d
+  injection_response.gain = g_scale;
+  reference::InjectionConfig pulse;
+  pulse.shape = reference::InjectionShape::kPulse;
+  pulse.amplitude_v = injection_v;
+  pulse.frequency_hz = 40.0F;
+  pulse.width_s = 0.004F;
+  pulse.start_s = 0.1F;
+  pulse.voltage_full_scale_v = static_cast<float>(testing::kVoltageFs);
+  reference::InjectionGenerator<Format> generator;
+  EXPECT_EQ(generator.configure(pulse), reference::InjectionStatus::kOk);
   testing::PlantStub plant;
   long double u_d_exact = 0, y_d_exact = 0;
   IdentityResult r;
@@ -131,7 +148,10 @@ IdentityResult lemma2(AntiwindupMode mode) {
   for (std::size_t n = 0; n < kSteps; ++n) {
     const long double y = plant.output();
     const auto y_sample = U::position(y);
-    const auto u_m = c.step(U::position(testing::reference_um(n)), y_sample);
+    const auto d = generator.next();
+    const auto r_sample = U::position(testing::reference_um(n));
+    const auto u_m =
+        injection_v == 0.0F ? c.step(r_sample, y_sample) : c.step(r_sample, y_sample, d);
     plant.commit(y, U::volts(u_m));
     const auto& s = c.signals();
     const long double u_lin = U::value(s.u_lin), u_d = U::value(s.u_d);
@@ -139,14 +159,16 @@ IdentityResult lemma2(AntiwindupMode mode) {
     const long double eps_2 = mode == AntiwindupMode::kNone ? 0 : U::value(s.y_d) - y_d_exact;
     const auto v = static_cast<typename Format::Sample>(s.u_lin - s.u_d);
     const long double eps_sub = U::value(v) - (u_lin - u_d);
-    const long double eps_im = U::value(s.u) - im.step(U::value(v));
+    const long double eps_im = U::value(s.u) - (im.step(U::value(v)) + U::value(d));
     const long double eps_dz = U::value(s.u_tilde) - (U::value(s.u) - U::value(s.u_m));
     // ε_add includes the measurement's own rounding: y enters the controller as y_sample.
     const long double y_value = kQ ? y / testing::kPositionFs : y;
     const long double eps_add = U::value(s.y_lin) - (y_value + U::value(s.y_d));
     u_d_exact = th1.step(U::value(s.u_tilde));
     y_d_exact = th2.step(U::value(s.u_tilde));
-    const long double residual = U::value(s.y_lin) - nominal.step(u_lin);
+    const long double gm_d = injection_response.step(U::value(d));
+    const long double residual =
+        U::value(s.y_lin) - nominal.step(u_lin) - (with_gm_d ? gm_d : 0.0L);
     const long double predicted =
         prop_sub_1.step(eps_sub - eps_1) + prop_im_dz.step(eps_im + eps_dz) + eps_2 + eps_add;
     r.max_residual_um = std::max(r.max_residual_um, std::fabs(residual) * to_um);
@@ -196,6 +218,33 @@ TEST(ClosedLoop, F32Lemma2HoldsWhileSaturated) {
 }
 TEST(ClosedLoop, Q31Lemma2HoldsWhileSaturated) {
   expect_lemma2_holds<Q31>();
+}
+
+// Lemma 2 with a 1.5 V pulse injected ahead of the saturation (36 pulses in 0.9 s):
+// y_lin = G_A u_lin + G_m d. The pulse adds saturated samples (the dead zone sees the clipping
+// it causes); without the G_m d term the identity misses by the pulse's plant response
+// (1.5 V · 16 µm/V over 4 ms: several µm).
+template <class Format>
+void expect_lemma2_holds_with_injection() {
+  for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
+    const IdentityResult plain = lemma2<Format>(mode);
+    const IdentityResult r = lemma2<Format>(mode, 1.5F);
+    print(mode == AntiwindupMode::kRobust ? "robust, 1.5 V pulse" : "wp, 1.5 V pulse", r);
+    EXPECT_GT(r.saturated_samples, plain.saturated_samples);
+    EXPECT_LE(r.max_unexplained_um, kUnexplainedToleranceUm);
+    if constexpr (std::same_as<Format, Q31>) {
+      EXPECT_LE(r.max_residual_um, kEncoderResolutionUm);
+    }
+    const IdentityResult without = lemma2<Format>(mode, 1.5F, false);
+    EXPECT_GT(without.max_residual_um, 1.0L);
+  }
+}
+
+TEST(ClosedLoop, F32Lemma2HoldsWithInjection) {
+  expect_lemma2_holds_with_injection<F32>();
+}
+TEST(ClosedLoop, Q31Lemma2HoldsWithInjection) {
+  expect_lemma2_holds_with_injection<Q31>();
 }
 
 }  // namespace
@@ -304,6 +353,32 @@ TEST(Configure, NonFiniteInputLatchesFlagAndKeepsCommandFinite) {
   EXPECT_TRUE(c.nonfinite());
   c.reset();
   EXPECT_FALSE(c.nonfinite());
+}
+
+}  // namespace
+}  // namespace nanoservo
+
+namespace nanoservo {
+namespace {
+
+// The flag probes u only (tracking_controller.hpp): a θ1 output that overflows to inf while u is
+// finite latches the flag one step later, in the step whose u is the first computed from it; the
+// step that produced it commanded a finite u_m, and no command is ever non-finite.
+TEST(Configure, NonFiniteThetaOutputLatchesInTheStepItReaches) {
+  ControllerF32 coefficients = testing::controller_f32(5.0F);
+  const numeric::SectionDouble huge{SectionKind::kBiquad, {1.0e38, 0.0, 0.0, 0.0, 0.0}};
+  ASSERT_EQ(numeric::quantize(huge, coefficients.theta1.sections[0]), numeric::QuantizeStatus::kOk);
+  TrackingController<F32> c;
+  ASSERT_EQ(c.configure(coefficients), ConfigureStatus::kOk);
+  const float first = c.step(1000.0F, 0.0F);  // u ≈ 230 V: ũ ≈ 225 V, θ1 output 2e40 → inf
+  EXPECT_TRUE(std::isfinite(c.signals().u));
+  EXPECT_FALSE(c.nonfinite());
+  EXPECT_EQ(first, 5.0F);
+  const float second = c.step(1000.0F, 0.0F);
+  EXPECT_TRUE(std::isinf(c.signals().u_d));
+  EXPECT_FALSE(std::isfinite(c.signals().u));
+  EXPECT_TRUE(c.nonfinite());
+  EXPECT_TRUE(std::isfinite(second));
 }
 
 }  // namespace

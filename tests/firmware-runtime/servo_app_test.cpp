@@ -153,6 +153,94 @@ TYPED_TEST(ServoAppLoop, ComposesTheComponentsBitExactlyAndTracks) {
               Format::kName, mean * 1000, e_dc * 1000, worst * 1000);
 }
 
+// A configured test signal: the app steps controller.step(r, y, d) with d from its injection
+// generator, restarted on the first tracking sample; the same components run by hand give the
+// same DAC codes bit for bit, and last_injection() is that d. Off by default; a bad injection
+// configuration is refused by name (kBadInjection).
+TYPED_TEST(ServoAppLoop, InjectsTheTestSignalAheadOfTheSaturation) {
+  using Format = TypeParam;
+  test::FakeBoard board;
+  auto app = std::make_unique<app::ServoApp<test::FakeBoard, Format>>(board);
+  ASSERT_EQ(app->load_coefficients(loop_blob<Format>()), app::AppStatus::kOk);
+  app::ServoConfig config = loop_config(app::LatchTiming::kEndOfStep);
+  EXPECT_EQ(config.injection.shape, reference::InjectionShape::kOff);
+  config.injection.shape = reference::InjectionShape::kPulse;
+  config.injection.amplitude_v = 2.0F;
+  config.injection.frequency_hz = 40.0F;
+  config.injection.width_s = 0.3F;  // longer than the 25 ms period
+  EXPECT_EQ(app->configure(config), app::AppStatus::kBadInjection);
+  config.injection.width_s = 0.004F;
+  config.injection.start_s = 0.05F;
+  ASSERT_EQ(app->configure(config), app::AppStatus::kOk);
+  EXPECT_TRUE(app->injection().enabled());
+
+  auto manual = std::make_unique<TrackingController<Format>>();
+  ASSERT_EQ(manual->configure(loop_coefficients<Format>()), ConfigureStatus::kOk);
+  auto reference = std::make_unique<reference::ReferenceGenerator<Format>>();
+  reference::ReferenceConfig rc = config.reference;
+  rc.position_full_scale_um = 128.0F;
+  ASSERT_EQ(reference->configure(rc), reference::ReferenceStatus::kOk);
+  reference::InjectionConfig ic = config.injection;
+  ic.voltage_full_scale_v = 32.0F;
+  reference::InjectionGenerator<Format> injection;
+  ASSERT_EQ(injection.configure(ic), reference::InjectionStatus::kOk);
+  app::UnitConversion<Format> conversion;
+  ASSERT_TRUE(conversion.configure(kUmPerCount, 10.0F, 1048575U, 128.0F, 32.0F));
+
+  Stage stage;
+  ASSERT_TRUE(app->arm());
+  std::size_t mismatches = 0;
+  std::size_t injected = 0;
+  for (int n = 0; n < 6000; ++n) {
+    board.encoder_.sample = {stage.count(), true, false};
+    const bool was_arming = app->supervisor().state() == State::kArming;
+    app->on_tick();
+    if (app->supervisor().state() == State::kTracking) {
+      const auto y = conversion.position(stage.count());
+      if (was_arming) {
+        manual->reset();
+        reference->set_rest(y);
+        reference->start();
+        injection.restart();
+      }
+      const auto r = reference->next();
+      const auto d = injection.next();
+      const std::uint32_t code = conversion.dac_code(manual->step(r, y, d));
+      mismatches += code != board.dac_.writes.back() ? 1U : 0U;
+      mismatches += d != app->last_injection() ? 1U : 0U;
+      injected += d != typename Format::Sample{} ? 1U : 0U;
+    } else {
+      EXPECT_EQ(app->last_injection(), typename Format::Sample{});
+    }
+    stage.advance(board.dac_.latched);
+  }
+  EXPECT_EQ(app->supervisor().state(), State::kTracking);
+  EXPECT_EQ(mismatches, 0U);
+  // 5980 tracking samples (after 20 of arming); pulses start at sample 1000 + 500 k of
+  // tracking, k = 0 .. 9, each with 79 non-zero samples (i = 1 .. 79 of 80).
+  EXPECT_EQ(injected, 10U * 79U);
+}
+
+// A controller without step(r, y, d) cannot take a test signal: configure() says so.
+TEST(ServoAppInjection, ControllerWithoutInjectionInputIsRefused) {
+  struct PlainController {
+    ConfigureStatus configure(const ControllerF32&) { return ConfigureStatus::kOk; }
+    void set_mode(AntiwindupMode) {}
+    void reset() {}
+    float step(float, float) { return 0.0F; }
+    LoopSignals<float> signals() const { return {}; }
+    std::uint32_t saturation_count() const { return 0; }
+    bool nonfinite() const { return false; }
+  };
+  test::FakeBoard board;
+  auto app = std::make_unique<app::ServoApp<test::FakeBoard, F32, PlainController>>(board);
+  app::ServoConfig config = loop_config(app::LatchTiming::kEndOfStep);
+  EXPECT_EQ(app->configure(config), app::AppStatus::kOk);
+  config.injection.shape = reference::InjectionShape::kSine;
+  config.injection.amplitude_v = 0.1F;
+  EXPECT_EQ(app->configure(config), app::AppStatus::kBadInjection);
+}
+
 // Real-controller fault: an unstable stabilizer (pole at z = 3) makes the float32 state
 // overflow to infinity (kNonFinite) and drives the Q31 kernels into saturation
 // (kAccumulatorSaturation, threshold 0). The DAC ramps down, and after clearing, a good blob

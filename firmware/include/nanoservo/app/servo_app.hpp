@@ -10,7 +10,11 @@
 //   2. checks: supervisor.begin_sample (overrun, signal lost, jump, travel limits, arming);
 //   3. reference: r = reference.next() (on the first tracking sample: rest := y, start ramp);
 //   4. control: u_m = controller.step(r, y), code = dac_code(u_m), only while tracking; then
-//      supervisor.check_controller (non-finite, Q31 saturation count);
+//      supervisor.check_controller (non-finite, Q31 saturation count). With a test signal
+//      configured (ServoConfig::injection, off by default) the step is
+//      controller.step(r, y, d), d = injection.next(): d is added ahead of the controller's
+//      saturation (Figs. 13, 17, 18); the generator restarts on the first tracking sample and
+//      advances only while tracking. Without it the step is the plain step(r, y);
 //   5. output: supervisor.dac_code (tracking: the controller's code; otherwise the bounded ramp
 //      to the safe code), dac.write, and dac.latch when LatchTiming::kEndOfStep; fault LED;
 //   6. telemetry: record → SPSC ring (decimated, overflow counted); tick.end_step().
@@ -23,7 +27,8 @@
 //
 // Controller: TrackingController<Format> by default; any type with the same interface
 // (configure, set_mode, reset, step, signals, saturation_count, nonfinite) works, which the
-// fault-injection tests use.
+// fault-injection tests use. A test signal needs step(r, y, d) as well (else configure()
+// refuses it with kBadInjection).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -37,6 +42,7 @@
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/hal/concepts.hpp"
 #include "nanoservo/numeric/formats.hpp"
+#include "nanoservo/reference/injection_generator.hpp"
 #include "nanoservo/reference/reference_generator.hpp"
 #include "nanoservo/supervisor/supervisor.hpp"
 #include "nanoservo/telemetry/telemetry_channel.hpp"
@@ -57,6 +63,9 @@ struct ServoConfig {
   bool rest_at_measured_position = true;  // the reference ramps from where the stage is
   supervisor::SupervisorConfig supervisor{};
   reference::ReferenceConfig reference{};
+  // Test signal added ahead of the saturation; shape kOff (the default) injects nothing. Its
+  // sample rate is the reference's, its Q31 full scale the controller's voltage full scale.
+  reference::InjectionConfig injection{};
   telemetry::TelemetryConfig telemetry{};
 };
 
@@ -70,6 +79,7 @@ enum class AppStatus : std::uint8_t {
   kFormatMissing,       // the blob has no controller for this build's numeric format; fault latched
   kControllerRejected,  // the controller refused the coefficients; fault latched
   kScalingChanged,      // Q31: a blob with another signal scaling while not idle; fault latched
+  kBadInjection,        // InjectionConfig rejected, or the controller cannot take a test signal
 };
 
 // Cycle-counter differences per stage of the last tick (wrap-safe).
@@ -112,9 +122,17 @@ class ServoApp {
     }
     reference::ReferenceConfig ref = config.reference;
     ref.position_full_scale_um = scaling.position_full_scale_um;
-    if (reference_.configure(ref) != reference::ReferenceStatus::kOk) {
+    if (reference::ReferenceGenerator<Format>::check(ref) != reference::ReferenceStatus::kOk) {
       return AppStatus::kBadReference;
     }
+    const reference::InjectionConfig injection = injection_config(config, scaling);
+    if (reference::InjectionGenerator<Format>::check(injection) !=
+            reference::InjectionStatus::kOk ||
+        (injection.shape != reference::InjectionShape::kOff && !kControllerTakesInjection)) {
+      return AppStatus::kBadInjection;
+    }
+    static_cast<void>(reference_.configure(ref));
+    static_cast<void>(injection_.configure(injection));
     telemetry_.configure(config.telemetry);
     controller_.set_mode(config.mode);
     config_ = config;
@@ -138,6 +156,7 @@ class ServoApp {
                               after.voltage_full_scale_v == before.voltage_full_scale_v;
     UnitConversion<Format> conversion = conversion_;
     reference::ReferenceConfig reference_config = reference_.config();
+    reference::InjectionConfig injection_config = injection_.config();
     if (kQ31 && !same_scaling) {
       // Positions and voltages change meaning: only while idle, and only if everything that
       // depends on the scaling accepts it.
@@ -145,10 +164,13 @@ class ServoApp {
         return reject(AppStatus::kScalingChanged);
       }
       reference_config.position_full_scale_um = after.position_full_scale_um;
+      injection_config.voltage_full_scale_v = after.voltage_full_scale_v;
       if (!conversion.configure(config_.um_per_count, config_.dac_full_scale_v, kDacMaxCode,
                                 after.position_full_scale_um, after.voltage_full_scale_v) ||
           (reference_.configured() && reference::ReferenceGenerator<Format>::check(
-                                          reference_config) != reference::ReferenceStatus::kOk)) {
+                                          reference_config) != reference::ReferenceStatus::kOk) ||
+          reference::InjectionGenerator<Format>::check(injection_config) !=
+              reference::InjectionStatus::kOk) {
         return reject(AppStatus::kScalingChanged);
       }
     }
@@ -161,6 +183,7 @@ class ServoApp {
     if (kQ31 && !same_scaling) {
       conversion_ = conversion;
       if (reference_.configured()) static_cast<void>(reference_.configure(reference_config));
+      static_cast<void>(injection_.configure(injection_config));
     }
     return AppStatus::kOk;
   }
@@ -214,6 +237,7 @@ class ServoApp {
       controller_.set_mode(config_.mode);
       if (config_.rest_at_measured_position) static_cast<void>(reference_.set_rest(y));
       reference_.start();
+      injection_.restart();
     }
     const std::uint32_t t2 = cycles.now();
 
@@ -230,8 +254,9 @@ class ServoApp {
 
     // 4. control
     std::uint32_t code = 0;
+    last_injection_ = Sample{};
     if (plan.run_controller) {
-      const Sample u_m = controller_.step(r, y);
+      const Sample u_m = controlled_step(r, y);
       bool nonfinite = controller_.nonfinite();
       if constexpr (!kQ31) nonfinite = nonfinite || !is_finite(u_m);
       code = conversion_.dac_code(u_m);
@@ -280,6 +305,9 @@ class ServoApp {
   const Controller& controller() const { return controller_; }
   Controller& controller() { return controller_; }
   const reference::ReferenceGenerator<Format>& reference() const { return reference_; }
+  const reference::InjectionGenerator<Format>& injection() const { return injection_; }
+  // The test signal d added in the last tick (0 when off or not tracking).
+  Sample last_injection() const { return last_injection_; }
   const telemetry::TelemetryChannel<TelemetryCapacity>& telemetry() const { return telemetry_; }
   // The coefficients the controller runs (valid only if coefficients_loaded()).
   const Coefficients& active_coefficients() const { return accepted_; }
@@ -301,6 +329,30 @@ class ServoApp {
     } else {
       return set.f32;
     }
+  }
+
+  static constexpr bool kControllerTakesInjection = requires(Controller & c, Sample v) {
+    c.step(v, v, v);
+  };
+
+  // The step of stage 4: the plain step unless a test signal is configured (a configuration
+  // branch, the same every sample).
+  Sample controlled_step(Sample r, Sample y) {
+    if constexpr (kControllerTakesInjection) {
+      if (injection_.enabled()) {
+        last_injection_ = injection_.next();
+        return controller_.step(r, y, last_injection_);
+      }
+    }
+    return controller_.step(r, y);
+  }
+
+  static reference::InjectionConfig injection_config(const ServoConfig& config,
+                                                     const ControllerScaling& scaling) {
+    reference::InjectionConfig injection = config.injection;
+    injection.sample_rate_hz = config.reference.sample_rate_hz;
+    injection.voltage_full_scale_v = scaling.voltage_full_scale_v;
+    return injection;
   }
 
   AppStatus reject(AppStatus status) {
@@ -329,6 +381,8 @@ class ServoApp {
   UnitConversion<Format> conversion_{};
   supervisor::Supervisor supervisor_{};
   reference::ReferenceGenerator<Format> reference_{};
+  reference::InjectionGenerator<Format> injection_{};
+  Sample last_injection_{};
   Controller controller_{};
   telemetry::TelemetryChannel<TelemetryCapacity> telemetry_;
   blob::CoefficientSet staging_{};  // decoded blob, before any check passed

@@ -8,6 +8,7 @@
 //   e     = r - y_lin
 //   u_lin = K e
 //   u     = A_d/Λ_d (u_lin - u_d) + u_b  (internal-model unit (1 - F)^-1, F = F1·F2)
+//         (+ d with step(r, y, d): a test signal injected ahead of the saturation, below)
 //   u_m   = sat(u) in [σ1, σ2]           (11), branch-free min/max
 //   ũ     = u - u_m                      (12)
 //   u_d   ← z·θ1 ũ   (robust only, 0 otherwise)
@@ -33,12 +34,32 @@
 //    so the command continues from where it was and the new controller takes over smoothly.
 //    With u_b = 0 (first configure, or after reset()) the loop is exactly Fig. 3.
 //
+// Test-signal injection (the periodic interference of Figs. 13, 17, 18, or any excitation a
+// servo engineer applies to the control signal): step(r, y, d) adds d to u ahead of the
+// saturation, exactly where the paper's model adds its interference, so u_m = sat(u + d) and
+// the dead zone ũ = u - u_m, hence θ1 and θ2, see the clipping d causes. Everything the loop
+// does with u then holds with d included; Lemma 2 (13) becomes y_lin = G_A u_lin + G_m d (d is
+// an input disturbance at the plant, the antiwindup removes only what the saturation takes
+// away). step(r, y) is the step without that input: it has no add and no parameter, so a
+// controller that never injects pays nothing for the feature.
+//
 // Constant time: for given coefficients and mode the step runs the same instructions for any
-// data; clamps and saturations are min/max selects. Overflow: F32 sets a sticky nonfinite flag
-// (NaN or inf anywhere in e, u, u_d, y_d) and keeps u_m finite (a NaN u yields σ2's clamp side
-// via min/max ordering, the supervisor then ramps to safe). Q31 saturates and counts every
+// data; clamps and saturations are min/max selects. Overflow: F32 keeps a sticky nonfinite flag
+// and u_m finite (a NaN u yields σ2's clamp side via min/max ordering, the supervisor then
+// ramps to safe). The flag probes u only: a non-finite e makes u non-finite in the same step
+// (K's first operation on e, p0*e + s1, and the internal model's on u_lin - u_d propagate it),
+// a non-finite u_d or y_d (θ outputs) does so in the next step through u_lin - u_d or
+// y_lin, e, and a non-finite state reaches its cascade's output within two samples
+// (section_f32.hpp). So no command computed from a non-finite value reaches the DAC: the step
+// whose u is non-finite is the one that latches the flag. Q31 saturates and counts every
 // clamp inside a kernel or on an intermediate sum (saturation_count) and, separately, clips of
 // e at the error full scale (error_clip_count).
+//
+// Signals (signals()): F32 stores r, y, y_d, u_d, u_lin, u, u_m in the step and derives
+// y_lin = y + y_d, e = r - y_lin and ũ = u - u_m when they are read, with the same float32
+// operations the step performs on the same operands, so they are bit-identical to the values
+// the step used; the ISR does not spend three stores on signals only telemetry reads. Q31
+// stores all of them (e carries the clip of the error full scale).
 #include <cstdint>
 
 #include "nanoservo/control/coefficients.hpp"
@@ -167,13 +188,34 @@ class TrackingController {
   // step body, so one call is the whole call overhead; -Os would otherwise keep an inner call.
   [[gnu::always_inline]] inline Sample step(Sample reference, Sample measured_position) {
     if constexpr (std::same_as<Format, Q31>) {
-      return step_q31(reference, measured_position);
+      return step_q31<false>(reference, measured_position, 0);
     } else {
-      return step_f32(reference, measured_position);
+      return step_f32<false>(reference, measured_position, 0.0F);
     }
   }
 
-  const LoopSignals<Sample>& signals() const { return signals_; }
+  // The same sample with a test signal injected ahead of the saturation (header comment):
+  // u = A_d/Λ_d (u_lin - u_d) + u_b + d, in the format's voltage units (F32 volts, Q31 a
+  // fraction of the voltage full scale). With d = 0 every signal equals step(r, y)'s.
+  [[gnu::always_inline]] inline Sample step(Sample reference, Sample measured_position,
+                                            Sample injection) {
+    if constexpr (std::same_as<Format, Q31>) {
+      return step_q31<true>(reference, measured_position, injection);
+    } else {
+      return step_f32<true>(reference, measured_position, injection);
+    }
+  }
+
+  // The signals of the last step (F32 derives y_lin, e and ũ here; header comment).
+  LoopSignals<Sample> signals() const {
+    LoopSignals<Sample> s = signals_;
+    if constexpr (!std::same_as<Format, Q31>) {
+      s.y_lin = s.y + s.y_d;
+      s.e = s.r - s.y_lin;
+      s.u_tilde = s.u - s.u_m;
+    }
+    return s;
+  }
   std::uint32_t saturation_count() const { return saturations_; }
   std::uint32_t error_clip_count() const { return error_clips_; }
   bool nonfinite() const { return !(nonfinite_probe_ == 0.0F); }
@@ -215,30 +257,35 @@ class TrackingController {
     }
   }
 
-  [[gnu::always_inline]] inline float step_f32(float r, float y) {
+  // y_lin, e and ũ are locals here (not stored, signals() derives them).
+  template <bool kInject>
+  [[gnu::always_inline]] inline float step_f32(float r, float y, [[maybe_unused]] float d) {
     constexpr float kTransferDecay = 1.0F - 1.0F / 128.0F;
     LoopSignals<float>& s = signals_;
     s.r = r;
     s.y = y;
-    s.y_d = y_d_next_;
-    s.u_d = u_d_next_;
-    s.y_lin = y + s.y_d;
-    s.e = r - s.y_lin;
-    s.u_lin = k_.step(s.e);
-    s.u = internal_model_.step(s.u_lin - s.u_d) + transfer_;
+    const float y_d = y_d_next_;
+    const float u_d = u_d_next_;
+    s.y_d = y_d;
+    s.u_d = u_d;
+    const float y_lin = y + y_d;
+    const float e = r - y_lin;
+    const float u_lin = k_.step(e);
+    s.u_lin = u_lin;
+    float u = internal_model_.step(u_lin - u_d) + transfer_;
+    if constexpr (kInject) u = u + d;
+    s.u = u;
     transfer_ *= kTransferDecay;
     // Argument order makes a NaN u clamp to σ2 (std::min returns its first argument unless the
     // second compares less), so the command stays finite.
-    const float upper = s.u < sigma2_ ? s.u : sigma2_;
-    s.u_m = upper > sigma1_ ? upper : sigma1_;
-    s.u_tilde = s.u - s.u_m;
-    step_antiwindup_f32(s.u_tilde);
-    // One sticky test per step, without a compare: (0 + p) - p is exactly +0 for a finite p
-    // and NaN for ±inf or NaN, and NaN stays. e needs no term of its own: the first operation
-    // on it, p0*e + s1 in K (or u_lin = e for an empty K), makes u non-finite in the same step.
-    const float probe = (s.u + u_d_next_) + y_d_next_;
-    nonfinite_probe_ = (nonfinite_probe_ + probe) - probe;
-    return s.u_m;
+    const float upper = u < sigma2_ ? u : sigma2_;
+    const float u_m = upper > sigma1_ ? upper : sigma1_;
+    s.u_m = u_m;
+    step_antiwindup_f32(u - u_m);
+    // One sticky test per step, without a compare: (0 + u) - u is exactly +0 for a finite u
+    // and NaN for ±inf or NaN, and NaN stays (why u alone suffices: header comment).
+    nonfinite_probe_ = (nonfinite_probe_ + u) - u;
+    return u_m;
   }
 
   // The mode is the only run-time branch; robust is tested first (its path skips the others).
@@ -253,7 +300,9 @@ class TrackingController {
 
   std::int32_t saturate(std::int64_t v) { return numeric::saturate_to_q31(v, saturations_); }
 
-  [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t r, std::int32_t y) {
+  template <bool kInject>
+  [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t r, std::int32_t y,
+                                                      [[maybe_unused]] std::int32_t d) {
     LoopSignals<std::int32_t>& s = signals_;
     s.r = r;
     s.y = y;
@@ -266,7 +315,12 @@ class TrackingController {
     s.u_lin = k_.step(s.e, saturations_);
     const std::int32_t u_im =
         internal_model_.step(saturate(std::int64_t{s.u_lin} - s.u_d), saturations_);
-    s.u = saturate(std::int64_t{u_im} + ((transfer_wide_ + (std::int64_t{1} << 31)) >> 32));
+    const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
+    if constexpr (kInject) {
+      s.u = saturate(std::int64_t{u_im} + u_b + d);  // one clamp of the whole sum
+    } else {
+      s.u = saturate(std::int64_t{u_im} + u_b);
+    }
     transfer_wide_ -= transfer_wide_ >> 7;
     const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
     s.u_m = upper > sigma1_ ? upper : sigma1_;
