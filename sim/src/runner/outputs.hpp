@@ -21,8 +21,9 @@ std::vector<TargetCheck> check_targets(const Scenario& scenario, const RunResult
 
 nlohmann::json metrics_json(const Scenario& scenario, const RunResult& result);
 // Columns t [s]; r, y (true position), y_measured (encoder), e = r - y, e_controller (the
-// controller's r - y_lin), y_d, y_lin [um]; u_lin, u_d, u, u_m, u_tilde, drive (amplifier
-// input after interference and saturation), hysteresis (Bouc-Wen h), interference [V].
+// controller's r - y_lin), y_d, y_lin [um]; u_lin, u_d, u (including the injected
+// interference), u_m, u_tilde, drive (amplifier input after the DAC's saturation), hysteresis
+// (Bouc-Wen h), interference (the d the firmware added ahead of its saturation) [V].
 void write_trace_csv(const RunResult& result, const std::filesystem::path& file);
 // Figures in the style of the paper's: reference and output with the error, the control signal
 // against the saturation bounds with a zoom-in. Returns the file names written.

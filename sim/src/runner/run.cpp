@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "fixed_layout_app.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/blob/describe_blob_error.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
@@ -51,18 +52,19 @@ class Reference {
   double fs_;
 };
 
-std::vector<double> interference_table(const InterferenceSpec& d, double fs) {
-  const auto length = static_cast<std::size_t>(std::llround(fs / d.frequency_hz));
-  std::vector<double> table(length, 0.0);
-  for (std::size_t i = 0; i < length; ++i) {
-    const double t = static_cast<double>(i) / fs;
-    if (d.shape == "sine") {
-      table[i] = d.amplitude_v * std::sin(2.0 * std::numbers::pi * d.frequency_hz * t);
-    } else if (t < d.width_s) {
-      table[i] = d.amplitude_v * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * t / d.width_s));
-    }
-  }
-  return table;
+// The scenario's [interference] as the firmware's test-signal injection (ServoApp owns the
+// generator, TrackingController adds d ahead of its saturation block, as the paper's model
+// does): off unless enabled. start_s counts from the first tracking sample, as the reference.
+reference::InjectionConfig injection_config(const InterferenceSpec& d, bool enabled) {
+  reference::InjectionConfig c;
+  if (!enabled) return c;
+  c.shape =
+      d.shape == "sine" ? reference::InjectionShape::kSine : reference::InjectionShape::kPulse;
+  c.amplitude_v = static_cast<float>(d.amplitude_v);
+  c.frequency_hz = static_cast<float>(d.frequency_hz);
+  c.width_s = static_cast<float>(d.width_s);
+  c.start_s = static_cast<float>(d.start_s);
+  return c;
 }
 
 std::vector<double> output_disturbance_table(const OutputDisturbanceSpec& d, double fs) {
@@ -126,13 +128,13 @@ std::vector<std::byte> scenario_blob(const ControllerSet& set, const Scenario& s
   return bytes;
 }
 
-template <NumericFormat Format>
+// App: AnyLayoutApp<Format> or FixedLayoutApp<Format> (fixed_layout_app.hpp, run_format).
+template <NumericFormat Format, class App>
 void run_loop(const Scenario& scenario, const RunRequest& request, const ControllerSet& set,
               const PlantSetup& plant_setup, double zero_offset_m, RunResult& result) {
   const double fs = scenario.sample_rate_hz;
   // The app latches the DAC itself (LatchTiming): the board adds no delay of its own.
   SimBoard board(plant_setup, false);
-  using App = app::ServoApp<SimBoard, Format>;
   auto application = std::make_unique<App>(board);
   App& servo = *application;
 
@@ -152,6 +154,8 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   ref.phase_rad = static_cast<float>(scenario.reference.phase_rad);
   ref.sample_rate_hz = static_cast<float>(fs);
   ref.ramp_samples = static_cast<std::uint32_t>(std::llround(scenario.reference.ramp_s * fs));
+  config.injection = injection_config(scenario.interference,
+                                      request.interference || scenario.interference.enabled);
   const std::vector<std::byte> bytes = scenario_blob(set, scenario);
   if (const app::AppStatus status = servo.load_coefficients(bytes); status != app::AppStatus::kOk) {
     throw ScenarioError(
@@ -165,6 +169,9 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   }
   if (!servo.arm()) throw ScenarioError("ServoApp::arm refused");
   const ControllerScaling scaling = servo.active_coefficients().scaling;
+  const double injection_v_per_unit =
+      std::same_as<Format, Q31> ? static_cast<double>(scaling.voltage_full_scale_v) / 2147483648.0
+                                : 1.0;
 
   const auto total = static_cast<std::int64_t>(std::llround(scenario.duration_s * fs));
   const auto first = static_cast<std::int64_t>(std::llround(scenario.t0_s * fs));
@@ -206,9 +213,10 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
     }
     if (request.keep_trace) {
       const PlantSample& p = board.plant().last();
-      result.trace.push_back(TraceRow{static_cast<double>(n) / fs, r, y_true, s.y, e, s.e, s.y_d,
-                                      s.y_lin, s.u_lin, s.u_d, s.u, s.u_m, s.u_tilde, p.drive_v,
-                                      p.hysteresis_v, p.interference_v});
+      result.trace.push_back(
+          TraceRow{static_cast<double>(n) / fs, r, y_true, s.y, e, s.e, s.y_d, s.y_lin, s.u_lin,
+                   s.u_d, s.u, s.u_m, s.u_tilde, p.drive_v, p.hysteresis_v,
+                   static_cast<double>(servo.last_injection()) * injection_v_per_unit});
     }
     const bool out_of_travel =
         y_true < kTravelMinUm || y_true > kTravelMaxUm || !std::isfinite(y_true);
@@ -245,6 +253,28 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   }
   m.q31_saturations = servo.controller().saturation_count();
   m.nonfinite = servo.controller().nonfinite();
+}
+
+// The app built for the generated design's layout when the controller has exactly that shape
+// (same results, fewer instructions: fixed_layout_app.hpp), the run-time cascades otherwise.
+template <NumericFormat Format>
+void run_format(const Scenario& scenario, const RunRequest& request, const ControllerSet& set,
+                const PlantSetup& plant_setup, double zero_offset_m, RunResult& result) {
+  const auto& coefficients = [&]() -> const auto& {
+    if constexpr (std::same_as<Format, Q31>) {
+      return set.coefficients.q31;
+    } else {
+      return set.coefficients.f32;
+    }
+  }();
+  result.fixed_layout = runs_fixed_layout(kFixedLayout<Format>, coefficients);
+  if (result.fixed_layout) {
+    run_loop<Format, FixedLayoutApp<Format>>(scenario, request, set, plant_setup, zero_offset_m,
+                                             result);
+  } else {
+    run_loop<Format, AnyLayoutApp<Format>>(scenario, request, set, plant_setup, zero_offset_m,
+                                           result);
+  }
 }
 
 }  // namespace
@@ -288,9 +318,8 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   physics = with_load(physics, spec.load_g * 1e-3);
   physics = calibrated_physics(physics, calibration);
 
+  // The interference is the firmware's injection (run_loop), not a plant input.
   const bool interference = request.interference || scenario.interference.enabled;
-  const std::vector<double> interference_samples =
-      interference ? interference_table(scenario.interference, fs) : std::vector<double>{};
   const std::vector<double> disturbance_samples =
       scenario.output_disturbance.enabled
           ? output_disturbance_table(scenario.output_disturbance, fs)
@@ -316,8 +345,6 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
     setup.encoder.lost_from_sample = std::llround(*scenario.sensor.lost_from_s * fs);
     setup.encoder.lost_samples = std::llround(scenario.sensor.lost_for_s * fs);
   }
-  setup.interference_v =
-      PeriodicSignal(interference_samples, std::llround(scenario.interference.start_s * fs));
   setup.output_disturbance_m =
       PeriodicSignal(disturbance_samples, std::llround(scenario.output_disturbance.start_s * fs));
 
@@ -343,9 +370,9 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   result.stage.interference = interference;
 
   if (q31) {
-    run_loop<Q31>(scenario, request, controllers, setup, calibration.zero_offset_m, result);
+    run_format<Q31>(scenario, request, controllers, setup, calibration.zero_offset_m, result);
   } else {
-    run_loop<F32>(scenario, request, controllers, setup, calibration.zero_offset_m, result);
+    run_format<F32>(scenario, request, controllers, setup, calibration.zero_offset_m, result);
   }
   return result;
 }
