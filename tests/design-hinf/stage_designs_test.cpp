@@ -22,10 +22,12 @@ struct PaperData {
       {4.49e-5, 4.49e-5 * 251.67, 4.49e-5 * 98908.69}, {1.0, 722.57, 5.22e7});
 };
 
-StageDesign design(double hz, bool robust) {
+using Mode = StageDesignSettings::Mode;
+
+StageDesign design(double hz, Mode mode) {
   const PaperData p;
   StageDesignSettings s;
-  s.robust = robust;
+  s.mode = mode;
   return design_stage_stabilizer(p.plant, 2.0 * std::numbers::pi * hz, kT, p.w1, p.w2, s);
 }
 
@@ -40,7 +42,7 @@ TEST(StageDesigns, DiscreteAugmentedPlantIsTwoSamplesOfDelayAwayFromGA) {
 
 TEST(StageDesigns, PaperWeightDesignsMeetTheLoopShapeBoundsInDiscreteTime) {
   for (const double hz : {50.0, 5.0}) {
-    const StageDesign d = design(hz, false);
+    const StageDesign d = design(hz, Mode::kPaper);
     ASSERT_TRUE(d.synthesis.ok) << hz << ": " << d.synthesis.reason;
     const auto& n = d.nominal;
     EXPECT_TRUE(n.stable) << hz;
@@ -56,16 +58,16 @@ TEST(StageDesigns, PaperWeightDesignsMeetTheLoopShapeBoundsInDiscreteTime) {
   }
 }
 
-TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheRobustModeDoes) {
+TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheResonanceTermDoes) {
   const PaperData p;
   const double w0 = 2.0 * std::numbers::pi * 50.0;
-  const StageDesign paper = design(50.0, false);
+  const StageDesign paper = design(50.0, Mode::kPaper);
   ASSERT_TRUE(paper.synthesis.ok) << paper.synthesis.reason;
   const auto rp = check_robustness(paper.discrete.controller, p.plant, w0);
   EXPECT_FALSE(rp.loads_0_to_200g_stable);  // NOTES §7: the paper's W2 asks for no robustness
   EXPECT_LT(rp.max_stable_load_kg, 0.2);
 
-  const StageDesign robust = design(50.0, true);
+  const StageDesign robust = design(50.0, Mode::kResonanceTerm);
   ASSERT_TRUE(robust.synthesis.ok) << robust.synthesis.reason;
   EXPECT_TRUE(robust.nominal.stable);
   EXPECT_LE(robust.nominal.slowest_time_constant_s, 0.020);
@@ -73,6 +75,43 @@ TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheRobustModeDoes) {
   EXPECT_TRUE(rr.loads_0_to_200g_stable) << rr.max_stable_load_kg;
   EXPECT_LE(rr.min_stable_resonance_scale, 0.8 + 1e-9);
   EXPECT_GE(rr.max_stable_resonance_scale, 1.2 - 1e-9);
+}
+
+// The robust mode: W_Δ from the set, c iterated to (1 + m)·γ. The synthesis bound is exactly
+// 1/(1 + m) by construction (γ = c/(1 + m)); the discrete certificate against the unfitted
+// envelope differs from it by the fit's overbound (≥ 1.01) and by continuous-vs-discrete T.
+TEST(StageDesigns, RobustModeIsCertifiedOnTheGridAndByTheSmallGainBound) {
+  const PaperData p;
+  const double w0 = 2.0 * std::numbers::pi * 50.0;
+  const StageDesign robust = design(50.0, Mode::kRobust);
+  ASSERT_TRUE(robust.synthesis.ok) << robust.synthesis.reason;
+  ASSERT_TRUE(robust.robust.has_value());
+  const StageDesignSettings settings;
+  EXPECT_NEAR(robust.robust->synthesis_bound, 1.0 / (1.0 + settings.robust_margin), 1e-12);
+  EXPECT_TRUE(robust.nominal.stable);
+  EXPECT_LE(robust.nominal.slowest_time_constant_s, 0.020);
+  const SmallGainBound b =
+      discrete_small_gain_bound(robust.discrete.controller, p.plant, w0, settings.uncertainty);
+  EXPECT_LT(b.peak, 1.0);
+  // The bound is not loose by accident: within 10 % of the synthesis bound.
+  EXPECT_NEAR(b.peak, robust.robust->synthesis_bound, 0.1);
+  const auto rr = check_robustness(robust.discrete.controller, p.plant, w0);
+  EXPECT_TRUE(rr.loads_0_to_200g_stable) << rr.max_stable_load_kg;
+  EXPECT_LE(rr.min_stable_resonance_scale, 0.8 + 1e-9);
+  EXPECT_GE(rr.max_stable_resonance_scale, 1.2 - 1e-9);
+  // The paper-weight design on the same certificate: far from robust (NOTES §7).
+  const StageDesign paper = design(50.0, Mode::kPaper);
+  ASSERT_TRUE(paper.synthesis.ok);
+  EXPECT_GT(
+      discrete_small_gain_bound(paper.discrete.controller, p.plant, w0, settings.uncertainty).peak,
+      1.0);
+  std::printf(
+      "[robust] gamma %.4g (paper %.4g), c %.4g, synthesis bound %.4f, discrete bound "
+      "%.4f @ %.0f Hz, |S|max %.3f, |S(2f)| %.3f, |S(3f)| %.3f, BW %.0f Hz, slowest %.1f\n",
+      robust.synthesis.gamma, paper.synthesis.gamma, robust.robust->scale,
+      robust.robust->synthesis_bound, b.peak, b.peak_hz, robust.nominal.max_sensitivity,
+      robust.nominal.s_at_2f, robust.nominal.s_at_3f, robust.nominal.bandwidth_hz,
+      robust.nominal.slowest_real_rad_s);
 }
 
 }  // namespace

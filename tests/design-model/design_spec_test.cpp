@@ -45,6 +45,37 @@ TEST(DesignSpec, Paper5HzDiffersOnlyInTheReference) {
   EXPECT_FALSE(spec.printed_k.has_value());
 }
 
+// The robust design files restate the same paper data; only the name and the stabilizer mode
+// (with its margin and fit order) differ.
+TEST(DesignSpec, RobustFilesAreThePaperDataInRobustMode) {
+  for (const std::string hz : {"50hz", "5hz"}) {
+    const std::string dir = std::string(NANOSERVO_DESIGNS_DIR) + "/";
+    const DesignSpec paper = parse_design_file(dir + "paper-" + hz + ".toml");
+    const DesignSpec robust = parse_design_file(dir + "paper-" + hz + "-robust.toml");
+    EXPECT_EQ(robust.name, "paper-" + hz + "-robust");
+    EXPECT_EQ(robust.stabilizer.hinf.mode, RobustnessMode::kRobust);
+    EXPECT_EQ(paper.stabilizer.hinf.mode, RobustnessMode::kPaper);
+    EXPECT_DOUBLE_EQ(robust.stabilizer.hinf.robust_margin, 0.1);
+    EXPECT_EQ(robust.stabilizer.hinf.robust_fit_sections, 2);
+    const auto same_weight = [](const RationalWeight& a, const RationalWeight& b) {
+      return a.gain == b.gain && a.numerator == b.numerator && a.denominator == b.denominator;
+    };
+    EXPECT_TRUE(same_weight(paper.w1, robust.w1) && same_weight(paper.w2, robust.w2)) << hz;
+    EXPECT_EQ(paper.plant.a0, robust.plant.a0);
+    EXPECT_EQ(paper.plant.b0, robust.plant.b0);
+    EXPECT_EQ(paper.reference.frequency_hz, robust.reference.frequency_hz);
+    EXPECT_EQ(paper.sampling.rate_hz, robust.sampling.rate_hz);
+    EXPECT_EQ(paper.actuator.sigma2_v, robust.actuator.sigma2_v);
+    EXPECT_EQ(paper.antiwindup.alpha_s, robust.antiwindup.alpha_s);
+    EXPECT_EQ(paper.stabilizer.hinf.rho, robust.stabilizer.hinf.rho);
+    EXPECT_EQ(paper.stabilizer.hinf.w3, robust.stabilizer.hinf.w3);
+    EXPECT_EQ(paper.stabilizer.hinf.epsilon, robust.stabilizer.hinf.epsilon);
+    EXPECT_EQ(paper.robustness.load_max_kg, robust.robustness.load_max_kg);
+    EXPECT_EQ(paper.robustness.resonance_scale_min, robust.robustness.resonance_scale_min);
+    EXPECT_EQ(paper.robustness.resonance_scale_max, robust.robustness.resonance_scale_max);
+  }
+}
+
 TEST(DesignSpec, HashIsOfTheBytes) {
   const std::string text = read(kPaper50);
   EXPECT_EQ(parse_design_text(text, "a.toml").source_hash, fnv1a64(text));
@@ -124,6 +155,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"zero epsilon", "epsilon = 1.0e-9", "epsilon = 0.0", "[stabilizer] epsilon"},
         BadInput{"robust above nyquist", "robust_hz = 400.0", "robust_hz = 12000.0",
                  "[stabilizer] robust_hz"},
+        BadInput{"mode list named", "mode = \"paper\"", "mode = \"Robust\"",
+                 "[stabilizer] mode: 'Robust' is not one of: paper, robust, resonance-term"},
+        BadInput{"robust margin zero", "robust_zeta = 0.25",
+                 "robust_zeta = 0.25\nrobust_margin = 0.0",
+                 "[stabilizer] robust_margin: must be positive"},
+        BadInput{"robust margin large", "robust_zeta = 0.25",
+                 "robust_zeta = 0.25\nrobust_margin = 1.5",
+                 "[stabilizer] robust_margin: must be in (0, 1]"},
+        BadInput{"robust margin string", "robust_zeta = 0.25",
+                 "robust_zeta = 0.25\nrobust_margin = \"wide\"",
+                 "[stabilizer] robust_margin: must be a number"},
+        BadInput{"robust fit sections", "robust_zeta = 0.25",
+                 "robust_zeta = 0.25\nrobust_fit_sections = 4",
+                 "[stabilizer] robust_fit_sections: must be between 1 and 3"},
+        BadInput{"robust fit sections real", "robust_zeta = 0.25",
+                 "robust_zeta = 0.25\nrobust_fit_sections = 2.0",
+                 "[stabilizer] robust_fit_sections: must be an integer"},
         BadInput{"zero gain", "gain = 85.0", "gain = 0", "[weights.w1] gain"},
         BadInput{"bad name", "name = \"paper-50hz\"", "name = \"9 lives\"", "[design] name"},
         BadInput{"syntax", "[plant]", "[plant", "TOML syntax error"},

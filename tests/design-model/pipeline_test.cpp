@@ -59,6 +59,12 @@ TEST(Pipeline, Paper50HzShipsAVerifiedDesign) {
     EXPECT_FALSE(r.stabilizer.fallback_reason.empty());
     EXPECT_FALSE(r.rejected_hinf_reason.empty());
   }
+  // NOTES §7, an honest negative result: the paper weights ask for no robustness, and the
+  // paper-mode design does not hold the 0-200 g set (measured 85 g; 5 g grid steps).
+  EXPECT_GE(r.robustness.max_stable_load_kg, 0.0);
+  EXPECT_LT(r.robustness.max_stable_load_kg, 0.2);
+  EXPECT_FALSE(r.robustness.certified);
+  EXPECT_GT(r.robustness.small_gain_peak, 1.0);
 }
 
 TEST(Pipeline, Paper5HzShipsAVerifiedDesign) {
@@ -70,6 +76,75 @@ TEST(Pipeline, Paper5HzShipsAVerifiedDesign) {
       r.stabilizer.method.c_str(), r.stabilizer.fallback ? " (fallback)" : "",
       r.loop.slowest_pole_real_rad_s, r.loop.max_sensitivity, r.loop.bandwidth_hz, r.loop.s_at_2f,
       r.loop.s_at_3f, 1e3 * r.robustness.max_stable_load_kg);
+}
+
+// The robust mode (tools/designs/*-robust.toml): W_Δ from the 0-200 g / ±20 % set.
+//   - the dense grid (41 loads × 41 resonance scales here, the discrete loop with the ZOH plant
+//     and the computation delay) is stable everywhere;
+//   - the analytic bound sup |T_d| W_Δ < 1 against the unfitted envelope. The synthesis enforces
+//     1/(1 + margin) = 0.909 on its continuous loop (Padé delay); the discrete T differs from it
+//     by a few per cent where the bound peaks (300-600 Hz: Tustin and ZOH terms of order ωT/2 ≈
+//     0.08 that the Padé-2 model of the 2T delay carries to 1e-4), and the fit overbounds W_Δ
+//     by ≥ 1 %. So the discrete bound must lie within 0.05 of the synthesis bound, which keeps
+//     it ≤ 0.96 with headroom to 1 (measured 0.882 at 50 Hz, 0.885 at 5 Hz);
+//   - the slowest mode is at least as fast as −50 rad/s (τ ≤ 20 ms).
+void expect_robust(const DesignResult& r) {
+  expect_verified(r);
+  ASSERT_TRUE(r.stabilizer.robust.has_value());
+  EXPECT_FALSE(r.stabilizer.fallback);
+  EXPECT_TRUE(r.robustness.certified);
+  EXPECT_GE(r.robustness.max_stable_load_kg, 0.2 - 1e-12);
+  EXPECT_LE(r.robustness.resonance_scale_min, 0.8 + 1e-12);
+  EXPECT_GE(r.robustness.resonance_scale_max, 1.2 - 1e-12);
+  EXPECT_LT(r.robustness.grid_max_pole_radius, 1.0);
+  EXPECT_LE(r.robustness.grid_max_real_rad_s, -50.0);
+  const double synthesis_bound = r.stabilizer.robust->synthesis_bound;
+  EXPECT_NEAR(synthesis_bound, 1.0 / (1.0 + r.spec.stabilizer.hinf.robust_margin), 1e-9);
+  EXPECT_LT(r.robustness.small_gain_peak, 1.0);
+  EXPECT_NEAR(r.robustness.small_gain_peak, synthesis_bound, 0.05);
+  EXPECT_EQ(r.robustness.small_gain_points, kSmallGainPoints);
+  EXPECT_EQ(r.robustness.small_gain_set_members, 402);
+  EXPECT_LE(r.loop.slowest_pole_real_rad_s, -50.0);
+  // The comparison with the paper-weight design is computed, and that design is not robust.
+  ASSERT_TRUE(r.paper_mode_loop.has_value() && r.paper_mode_robustness.has_value());
+  EXPECT_LT(r.paper_mode_robustness->max_stable_load_kg, 0.2);
+  EXPECT_GT(r.paper_mode_robustness->small_gain_peak, 1.0);
+  const nlohmann::json j = design_json(r);
+  for (const char* key :
+       {"/robust_design/gives_up/s_at_3f/robust", "/robust_design/gives_up/s_at_3f/paper_mode",
+        "/robust_design/analytic_bound/robust", "/robustness/analytic_bound/value",
+        "/robustness/grid/max_pole_radius", "/robustness/set/loads_g", "/hinf/robust/scale_c",
+        "/hinf/robust/w_delta_fit/numerator_s", "/hinf/mode"}) {
+    EXPECT_TRUE(j.contains(nlohmann::json::json_pointer(key))) << key;
+  }
+  EXPECT_EQ(j["hinf"]["mode"], "robust");
+  std::printf(
+      "%s: gamma %.4g (paper mode %.4g), c %.4g, analytic bound %.4f @ %.0f Hz (paper "
+      "mode %.3f), grid max |z| %.6f, max Re %.1f rad/s, max load %.0f g (paper mode %.0f "
+      "g); |S|max %.3f (%.3f), |S(2f)| %.4f (%.4f), |S(3f)| %.4f (%.4f), BW %.0f Hz (%.0f), "
+      "slowest %.1f rad/s (%.1f)\n",
+      r.spec.name.c_str(), r.stabilizer.gamma, r.stabilizer.robust->paper_mode.gamma,
+      r.stabilizer.robust->scale, r.robustness.small_gain_peak, r.robustness.small_gain_peak_hz,
+      r.paper_mode_robustness->small_gain_peak, r.robustness.grid_max_pole_radius,
+      r.robustness.grid_max_real_rad_s, 1e3 * r.robustness.max_stable_load_kg,
+      1e3 * r.paper_mode_robustness->max_stable_load_kg, r.loop.max_sensitivity,
+      r.paper_mode_loop->max_sensitivity, r.loop.s_at_2f, r.paper_mode_loop->s_at_2f,
+      r.loop.s_at_3f, r.paper_mode_loop->s_at_3f, r.loop.bandwidth_hz,
+      r.paper_mode_loop->bandwidth_hz, r.loop.slowest_pole_real_rad_s,
+      r.paper_mode_loop->slowest_pole_real_rad_s);
+}
+
+TEST(Pipeline, Robust50HzHoldsTheWholeSet) {
+  const DesignResult r = design("paper-50hz-robust.toml");
+  expect_robust(r);
+  // What it gives up at 50 Hz (issue 3's loop-shape bounds are for the paper-mode design):
+  // the harmonics' sensitivity roughly doubles, bounded here so that a regression shows.
+  EXPECT_GT(r.loop.s_at_3f, r.paper_mode_loop->s_at_3f);
+  EXPECT_LT(r.loop.s_at_3f, 0.55);
+}
+
+TEST(Pipeline, Robust5HzHoldsTheWholeSet) {
+  expect_robust(design("paper-5hz-robust.toml"));
 }
 
 // NOTES §7 in the discrete loop: the paper-shape stand-in keeps the printed K's loop shape.

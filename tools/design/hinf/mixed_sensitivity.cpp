@@ -38,6 +38,7 @@ std::pair<double, double> sweep_range(const MixedSensitivitySpec& spec) {
   include(spec.w1);
   include(spec.w2);
   if (spec.w3) include(*spec.w3);
+  if (spec.robust_stability_weight) include(*spec.robust_stability_weight);
   return {std::max(low, 1e-6) / 100.0, std::max(high, 2.0 * M_PI * 2e4) * 100.0};
 }
 
@@ -82,6 +83,7 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
   require_weight(spec.w1, "W1", true);
   require_weight(spec.w2, "W2", false);
   if (spec.w3) require_weight(*spec.w3, "W3", false);
+  if (spec.robust_stability_weight) require_weight(*spec.robust_stability_weight, "W_Δ", false);
 
   const StateSpace g = lti::to_state_space(
       augmented_plant(spec.plant_gain, spec.reference_omega, spec.synthesis_damping));
@@ -98,14 +100,18 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
   const StateSpace w2 = lti::to_state_space(spec.w2);
   StateSpace w3;
   if (spec.w3) w3 = lti::to_state_space(*spec.w3);
+  const bool with_rs = spec.robust_stability_weight.has_value();
+  StateSpace wr;
+  if (with_rs) wr = lti::to_state_space(*spec.robust_stability_weight);
 
   const Index ng = g.states(), np = p.states(), n1 = w1.states(), n2 = w2.states();
   const Index n3 = spec.w3 ? w3.states() : 0;
-  const Index ig = 0, ip = ng, i1 = ip + np, i2 = i1 + n1, i3 = i2 + n2, n = i3 + n3;
+  const Index nr = with_rs ? wr.states() : 0;
+  const Index ig = 0, ip = ng, i1 = ip + np, i2 = i1 + n1, i3 = i2 + n2, ir = i3 + n3, n = ir + nr;
   const bool with_d = spec.input_disturbance_weight > 0.0;
   const bool with_eps = spec.control_regularization > 0.0;
   const Index nw = with_d ? 2 : 1;
-  const Index nz = 2 + (spec.w3 ? 1 : 0) + (with_eps ? 1 : 0);
+  const Index nz = 2 + (spec.w3 ? 1 : 0) + (with_eps ? 1 : 0) + (with_rs ? 1 : 0);
   const Index iu = nw;  // column of u
   const Index iy = nz;  // row of y
   const double rho = spec.input_disturbance_weight;
@@ -145,7 +151,17 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
     P.D(row, iu) = w3.D(0, 0);
     ++row;
   }
-  if (with_eps) P.D(row, iu) = spec.control_regularization;
+  if (with_eps) {
+    P.D(row, iu) = spec.control_regularization;
+    ++row;
+  }
+  // W_Δ on y_p (robust mode).
+  if (with_rs) {
+    P.A.block(ir, ir, nr, nr) = wr.A;
+    P.A.block(ir, ig, nr, ng) = wr.B * g.C;
+    P.C.block(row, ir, 1, nr) = wr.C;
+    P.C.block(row, ig, 1, ng) = wr.D * g.C;
+  }
   // Measurement y = e.
   P.C.block(iy, ig, 1, ng) = -g.C;
   P.D(iy, 0) = 1.0;
@@ -189,7 +205,7 @@ StabilizerDesign synthesize_stabilizer(const MixedSensitivitySpec& spec) {
   CentralController k;
   out.gamma = spec.fixed_gamma > 0.0 ? spec.fixed_gamma : spec.gamma_factor * it.gamma_feasible;
   for (int attempt = 0;; ++attempt) {
-    k = central_controller(out.plant, out.gamma);
+    k = central_controller(out.plant, out.gamma, spec.gamma_options.semidefinite_tolerance);
     if (k.ok && lti::is_stable(close_loop(out.plant, k.controller))) break;
     if (spec.fixed_gamma > 0.0 || attempt == 10) {
       out.reason = "central controller at γ = " + std::to_string(out.gamma) + ": " +

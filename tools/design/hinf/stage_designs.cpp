@@ -47,9 +47,10 @@ MixedSensitivitySpec stage_spec(const lti::TransferFunction& plant, double omega
   s.reference_omega = omega0;
   s.synthesis_damping = settings.zeta;
   s.w1 = w1;
-  s.w2 = settings.robust ? w2 + resonance_uncertainty_term(settings.robust_g0, settings.robust_hz,
-                                                           settings.robust_zeta)
-                         : w2;
+  s.w2 = settings.mode == StageDesignSettings::Mode::kResonanceTerm
+             ? w2 + resonance_uncertainty_term(settings.robust_g0, settings.robust_hz,
+                                               settings.robust_zeta)
+             : w2;
   if (settings.w3 > 0.0) s.w3 = lti::TransferFunction::constant(settings.w3);
   s.input_disturbance_weight = settings.rho;
   s.control_regularization = settings.epsilon;
@@ -65,11 +66,93 @@ StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double o
                                     const StageDesignSettings& settings) {
   StageDesign out;
   out.match = match_augmented_plant(plant, omega0, T);
-  out.synthesis = synthesize_stabilizer(stage_spec(plant, omega0, T, w1, w2, settings));
-  if (!out.synthesis.ok) return out;
   DiscretizationSettings ds;
   ds.sample_time = T;
   ds.gain_ratio = out.match.gain_ratio;
+  const MixedSensitivitySpec base = stage_spec(plant, omega0, T, w1, w2, settings);
+  out.synthesis = synthesize_stabilizer(base);
+  if (!out.synthesis.ok) return out;
+  if (settings.mode == StageDesignSettings::Mode::kRobust) {
+    if (!(settings.robust_margin > 0.0) || settings.robust_max_iterations < 1) {
+      out.synthesis.ok = false;
+      out.synthesis.reason = "robust mode needs robust_margin > 0 and at least one iteration";
+      return out;
+    }
+    RobustWeighting rw;
+    rw.paper_mode = out.synthesis;
+    rw.paper_mode_discrete =
+        discretize_stabilizer(out.synthesis.controller_continuous, plant, omega0, ds);
+    rw.envelope = multiplicative_error_envelope(plant, settings.uncertainty, T, envelope_grid(T));
+    rw.fit = fit_uncertainty_weight(rw.envelope, settings.robust_fit_sections);
+    // The fixed point c = (1 + m)·γ(c), with γ(c) = γ_factor·γ_opt(c) as in every other design.
+    // γ_opt(c)/c is the optimum of the problem whose performance channels are scaled by 1/c
+    // against an unscaled W_Δ,fit channel, so it does not increase with c: the c that satisfy
+    // γ_factor·γ_opt(c) ≤ c/(1 + m) form a half line [c*, ∞), and c* is the least robust
+    // (best performing) design whose synthesis enforces ‖W_Δ,fit T‖∞ ≤ γ/c = 1/(1 + m). It
+    // exists exactly when T can be pushed below 1/((1 + m)·W_Δ,fit) at all. c* is found by
+    // bisection in log c on one Riccati pair per step (feasibility at γ = c/((1 + m)γ_factor)),
+    // starting from the paper-weight design's c = (1 + m)·γ; the central controller is then
+    // built at γ = c/(1 + m).
+    const double factor = 1.0 + settings.robust_margin;
+    MixedSensitivitySpec spec = base;
+    spec.gamma_options.semidefinite_tolerance = kResolvedSemidefiniteTolerance;
+    const auto plant_at = [&](double c) {
+      spec.robust_stability_weight = c * rw.fit.weight;
+      return build_mixed_sensitivity_plant(spec);
+    };
+    const auto feasible = [&](double c) {
+      const bool ok = test_gamma(plant_at(c), c / (factor * settings.gamma_factor),
+                                 kResolvedSemidefiniteTolerance)
+                          .feasible;
+      rw.iterations.push_back({c, ok ? c / factor : 0.0});
+      return ok;
+    };
+    double lo = factor * out.synthesis.gamma;
+    double hi = lo;
+    if (!feasible(lo)) {
+      lo = 0.0;
+      for (int k = 0;; ++k) {
+        if (k == settings.robust_max_iterations) {
+          out.synthesis.ok = false;
+          out.synthesis.reason =
+              "robust mode: no scale c up to " + std::to_string(hi) +
+              " makes c·W_Δ achievable with ‖W_Δ T‖∞ < 1/(1 + margin): the uncertainty set "
+              "is too large for robust stability with this delay and these weights";
+          out.robust = rw;
+          return out;
+        }
+        lo = hi;
+        hi *= 2.0;
+        if (feasible(hi)) break;
+      }
+      while (hi / lo - 1.0 > 2e-3) {
+        const double mid = std::sqrt(lo * hi);
+        (feasible(mid) ? hi : lo) = mid;
+      }
+    }
+    // The central controller near the boundary can fail to stabilize the synthesis loop by
+    // rounding (synthesize_stabilizer's own rule); step c up by 1 % at a time.
+    for (int attempt = 0;; ++attempt) {
+      spec.robust_stability_weight = hi * rw.fit.weight;
+      spec.fixed_gamma = hi / factor;
+      spec.gamma_options.initial_gamma = hi / factor;
+      StabilizerDesign d = synthesize_stabilizer(spec);
+      if (d.ok) {
+        out.synthesis = d;
+        break;
+      }
+      if (attempt == 5) {
+        out.synthesis = d;
+        out.synthesis.reason = "robust mode, c = " + std::to_string(hi) + ": " + d.reason;
+        out.robust = rw;
+        return out;
+      }
+      hi *= 1.01;
+    }
+    rw.scale = hi;
+    rw.synthesis_bound = out.synthesis.gamma / hi;
+    out.robust = rw;
+  }
   out.discrete = discretize_stabilizer(out.synthesis.controller_continuous, plant, omega0, ds);
   out.nominal = evaluate_discrete_loop(out.discrete.controller, plant, plant, omega0);
   if (!out.nominal.stable) {
@@ -77,6 +160,32 @@ StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double o
     out.synthesis.reason = "the discretized stabilizer does not stabilize the 20 kHz loop";
   }
   return out;
+}
+
+SmallGainBound discrete_small_gain_bound(const StateSpace& kd, const lti::TransferFunction& nominal,
+                                         double omega0, const StageUncertaintySet& set,
+                                         int points) {
+  const double T = kd.sample_time;
+  const std::vector<double> grid = envelope_grid(T, points);
+  const ErrorEnvelope env = multiplicative_error_envelope(nominal, set, T, grid);
+  const lti::TransferFunction gd = lti::c2d_zoh(nominal, T).normalized();
+  const lti::Polynomial lambda_d =
+      lti::Polynomial::from_ascending({1.0, -2.0 * std::cos(omega0 * T), 1.0});
+  SmallGainBound b;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const std::complex<double> z = std::exp(std::complex<double>(0.0, grid[i] * T));
+    const std::complex<double> zinv = 1.0 / z;
+    const std::complex<double> loop = lti::evaluate(kd, z)(0, 0) * gd.denominator().evaluate(zinv) /
+                                      lambda_d.evaluate(zinv) * gd.evaluate(z) * zinv;
+    const double t = std::abs(loop / (1.0 + loop));
+    if (t * env.magnitude[i] > b.peak) {
+      b.peak = t * env.magnitude[i];
+      b.peak_hz = grid[i] / (2.0 * kPi);
+      b.t_at_peak = t;
+      b.envelope_at_peak = env.magnitude[i];
+    }
+  }
+  return b;
 }
 
 RobustnessReport check_robustness(const StateSpace& kd, const lti::TransferFunction& nominal,

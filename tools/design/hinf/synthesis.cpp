@@ -99,7 +99,7 @@ NormalizedPlant at_gamma(const NormalizedPlant& p, double gamma) {
   return out;
 }
 
-GammaTest test_normalized(const NormalizedPlant& p, double gamma) {
+GammaTest test_normalized(const NormalizedPlant& p, double gamma, double semidefinite_tolerance) {
   GammaTest t;
   const Index n = p.A.rows();
   const double g2 = 1.0 / (gamma * gamma);
@@ -128,12 +128,11 @@ GammaTest test_normalized(const NormalizedPlant& p, double gamma) {
   // Semidefiniteness, judged in the balanced coordinates of each Riccati solution (same inertia).
   t.x_min_eigenvalue_ratio = xs.balanced_min_eigenvalue_ratio;
   t.y_min_eigenvalue_ratio = ys.balanced_min_eigenvalue_ratio;
-  constexpr double kSemidefiniteTolerance = 1e-11;
-  if (t.x_min_eigenvalue_ratio < -kSemidefiniteTolerance) {
+  if (t.x_min_eigenvalue_ratio < -semidefinite_tolerance) {
     t.reason = "X is not positive semidefinite";
     return t;
   }
-  if (t.y_min_eigenvalue_ratio < -kSemidefiniteTolerance) {
+  if (t.y_min_eigenvalue_ratio < -semidefinite_tolerance) {
     t.reason = "Y is not positive semidefinite";
     return t;
   }
@@ -186,17 +185,18 @@ std::string check_generalized_plant(const GeneralizedPlant& plant) {
   return {};
 }
 
-GammaTest test_gamma(const GeneralizedPlant& plant, double gamma) {
+GammaTest test_gamma(const GeneralizedPlant& plant, double gamma, double semidefinite_tolerance) {
   const std::string problem = check_generalized_plant(plant);
   if (!problem.empty()) {
     GammaTest t;
     t.reason = problem;
     return t;
   }
-  return test_normalized(at_gamma(normalize(plant), gamma), gamma);
+  return test_normalized(at_gamma(normalize(plant), gamma), gamma, semidefinite_tolerance);
 }
 
-CentralController central_controller(const GeneralizedPlant& plant, double gamma) {
+CentralController central_controller(const GeneralizedPlant& plant, double gamma,
+                                     double semidefinite_tolerance) {
   CentralController out;
   out.gamma = gamma;
   const std::string problem = check_generalized_plant(plant);
@@ -205,7 +205,7 @@ CentralController central_controller(const GeneralizedPlant& plant, double gamma
     return out;
   }
   const NormalizedPlant p = at_gamma(normalize(plant), gamma);
-  out.test = test_normalized(p, gamma);
+  out.test = test_normalized(p, gamma, semidefinite_tolerance);
   if (!out.test.feasible) {
     out.reason = out.test.reason;
     return out;
@@ -250,7 +250,7 @@ GammaIteration iterate_gamma(const GeneralizedPlant& plant, const GammaIteration
   const NormalizedPlant p = normalize(plant);
   auto feasible = [&](double g) {
     ++out.riccati_pairs_solved;
-    return test_normalized(at_gamma(p, g), g).feasible;
+    return test_normalized(at_gamma(p, g), g, options.semidefinite_tolerance).feasible;
   };
   double hi = options.initial_gamma > 0.0 ? options.initial_gamma : 1.0;
   double lo = 0.0;
@@ -275,7 +275,8 @@ GammaIteration iterate_gamma(const GeneralizedPlant& plant, const GammaIteration
       hi *= 10.0;
       if (++steps > options.max_bracketing_steps) {
         out.reason = "γ-iteration: no achievable γ found (" +
-                     test_normalized(at_gamma(p, hi), hi).reason + ")";
+                     test_normalized(at_gamma(p, hi), hi, options.semidefinite_tolerance).reason +
+                     ")";
         return out;
       }
     }

@@ -98,6 +98,18 @@ std::uint64_t fnv1a64(const std::string& bytes) {
   return hash;
 }
 
+const char* robustness_mode_name(RobustnessMode mode) {
+  switch (mode) {
+    case RobustnessMode::kRobust:
+      return "robust";
+    case RobustnessMode::kResonanceTerm:
+      return "resonance-term";
+    case RobustnessMode::kPaper:
+      break;
+  }
+  return "paper";
+}
+
 DesignSpec parse_design_text(const std::string& text, const std::string& label) {
   const std::string& source_name = label;
   const toml::table root = config::parse_toml<DesignInputError>(text, source_name);
@@ -245,10 +257,14 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     }
     HinfSettings& s = spec.stabilizer.hinf;
     const std::string mode = t.string_or("mode", "paper");
-    if (mode == "robust") {
-      s.robust_mode = true;
-    } else if (mode != "paper") {
-      t.fail("mode", "'" + mode + "' is not one of: paper, robust");
+    if (mode == "paper") {
+      s.mode = RobustnessMode::kPaper;
+    } else if (mode == "robust") {
+      s.mode = RobustnessMode::kRobust;
+    } else if (mode == "resonance-term") {
+      s.mode = RobustnessMode::kResonanceTerm;
+    } else {
+      t.fail("mode", "'" + mode + "' is not one of: paper, robust, resonance-term");
     }
     s.epsilon = t.positive_or("epsilon", s.epsilon);
     s.rho = t.number_or("rho", s.rho);
@@ -269,6 +285,14 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
       t.fail("robust_hz", "must be below the Nyquist frequency, got " + format_number(s.robust_hz));
     }
     s.robust_zeta = t.positive_or("robust_zeta", s.robust_zeta);
+    s.robust_margin = t.positive_or("robust_margin", s.robust_margin);
+    if (!(s.robust_margin <= 1.0)) {
+      t.fail("robust_margin",
+             "must be in (0, 1] (the synthesis bound ‖W_Δ T‖∞ ≤ 1/(1 + margin)), got " +
+                 format_number(s.robust_margin));
+    }
+    s.robust_fit_sections =
+        static_cast<int>(t.integer_or("robust_fit_sections", 1, 3, s.robust_fit_sections));
     t.reject_unknown_keys();
   }
   if (top.has("robustness")) {

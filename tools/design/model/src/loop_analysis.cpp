@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "nanoservo/design/hinf/uncertainty_weight.hpp"
 #include "nanoservo/design/lti/state_space_ops.hpp"
+#include "nanoservo/design/model/stabilizer.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 
 namespace nanoservo::design::model {
@@ -190,14 +192,19 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
     return zoh_zpk(lti::TransferFunction::continuous_descending({g.b0}, {1.0, g.a2, g.a1, g.a0}),
                    t);
   };
-  std::vector<Zpk> perturbed;
   r.max_stable_load_kg = -1.0;
+  const auto record_worst = [&](const std::vector<Complex>& poles) {
+    for (const Complex& z : poles)
+      r.grid_max_pole_radius = std::max(r.grid_max_pole_radius, std::abs(z));
+    const double worst = max_real_part(poles, t);
+    r.grid_max_real_rad_s = std::max(r.grid_max_real_rad_s, worst);
+    return worst;
+  };
   bool load_chain = true;
   for (int i = 0; i < set.load_points; ++i) {
     const double load = set.load_max_kg * i / (set.load_points - 1);
     const Zpk g = plant_zpk(sim::coefficients_with_load(load, physics));
-    perturbed.push_back(g);
-    const double worst = max_real_part(closed_loop_poles(loop_transfer(k, design, g)), t);
+    const double worst = record_worst(closed_loop_poles(loop_transfer(k, design, g)));
     r.loads_kg.push_back(load);
     r.load_max_real_rad_s.push_back(worst);
     if (load_chain && worst < 0.0) {
@@ -212,8 +219,7 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
         set.resonance_scale_min +
         (set.resonance_scale_max - set.resonance_scale_min) * i / (set.resonance_points - 1);
     const Zpk g = plant_zpk(sim::coefficients_with_variation(scale, 1.0, physics));
-    perturbed.push_back(g);
-    const double worst = max_real_part(closed_loop_poles(loop_transfer(k, design, g)), t);
+    const double worst = record_worst(closed_loop_poles(loop_transfer(k, design, g)));
     r.scales.push_back(scale);
     r.scale_max_real_rad_s.push_back(worst);
     stable_scale.push_back(worst < 0.0);
@@ -234,16 +240,27 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
   r.certified = std::all_of(r.load_max_real_rad_s.begin(), r.load_max_real_rad_s.end(),
                             [](double v) { return v < 0.0; }) &&
                 std::all_of(stable_scale.begin(), stable_scale.end(), [](bool v) { return v; });
-  // Small gain: |T(e^{jω})| · max_set |G_r/G − 1| < 1 for all ω.
+  // Small gain (hinf/uncertainty_weight.hpp): sup_ω |T(e^{jωT})| · W_Δ(ω) < 1, W_Δ the
+  // unfitted max over the densely sampled set of |G_r,d/G_d − 1| with the ZOH plants, on a
+  // dense log grid from 1 Hz to 0.999·Nyquist.
+  const hinf::StageUncertaintySet dense = uncertainty_set(set);
+  r.small_gain_set_members = dense.load_points + dense.resonance_points;
+  const std::vector<double> grid = hinf::envelope_grid(t, kSmallGainPoints);
+  r.small_gain_points = static_cast<int>(grid.size());
+  const hinf::ErrorEnvelope envelope = hinf::multiplicative_error_envelope(
+      lti::TransferFunction::continuous_descending(
+          {spec.plant.b0}, {1.0, spec.plant.a2, spec.plant.a1, spec.plant.a0}),
+      dense, t, grid);
   const Zpk nominal_loop = loop_transfer(k, design, design.plant);
-  for (double w : analysis_grid(t, 1500)) {
-    const Complex l = frequency_response(nominal_loop, w);
-    const Complex g0 = frequency_response(design.plant, w);
-    double envelope = 0.0;
-    for (const Zpk& g : perturbed) {
-      envelope = std::max(envelope, std::abs(frequency_response(g, w) / g0 - 1.0));
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const Complex l = frequency_response(nominal_loop, grid[i]);
+    const double tm = std::abs(l / (1.0 + l));
+    if (tm * envelope.magnitude[i] > r.small_gain_peak) {
+      r.small_gain_peak = tm * envelope.magnitude[i];
+      r.small_gain_peak_hz = grid[i] / (2.0 * M_PI);
+      r.small_gain_t_at_peak = tm;
+      r.small_gain_envelope_at_peak = envelope.magnitude[i];
     }
-    r.small_gain_peak = std::max(r.small_gain_peak, std::abs(l / (1.0 + l)) * envelope);
   }
   r.small_gain_certified = r.small_gain_peak < 1.0;
   return r;

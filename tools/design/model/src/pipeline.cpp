@@ -100,6 +100,15 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
     say("robustness grid: " + std::to_string(spec.robustness.load_points) + " loads, " +
         std::to_string(spec.robustness.resonance_points) + " resonance scales");
     r.robustness = analyze_robustness(spec, k.discrete, r.discrete);
+    r.paper_mode_loop.reset();
+    r.paper_mode_robustness.reset();
+    if (k.paper_mode_discrete) {
+      say("paper-weight design for comparison: loop and robustness grid");
+      r.paper_mode_loop =
+          analyze_loop(loop_transfer(*k.paper_mode_discrete, r.discrete, r.discrete.plant),
+                       r.continuous.omega0_rad_s);
+      r.paper_mode_robustness = analyze_robustness(spec, *k.paper_mode_discrete, r.discrete);
+    }
     say("realizing sections, quantizing, re-verifying (float32, Q31)");
     in.blocks.k = k.discrete;
     try {

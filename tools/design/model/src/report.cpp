@@ -83,7 +83,29 @@ json design_json(const DesignResult& r) {
                {"snapped_double_poles", r.stabilizer.snapped_double_poles},
                {"discrete_gain_ratio", json_number(r.stabilizer.gain_ratio)},
                {"tustin_prewarp_rad_s", json_number(r.stabilizer.prewarp_rad_s)},
-               {"synthesized", !r.stabilizer.fallback}};
+               {"synthesized", !r.stabilizer.fallback},
+               {"mode", robustness_mode_name(spec.stabilizer.hinf.mode)}};
+  if (r.stabilizer.robust) {
+    const hinf::RobustWeighting& rw = *r.stabilizer.robust;
+    json steps = json::array();
+    for (const auto& step : rw.iterations)
+      steps.push_back({{"c", json_number(step.scale)}, {"gamma", json_number(step.gamma)}});
+    j["hinf"]["robust"] = {
+        {"w_delta_fit",
+         {{"numerator_s", numbers(rw.fit.weight.numerator().descending())},
+          {"denominator_s", numbers(rw.fit.weight.denominator().descending())},
+          {"sections", rw.fit.sections},
+          {"overbound_on_grid", json_number(rw.fit.overbound)},
+          {"weighted_log_excess", json_number(rw.fit.weighted_log_excess)},
+          {"high_frequency_gain", json_number(rw.fit.weight_high_frequency_gain)},
+          {"envelope_peak", json_number(rw.fit.envelope_peak)},
+          {"envelope_peak_hz", json_number(rw.fit.envelope_peak_hz)},
+          {"fit_grid_points", rw.envelope.omega_rad_s.size()}}},
+        {"scale_c", json_number(rw.scale)},
+        {"robust_margin", json_number(spec.stabilizer.hinf.robust_margin)},
+        {"synthesis_bound_gamma_over_c", json_number(rw.synthesis_bound)},
+        {"iterations", steps}};
+  }
   json printed = {{"present", r.printed_k.present}};
   if (r.printed_k.present) {
     printed["stable"] = r.printed_k.stable;
@@ -153,21 +175,80 @@ json design_json(const DesignResult& r) {
         {"s_at_3f_le_0_26", r.loop.s_at_3f <= 0.26},
         {"slowest_time_constant_le_20ms", r.loop.slowest_time_constant_s <= 0.020}}}};
   const RobustnessFigures& rb = r.robustness;
-  j["robustness"] = {{"max_stable_load_g", json_number(1e3 * rb.max_stable_load_kg)},
-                     {"resonance_scale_range",
-                      {json_number(rb.resonance_scale_min), json_number(rb.resonance_scale_max)}},
-                     {"certified_on_grid", rb.certified},
-                     {"small_gain_peak", json_number(rb.small_gain_peak)},
-                     {"small_gain_certified", rb.small_gain_certified},
-                     {"loads_g",
-                      [&] {
-                        json a = json::array();
-                        for (double v : rb.loads_kg) a.push_back(json_number(1e3 * v));
-                        return a;
-                      }()},
-                     {"load_max_real_rad_s", numbers(rb.load_max_real_rad_s)},
-                     {"resonance_scales", numbers(rb.scales)},
-                     {"resonance_max_real_rad_s", numbers(rb.scale_max_real_rad_s)}};
+  j["robustness"] = {
+      {"max_stable_load_g", json_number(1e3 * rb.max_stable_load_kg)},
+      {"resonance_scale_range",
+       {json_number(rb.resonance_scale_min), json_number(rb.resonance_scale_max)}},
+      {"certified_on_grid", rb.certified},
+      {"small_gain_peak", json_number(rb.small_gain_peak)},
+      {"small_gain_certified", rb.small_gain_certified},
+      {"set",
+       {{"loads_g", {0.0, json_number(1e3 * spec.robustness.load_max_kg)}},
+        {"resonance_scales",
+         {json_number(spec.robustness.resonance_scale_min),
+          json_number(spec.robustness.resonance_scale_max)}},
+        {"mass_split",
+         "stage_physics.hpp: 0.4965 kg effective mass, 3.47 N/um at the platform "
+         "(80 N/um stack through the 4.8x bridge); a load adds to the mass, a "
+         "resonance scale r divides the mass by r^2 and the damping coefficient "
+         "by r"},
+        {"union_of", "the load family and the resonance-scale family"}}},
+      {"grid",
+       {{"load_points", spec.robustness.load_points},
+        {"resonance_points", spec.robustness.resonance_points},
+        {"all_stable", rb.certified},
+        {"max_pole_radius", json_number(rb.grid_max_pole_radius)},
+        {"max_real_rad_s", json_number(rb.grid_max_real_rad_s)},
+        {"loop",
+         "discrete: ZOH plant, one-sample computation delay, K_d and "
+         "A_d/Lambda_d in double precision"}}},
+      {"analytic_bound",
+       {{"value", json_number(rb.small_gain_peak)},
+        {"definition", "sup_w |T_d(e^jwT)| * max_set |G_r,d/G_d - 1|, unfitted envelope"},
+        {"certified", rb.small_gain_certified},
+        {"peak_hz", json_number(rb.small_gain_peak_hz)},
+        {"t_at_peak", json_number(rb.small_gain_t_at_peak)},
+        {"envelope_at_peak", json_number(rb.small_gain_envelope_at_peak)},
+        {"frequency_points", rb.small_gain_points},
+        {"set_members", rb.small_gain_set_members}}},
+      {"loads_g",
+       [&] {
+         json a = json::array();
+         for (double v : rb.loads_kg) a.push_back(json_number(1e3 * v));
+         return a;
+       }()},
+      {"load_max_real_rad_s", numbers(rb.load_max_real_rad_s)},
+      {"resonance_scales", numbers(rb.scales)},
+      {"resonance_max_real_rad_s", numbers(rb.scale_max_real_rad_s)}};
+  if (r.paper_mode_loop && r.paper_mode_robustness && r.stabilizer.robust) {
+    // Issue 3: what the robust design gives up, next to the paper-weight design built with
+    // the same settings (the robust mode's starting point).
+    const LoopFigures& p = *r.paper_mode_loop;
+    const RobustnessFigures& pr = *r.paper_mode_robustness;
+    const auto pair = [](double robust, double paper) {
+      return json{{"robust", json_number(robust)}, {"paper_mode", json_number(paper)}};
+    };
+    j["robust_design"] = {
+        {"gamma", pair(r.stabilizer.gamma, r.stabilizer.robust->paper_mode.gamma)},
+        {"analytic_bound", pair(rb.small_gain_peak, pr.small_gain_peak)},
+        {"max_stable_load_g", pair(1e3 * rb.max_stable_load_kg, 1e3 * pr.max_stable_load_kg)},
+        {"grid_all_stable", {{"robust", rb.certified}, {"paper_mode", pr.certified}}},
+        {"grid_max_pole_radius", pair(rb.grid_max_pole_radius, pr.grid_max_pole_radius)},
+        {"grid_max_real_rad_s", pair(rb.grid_max_real_rad_s, pr.grid_max_real_rad_s)},
+        {"resonance_scale_range",
+         {{"robust", {json_number(rb.resonance_scale_min), json_number(rb.resonance_scale_max)}},
+          {"paper_mode",
+           {json_number(pr.resonance_scale_min), json_number(pr.resonance_scale_max)}}}},
+        {"gives_up",
+         {{"max_sensitivity", pair(r.loop.max_sensitivity, p.max_sensitivity)},
+          {"s_at_2f", pair(r.loop.s_at_2f, p.s_at_2f)},
+          {"s_at_3f", pair(r.loop.s_at_3f, p.s_at_3f)},
+          {"bandwidth_hz", pair(r.loop.bandwidth_hz, p.bandwidth_hz)},
+          {"slowest_pole_real_rad_s",
+           pair(r.loop.slowest_pole_real_rad_s, p.slowest_pole_real_rad_s)},
+          {"phase_margin_deg", pair(r.loop.phase_margin_deg, p.phase_margin_deg)},
+          {"gain_margin_db", pair(r.loop.gain_margin_db, p.gain_margin_db)}}}};
+  }
   j["quantized"] = realize::quantized_json(r.realization);
   j["blocks"] = realize::blocks_json(r.realization);
   return j;

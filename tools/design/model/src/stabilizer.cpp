@@ -75,7 +75,25 @@ void check_same_response(const Zpk& kd, const StateSpace& reference) {
   }
 }
 
+// hinf's K_d = Tustin(K, prewarped at the crossover) / gain_ratio runs in front of the fixed
+// IMU A_d/Λ_d. Its zpk is built from the continuous roots ((c + r)/(c − r)), so the near-1
+// poles keep their distance to 1; it is checked against hinf's state-space K_d.
+Zpk discrete_zpk(const Zpk& continuous, const hinf::DiscreteStabilizer& discrete, double t) {
+  Zpk kd = tustin_zpk(continuous, t, discrete.prewarp_rad_s);
+  kd.gain /= discrete.gain_ratio;
+  check_same_response(kd, discrete.controller);
+  return kd;
+}
+
 }  // namespace
+
+hinf::StageUncertaintySet uncertainty_set(const RobustnessSpec& set) {
+  hinf::StageUncertaintySet u;
+  u.load_max_kg = set.load_max_kg;
+  u.resonance_scale_min = set.resonance_scale_min;
+  u.resonance_scale_max = set.resonance_scale_max;
+  return u;  // dense sampling (1 g, 0.002) whatever the grid's point counts
+}
 
 PrintedStabilizer printed_stabilizer() {
   PrintedStabilizer k;
@@ -100,10 +118,16 @@ StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesig
   settings.zeta = h.zeta;
   settings.pade_order = h.pade_order;
   settings.gamma_factor = h.gamma_factor;
-  settings.robust = h.robust_mode;
+  using Mode = hinf::StageDesignSettings::Mode;
+  settings.mode = h.mode == RobustnessMode::kRobust          ? Mode::kRobust
+                  : h.mode == RobustnessMode::kResonanceTerm ? Mode::kResonanceTerm
+                                                             : Mode::kPaper;
   settings.robust_g0 = h.robust_g0;
   settings.robust_hz = h.robust_hz;
   settings.robust_zeta = h.robust_zeta;
+  settings.robust_margin = h.robust_margin;
+  settings.robust_fit_sections = h.robust_fit_sections;
+  settings.uncertainty = uncertainty_set(spec.robustness);
 
   hinf::StageDesign stage;
   std::string failure;
@@ -122,12 +146,12 @@ StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesig
   r.continuous = continuous_zpk(stage.synthesis.controller_continuous);
   r.snapped_double_poles = snap_split_double_roots(r.continuous.poles);
   r.continuous_order = static_cast<int>(stage.synthesis.controller_continuous.states());
-  // hinf's K_d = Tustin(K, prewarped at the crossover) / gain_ratio runs in front of the fixed
-  // IMU A_d/Λ_d. Its zpk is built from the continuous roots ((c + r)/(c − r)), so the near-1
-  // poles keep their distance to 1; it is checked against hinf's state-space K_d.
-  r.discrete = tustin_zpk(r.continuous, t, stage.discrete.prewarp_rad_s);
-  r.discrete.gain /= stage.discrete.gain_ratio;
-  check_same_response(r.discrete, stage.discrete.controller);
+  r.discrete = discrete_zpk(r.continuous, stage.discrete, t);
+  if (stage.robust) {
+    Zpk paper = continuous_zpk(stage.robust->paper_mode.controller_continuous);
+    (void)snap_split_double_roots(paper.poles);
+    r.paper_mode_discrete = discrete_zpk(paper, stage.robust->paper_mode_discrete, t);
+  }
   r.discrete_state_space = stage.discrete.controller;
   r.gamma = stage.synthesis.gamma;
   r.gamma_opt = stage.synthesis.gamma_opt;
@@ -138,7 +162,11 @@ StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesig
   r.loop_delay_s = stage.match.delay_s;
   r.gain_ratio = stage.discrete.gain_ratio;
   r.prewarp_rad_s = stage.discrete.prewarp_rad_s;
-  r.w2_used = h.robust_mode ? "robust: (36) + resonance term" : "paper (36)";
+  r.w2_used = h.mode == RobustnessMode::kRobust
+                  ? "robust: (36), plus c·W_Δ,fit on T as its own channel"
+              : h.mode == RobustnessMode::kResonanceTerm ? "resonance-term: (36) + resonance term"
+                                                         : "paper (36)";
+  r.robust = stage.robust;
   return r;
 }
 

@@ -9,6 +9,7 @@
 //        y_p ──┘                                z4 = ε u            (D12 regularization)
 //        y_p = G_A,ζ (P_τ u + ρ d) ──► W2 ──► z2
 //        u ──► W3 ──► z3
+//        y_p ──► W_Δ ──► z5                    z5 = W_Δ T r   (robust mode, optional)
 //
 //   G_A,ζ = b0 / (s² + 2ζω0 s + ω0²): ζ > 0 moves the internal-model poles off the jω axis for
 //          synthesis only (the Riccati equations have no stabilizing solution otherwise).
@@ -18,7 +19,12 @@
 //          Riccati equation cancels the lightly damped G_A poles and the closed loop keeps a mode
 //          at −ζω0; with it, those poles must be actively damped.
 //
-// W1 must be strictly proper (D11 = 0). W2 and W3 may be biproper.
+//   W_Δ   = a robust-stability weight on T (uncertainty_weight.hpp), its own output channel so that
+//          ‖W_Δ T‖∞ ≤ γ holds separately from W2 (a sum W2 + W_Δ could cancel in phase). Its
+//          states and its output row come last, so a spec without it builds exactly the plant
+//          it always did.
+//
+// W1 must be strictly proper (D11 = 0). W2, W3 and W_Δ may be biproper.
 #include <optional>
 #include <string>
 
@@ -35,9 +41,10 @@ struct MixedSensitivitySpec {
   lti::TransferFunction w1;                 // on S, strictly proper
   lti::TransferFunction w2;                 // on T
   std::optional<lti::TransferFunction> w3;  // on K S: control effort / sensor noise
-  double input_disturbance_weight = 0.0;    // ρ; 0 removes the channel
-  double control_regularization = 1e-9;     // ε (V⁻¹ scaling of u in z4)
-  double loop_delay_s = 0.0;                // τ; 0 means no delay model
+  std::optional<lti::TransferFunction> robust_stability_weight;  // W_Δ on T (channel z5)
+  double input_disturbance_weight = 0.0;                         // ρ; 0 removes the channel
+  double control_regularization = 1e-9;                          // ε (V⁻¹ scaling of u in z4)
+  double loop_delay_s = 0.0;                                     // τ; 0 means no delay model
   int pade_order = 2;
   // The central controller is built at γ = gamma_factor · γ_opt (γ_opt from bisection).
   // Slightly above 1 keeps I − γ⁻²YX well conditioned.

@@ -8,13 +8,23 @@
 //   zeta = 1e-4             ζ of Λ, synthesis only
 //   pade_order = 2          delay model; τ = the measured delay of G_A,d (≈ 2T)
 //   gamma_factor = 1.01     central controller at 1.01 γ_opt
-//   mode = "paper" | "robust"
-//   robust_g0 = 3e-5, robust_hz = 400, robust_zeta = 0.25
-//                           robust mode: W2 ← W2 + g0 s²/(s² + 2ζp ωp s + ωp²)
+//   mode = "paper" | "robust" | "resonance-term"
+//     paper           W2 of (36) only
+//     robust          W2 of (36) plus the channel c·W_Δ,fit T (uncertainty_weight.hpp): W_Δ,fit
+//                     is the fitted upper bound of the discrete multiplicative error over the
+//                     uncertainty set, and c is the smallest scale with c = (1 + robust_margin)·γ
+//                     achievable (bisection), so the synthesis enforces
+//                     ‖W_Δ,fit T‖∞ ≤ γ/c = 1/(1 + robust_margin) < 1
+//     resonance-term  NOTES §9's hand-tuned term: W2 ← W2 + g0 s²/(s² + 2ζp ωp s + ωp²)
+//   robust_g0 = 3e-5, robust_hz = 400, robust_zeta = 0.25   (resonance-term only)
+//   robust_margin = 0.1, robust_fit_sections = 2             (robust only)
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "nanoservo/design/hinf/discrete_loop.hpp"
 #include "nanoservo/design/hinf/mixed_sensitivity.hpp"
+#include "nanoservo/design/hinf/uncertainty_weight.hpp"
 
 namespace nanoservo::design::hinf {
 
@@ -25,10 +35,32 @@ struct StageDesignSettings {
   double zeta = 1e-4;
   int pade_order = 2;
   double gamma_factor = 1.01;
-  bool robust = false;
+  enum class Mode { kPaper, kRobust, kResonanceTerm } mode = Mode::kPaper;
   double robust_g0 = 3e-5;
   double robust_hz = 400.0;
   double robust_zeta = 0.25;
+  StageUncertaintySet uncertainty;  // robust: the set W_Δ is taken over
+  double robust_margin = 0.1;      // robust: synthesis bound ‖W_Δ,fit T‖∞ ≤ 1/(1 + margin)
+  int robust_fit_sections = 2;     // robust: second-order factors of W_Δ,fit
+  int robust_max_iterations = 12;  // robust: doublings of c while bracketing
+};
+
+// One step of the robust mode's search for c (one Riccati pair per step).
+struct RobustScaleStep {
+  double scale = 0.0;  // c
+  double gamma = 0.0;  // c/(1 + margin) when that γ (/γ_factor) is achievable, else 0
+};
+
+struct RobustWeighting {
+  UncertaintyWeightFit fit;                 // W_Δ,fit
+  ErrorEnvelope envelope;                   // the discrete W_Δ it was fitted to
+  double scale = 0.0;                       // c of the shipped synthesis
+  double synthesis_bound = 0.0;             // γ/c ≥ ‖W_Δ,fit T‖∞ of the synthesis loop
+  std::vector<RobustScaleStep> iterations;  // the bisection's tests, in order
+  // The paper-weight design the search starts from (same settings, no W_Δ channel), for the
+  // report of what the robust design gives up.
+  StabilizerDesign paper_mode;
+  DiscreteStabilizer paper_mode_discrete;
 };
 
 // g0 s² / (s² + 2ζ ωp s + ωp²), ωp = 2π·hz: the extra W2 term that covers the stage's
@@ -43,6 +75,7 @@ struct StageDesignSettings {
 
 struct StageDesign {
   StabilizerDesign synthesis;
+  std::optional<RobustWeighting> robust;  // robust mode only
   DiscreteStabilizer discrete;
   DiscreteLoopReport nominal;
   AugmentedPlantMatch match;
@@ -73,5 +106,19 @@ struct RobustnessReport {
 [[nodiscard]] RobustnessReport check_robustness(const StateSpace& k_discrete,
                                                 const lti::TransferFunction& nominal_plant,
                                                 double omega0);
+
+// The analytic certificate of the discrete loop: sup_ω |T_d(e^{jωT})| · W_Δ(ω) by a dense sweep
+// (envelope_grid, 4000 points) against the unfitted envelope of the (densely sampled) set.
+struct SmallGainBound {
+  double peak = 0.0;  // < 1 certifies robust stability over the set
+  double peak_hz = 0.0;
+  double t_at_peak = 0.0;
+  double envelope_at_peak = 0.0;
+};
+[[nodiscard]] SmallGainBound discrete_small_gain_bound(const StateSpace& k_discrete,
+                                                       const lti::TransferFunction& nominal_plant,
+                                                       double omega0,
+                                                       const StageUncertaintySet& set,
+                                                       int points = 4000);
 
 }  // namespace nanoservo::design::hinf

@@ -49,11 +49,24 @@ struct CentralController {
   double gamma = 0.0;
 };
 
+// X ≥ 0 and Y ≥ 0 are judged by λ_min/max|λ| ≥ −semidefinite_tolerance in balanced
+// coordinates. kDefaultSemidefiniteTolerance (1e-11) is what the shipped paper designs were
+// built with. Y has exact zero eigenvalues on the states no disturbance reaches (four of twelve
+// in the robust 50 Hz plant, e.g. the Padé delay's, driven by u alone: well resolved they come
+// out at ±1e-16); near γ_opt of the robust mode's larger plants their rounding reached
+// −1e-10…−2e-9 and flipped the verdict back and forth over a 10 % range of γ. The Riccati
+// solutions are only accepted to a relative residual of 1e-8 (RiccatiOptions), so eigenvalue
+// ratios below that are not resolved: kResolvedSemidefiniteTolerance = 1e-8 matches it (the
+// robust mode uses it; the synthesized loop is then checked by sweep against γ as always).
+inline constexpr double kDefaultSemidefiniteTolerance = 1e-11;
+inline constexpr double kResolvedSemidefiniteTolerance = 1e-8;
+
 struct GammaIterationOptions {
   double relative_tolerance = 1e-3;  // bisection stops when γ_hi / γ_lo − 1 ≤ this
   double initial_gamma = 1.0;        // starting guess for bracketing (any positive value)
   int max_bracketing_steps = 60;     // factors of 10 each way
   int max_bisections = 60;
+  double semidefinite_tolerance = kDefaultSemidefiniteTolerance;  // see test_gamma
 };
 
 struct GammaIteration {
@@ -67,9 +80,12 @@ struct GammaIteration {
 // Checks the structural assumptions; returns an empty string when P is admissible.
 [[nodiscard]] std::string check_generalized_plant(const GeneralizedPlant& plant);
 
-[[nodiscard]] GammaTest test_gamma(const GeneralizedPlant& plant, double gamma);
+[[nodiscard]] GammaTest test_gamma(const GeneralizedPlant& plant, double gamma,
+                                   double semidefinite_tolerance = kDefaultSemidefiniteTolerance);
 
-[[nodiscard]] CentralController central_controller(const GeneralizedPlant& plant, double gamma);
+[[nodiscard]] CentralController central_controller(
+    const GeneralizedPlant& plant, double gamma,
+    double semidefinite_tolerance = kDefaultSemidefiniteTolerance);
 
 [[nodiscard]] GammaIteration iterate_gamma(const GeneralizedPlant& plant,
                                            const GammaIterationOptions& options = {});

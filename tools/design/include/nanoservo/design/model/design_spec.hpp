@@ -80,17 +80,29 @@ enum class StabilizerMethod {
 
 // Settings of hinf::design_stage_stabilizer (keys of [stabilizer]; see
 // tools/design/include/nanoservo/design/hinf/stage_designs.hpp for their meaning).
+// [stabilizer] mode: which robustness requirement the synthesis carries.
+enum class RobustnessMode {
+  kPaper,          // "paper": W2 of (36) only
+  kRobust,         // "robust": plus c·W_Δ,fit on T, W_Δ from the [robustness] set (hinf)
+  kResonanceTerm,  // "resonance-term": W2 + g0 s²/(s² + 2ζp ωp s + ωp²) (NOTES §9)
+};
+
+// "paper", "robust" or "resonance-term".
+[[nodiscard]] const char* robustness_mode_name(RobustnessMode mode);
+
 struct HinfSettings {
-  bool robust_mode = false;  // mode = "robust": W2 + g0 s²/(s² + 2ζp ωp s + ωp²) (NOTES §9)
-  double epsilon = 1e-9;     // ε·u regularization of D12
-  double rho = 0.1;          // ρ: weighted input disturbance at the plant input (NOTES §9)
-  double w3 = 7e-8;          // constant W3 on K·S (sensor-noise / control-effort roll-off)
-  double zeta = 1e-4;        // ζ on Λ, synthesis only
-  int pade_order = 2;        // Padé model of the ≈2T delay of G_A,d
-  double gamma_factor = 1.01;  // central controller at gamma_factor · γ_opt (≥ 1)
-  double robust_g0 = 3e-5;     // g0 of the robust W2 term
-  double robust_hz = 400.0;    // ωp/2π
-  double robust_zeta = 0.25;   // ζp
+  RobustnessMode mode = RobustnessMode::kPaper;
+  double epsilon = 1e-9;        // ε·u regularization of D12
+  double rho = 0.1;             // ρ: weighted input disturbance at the plant input (NOTES §9)
+  double w3 = 7e-8;             // constant W3 on K·S (sensor-noise / control-effort roll-off)
+  double zeta = 1e-4;           // ζ on Λ, synthesis only
+  int pade_order = 2;           // Padé model of the ≈2T delay of G_A,d
+  double gamma_factor = 1.01;   // central controller at gamma_factor · γ_opt (≥ 1)
+  double robust_g0 = 3e-5;      // resonance-term: g0 of the W2 term
+  double robust_hz = 400.0;     // resonance-term: ωp/2π
+  double robust_zeta = 0.25;    // resonance-term: ζp
+  double robust_margin = 0.1;   // robust: synthesis enforces ‖W_Δ,fit T‖∞ ≤ 1/(1 + margin)
+  int robust_fit_sections = 2;  // robust: second-order factors of W_Δ,fit
 };
 
 struct StabilizerSpec {

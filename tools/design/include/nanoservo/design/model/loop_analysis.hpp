@@ -63,10 +63,21 @@ struct RobustnessFigures {
   double max_stable_load_kg = 0.0;   // all loads ≤ this on the grid are stable (−1: none)
   double resonance_scale_min = 0.0;  // the stable interval around 1 on the grid
   double resonance_scale_max = 0.0;
-  bool certified = false;        // every grid point stable
-  double small_gain_peak = 0.0;  // max_ω |T| · envelope: < 1 is the analytic certificate
+  bool certified = false;               // every grid point stable
+  double grid_max_pole_radius = 0.0;    // worst closed-loop |z| over the whole grid
+  double grid_max_real_rad_s = -1e300;  // worst ln|z|/T over the whole grid
+  // sup_ω |T| · W_Δ: < 1 is the analytic certificate. W_Δ = the unfitted max over the set
+  // (uncertainty_set(): 201 loads and 201 resonance scales) of |G_r,d/G_d − 1|, swept on
+  // kSmallGainPoints log-spaced frequencies from 1 Hz to 0.999·Nyquist.
+  double small_gain_peak = 0.0;
+  double small_gain_peak_hz = 0.0;
+  double small_gain_t_at_peak = 0.0;
+  double small_gain_envelope_at_peak = 0.0;
+  int small_gain_points = 0;
+  int small_gain_set_members = 0;
   bool small_gain_certified = false;
 };
+inline constexpr int kSmallGainPoints = 4000;
 [[nodiscard]] RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
                                                    const DiscreteDesign& design);
 

@@ -3,6 +3,7 @@
 // discretization, stabilizer, discrete loop analysis, robustness, realization and verification.
 // run_design() either returns an accepted design or throws DesignRefused with the reason.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,10 @@ struct DesignResult {
   LoopFigures loop;
   NoiseFigures noise;
   RobustnessFigures robustness;
+  // mode = "robust": the paper-weight design judged the same way (loop and robustness only; it
+  // is not realized), for what the robust design gives up.
+  std::optional<LoopFigures> paper_mode_loop;
+  std::optional<RobustnessFigures> paper_mode_robustness;
   realize::ControllerRealization realization;
   std::string symbol;  // C++ namespace of the generated tables, e.g. paper_50hz
 };

@@ -2,7 +2,10 @@
 // The stabilizer K for G_A: H∞ mixed sensitivity (10) by tools/design/hinf, discretized by
 // Tustin prewarped at ω0; or, only when asked for or when the synthesis fails, the paper-shape
 // fallback of NOTES §7 (the printed K with its right-half-plane zero pair mirrored).
+#include <optional>
 #include <string>
+
+#include "nanoservo/design/hinf/stage_designs.hpp"
 
 #include "nanoservo/design/model/continuous_design.hpp"
 #include "nanoservo/design/model/design_spec.hpp"
@@ -34,8 +37,16 @@ struct StabilizerResult {
   int snapped_double_poles = 0;  // numerically split double real poles of K made real again
   double gain_ratio = 0.0;       // G_A,d(1)/G_A(0): K_d = Tustin(K)/gain_ratio
   double prewarp_rad_s = 0.0;    // Tustin prewarp (continuous gain crossover)
-  std::string w2_used;           // "paper" or "robust (W2 + resonance term)"
+  std::string w2_used;           // which W2 / robustness channel the synthesis used
+  std::optional<hinf::RobustWeighting> robust;  // mode = "robust": W_Δ,fit, c, the iteration
+  // mode = "robust": K_d of the paper-weight design (same settings, no W_Δ channel), for the
+  // comparison in the report.
+  std::optional<Zpk> paper_mode_discrete;
 };
+
+// The [robustness] set as hinf's uncertainty set, sampled densely (1 g and 0.002 steps) for
+// W_Δ and the analytic bound, independently of the grid's point counts.
+[[nodiscard]] hinf::StageUncertaintySet uncertainty_set(const RobustnessSpec& set);
 
 // Throws DesignInputError with the reason when no stabilizer can be produced.
 [[nodiscard]] StabilizerResult design_stabilizer(const DesignSpec& spec,
