@@ -14,12 +14,14 @@ target_compile_definitions(design_model_test PRIVATE
 gtest_discover_tests(design_model_test TEST_PREFIX "design.")
 
 # The checked-in generated headers must be exactly what the tool writes today.
-foreach(design 50hz 5hz)
-  add_test(NAME design.generated.paper_${design}_header_is_current
+# Design file tools/designs/<name>.toml -> header <name with '-' as '_'>.hpp.
+foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust)
+  string(REPLACE "-" "_" symbol ${design})
+  add_test(NAME design.generated.${symbol}_header_is_current
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
-            -DDESIGN=${PROJECT_SOURCE_DIR}/tools/designs/paper-${design}.toml
-            -DCHECKED_IN=${PROJECT_SOURCE_DIR}/firmware/generated/nanoservo/generated/paper_${design}.hpp
-            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regenerated-paper-${design}
+            -DDESIGN=${PROJECT_SOURCE_DIR}/tools/designs/${design}.toml
+            -DCHECKED_IN=${PROJECT_SOURCE_DIR}/firmware/generated/nanoservo/generated/${symbol}.hpp
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regenerated-${design}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_and_diff.cmake)
 endforeach()
 
