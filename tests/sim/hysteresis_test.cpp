@@ -46,11 +46,10 @@ TEST(Hysteresis, RateIndependentAndSplitInvariant) {
   p.b = 0.12;
   p.gamma = 0.12;
   BoucWen one(p), many(p);
-  one.advance(2.0);  // 100 midpoint pieces of 0.02 V internally
+  one.advance(2.0);  // one exact solution (BW-1), split where h crosses zero
   for (int i = 0; i < 2000; ++i) many.advance(0.001);
-  // Midpoint rule: global error ~ (B + Gamma)^2 dv^2 |h| / 6 per volt: 100 pieces of 0.02 V
-  // against 2000 of 0.001 V differ by at most ~2e-6 V (0.03 nm through the 14.6 um/V stage).
-  EXPECT_NEAR(one.h(), many.h(), 2e-6);
+  // No step-size error: the two differ by the rounding of 2000 updates (~1e-16 V each).
+  EXPECT_NEAR(one.h(), many.h(), 1e-12);
   // Going back and forth over the same path returns to a point on the same loop: a full cycle
   // of a settled loop is periodic.
   BoucWen loop(p);

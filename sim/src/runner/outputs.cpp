@@ -83,6 +83,8 @@ nlohmann::json metrics_json(const Scenario& scenario, const RunResult& r) {
   j["supervisor_fault"] = m.fault;
   j["paper"] = scenario.paper;
   j["controller"] = r.controller_origin;
+  j["controller_layout"] =
+      r.fixed_layout ? "fixed (the generated paper_50hz shape)" : "any (run-time cascades)";
   nlohmann::json stage;
   stage["preset"] = r.stage.preset;
   stage["load_g"] = r.stage.load_g;

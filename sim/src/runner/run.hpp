@@ -72,6 +72,7 @@ struct RunResult {
   Metrics metrics;
   StageInfo stage;
   std::string controller_origin;
+  bool fixed_layout = false;  // the app ran the generated design's fixed layout
   std::vector<TraceRow> trace;
 };
 

@@ -3,3 +3,9 @@
 add_executable(sim_loop_bench sim_loop_bench.cpp)
 target_include_directories(sim_loop_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware-kernels)
 target_link_libraries(sim_loop_bench PRIVATE nanoservo_sim_runner benchmark::benchmark)
+
+# Instruction counts per sample and stage under callgrind (see the source's header comment).
+add_executable(sim_loop_profile sim_loop_profile.cpp)
+target_include_directories(sim_loop_profile PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware-kernels)
+target_compile_options(sim_loop_profile PRIVATE -g)
+target_link_libraries(sim_loop_profile PRIVATE nanoservo_sim_runner)

@@ -5,24 +5,80 @@
 //
 // v is the piezo voltage (proportional to the charge q through the piezo capacitance), h is in
 // volts; the mechanical part is driven by v - h. Being rate independent, the model is an ODE in
-// v, not in t: an increment dv is integrated with the explicit midpoint rule (RK2) in v, split
-// into pieces of at most max_piece_v so that large jumps (saturation, faults) stay accurate.
-// The local error of a piece is about (B + Gamma)^2 |dv|^3 |h| / 6 + A-terms of the same order:
-// with (B + Gamma) = 0.24 /V and 0.02 V pieces, below 1e-9 V per piece, far below the
-// 8e-5 V (1.2 nm) the encoder resolves. The loop's per-sub-step increments are ~0.01 V at 50 Hz.
-// Only + - * / and fabs-by-comparison are used, so host and MCU give bit-identical results.
+// v, not in t. For a fixed direction of motion d = sgn(dv) and a fixed sign s = sgn(h) it is
+// linear, dh/dv = A - k h with k = B d + Gamma s, so it is integrated exactly:
+//
+//   h(v0 + dv) = h0 + (A - k h0) dv phi1(-k dv),   phi1(x) = (e^x - 1) / x            (BW-1)
+//
+// An increment that takes h through zero is split at the crossing (found by Newton on (BW-1));
+// after it s = d, because dh/dv = A > 0 at h = 0. There is no step-size error, so any split of
+// an increment gives the same h up to rounding. phi1 and e^x are evaluated without libm
+// (series after halving the argument, exp_by_halving below): host and MCU give bit-identical
+// results.
 #include <cstdint>
 
 namespace nanoservo::sim {
 
 struct BoucWenParameters {
   bool enabled = false;
-  double a = 0.0;                  // A, dimensionless
-  double b = 0.0;                  // B, 1/V
-  double gamma = 0.0;              // Gamma, 1/V
-  double max_piece_v = 0.02;       // RK2 piece in v; (B + Gamma) * piece << 1
-  std::int32_t max_pieces = 1000;  // bounds the work for any increment (20 V / 0.02 V)
+  double a = 0.0;      // A, dimensionless
+  double b = 0.0;      // B, 1/V
+  double gamma = 0.0;  // Gamma, 1/V
+  // The former midpoint-rule piece length and count. The exact solution (BW-1) needs neither;
+  // they stay in the struct (and in the PIL wire format, hal/boards/mps2/pil) unused.
+  double max_piece_v = 0.02;
+  std::int32_t max_pieces = 1000;
 };
+
+namespace bouc_wen_math {
+
+// 1 / (m + 1) for the series below (multiplying by it avoids a division per term).
+inline constexpr double kReciprocal[18] = {
+    1.0,        1.0 / 2.0,  1.0 / 3.0,  1.0 / 4.0,  1.0 / 5.0,  1.0 / 6.0,
+    1.0 / 7.0,  1.0 / 8.0,  1.0 / 9.0,  1.0 / 10.0, 1.0 / 11.0, 1.0 / 12.0,
+    1.0 / 13.0, 1.0 / 14.0, 1.0 / 15.0, 1.0 / 16.0, 1.0 / 17.0, 1.0 / 18.0};
+
+// sum_(m=0..terms-1) x^m / (m + offset)! * offset!, offset 0 (e^x) or 1 (phi1).
+template <int kTerms, int kOffset>
+constexpr double series(double x) {
+  double term = 1.0;
+  double sum = 1.0;
+  for (int m = 1; m < kTerms; ++m) {
+    term *= x * kReciprocal[m + kOffset - 1];
+    sum += term;
+  }
+  return sum;
+}
+
+// e^x for |x| <= 0.5 by its Taylor series to x^16 (remainder < 0.5^17 / 17! ~ 2e-20).
+constexpr double exp_series(double x) {
+  return series<17, 0>(x);
+}
+
+// e^x without libm: halve x until |x| <= 0.5, then square back. Each squaring doubles the
+// relative error, so |x| <= 64 (7 halvings) stays within ~1e-14; the hysteresis arguments are
+// (B + Gamma) |dv| < 5 for any drive in the DAC range.
+constexpr double exp_by_halving(double x) {
+  int halvings = 0;
+  while ((x > 0.5 || x < -0.5) && halvings < 60) {
+    x *= 0.5;
+    ++halvings;
+  }
+  double y = exp_series(x);
+  for (int i = 0; i < halvings; ++i) y *= y;
+  return y;
+}
+
+// phi1(x) = (e^x - 1) / x, with phi1(0) = 1; the series keeps full precision near 0. The first
+// term left out (the tail is below twice that): |x| <= 1/16 with 9 terms, (1/16)^9 / 10! = 4e-18;
+// |x| <= 0.5 with 17 terms, 0.5^17 / 18! = 1e-21.
+[[gnu::always_inline]] constexpr double phi1(double x) {
+  if (x <= 0.0625 && x >= -0.0625) return series<9, 1>(x);
+  if (x <= 0.5 && x >= -0.5) return series<17, 1>(x);
+  return (exp_by_halving(x) - 1.0) / x;
+}
+
+}  // namespace bouc_wen_math
 
 class BoucWen {
  public:
@@ -32,16 +88,17 @@ class BoucWen {
   // Advances h along an increment dv of the drive and returns the new h.
   constexpr double advance(double dv) {
     if (!p_.enabled || dv == 0.0) return h_;
-    const double magnitude = abs(dv);
-    std::int32_t pieces = 1;
-    if (magnitude > p_.max_piece_v) {
-      // ceil(magnitude / max_piece_v) without libm; clamp before the conversion.
-      const double ratio = magnitude / p_.max_piece_v;
-      pieces = ratio >= static_cast<double>(p_.max_pieces) ? p_.max_pieces
-                                                           : static_cast<std::int32_t>(ratio) + 1;
+    const double d = dv < 0.0 ? -1.0 : 1.0;
+    const double s = h_ > 0.0 ? 1.0 : (h_ < 0.0 ? -1.0 : d);
+    const double k = rate(d, s);
+    const double h_end = along(h_, k, dv);
+    if (h_ == 0.0 || h_end * s >= 0.0) {
+      h_ = h_end;
+      return h_;
     }
-    const double step = dv / static_cast<double>(pieces);
-    for (std::int32_t i = 0; i < pieces; ++i) h_ = midpoint(h_, step);
+    // h crosses zero within dv: advance to the crossing, then on with s = d from h = 0.
+    const double to_zero = crossing(h_, k, dv);
+    h_ = along(0.0, rate(d, d), dv - to_zero);
     return h_;
   }
 
@@ -49,20 +106,35 @@ class BoucWen {
   constexpr void reset(double h0) { h_ = h0; }
   [[nodiscard]] constexpr const BoucWenParameters& parameters() const { return p_; }
 
+  // k = B d + Gamma s of dh/dv = A - k h (header comment).
+  [[nodiscard]] constexpr double rate(double direction, double sign_of_h) const {
+    return p_.b * direction + p_.gamma * sign_of_h;
+  }
+
+  // (BW-1): h after dv from h0, within one quadrant.
+  [[nodiscard]] constexpr double along(double h0, double k, double dv) const {
+    return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);
+  }
+
  private:
+  // The part of dv (same sign) after which h = 0: Newton on f(x) = along(h0, k, x), whose
+  // derivative is (A - k h0) e^{-k x} > 0 along the direction of motion. Monotone and convex or
+  // concave, it converges from the linear guess in a few steps; exact in one when k = 0.
+  [[nodiscard]] constexpr double crossing(double h0, double k, double dv) const {
+    const double c = p_.a - k * h0;
+    double x = -h0 / c;
+    for (int i = 0; i < 20; ++i) {
+      const double f = along(h0, k, x);
+      const double step = f / (c * bouc_wen_math::exp_by_halving(-k * x));
+      x -= step;
+      if (!(step > 1e-15 * abs(dv) || step < -1e-15 * abs(dv))) break;
+    }
+    // Never beyond the increment itself (rounding near its end).
+    if (dv > 0.0) return x < 0.0 ? 0.0 : (x > dv ? dv : x);
+    return x > 0.0 ? 0.0 : (x < dv ? dv : x);
+  }
+
   static constexpr double abs(double x) { return x < 0.0 ? -x : x; }
-
-  // dh/dv for a fixed direction of motion (sign of dv).
-  [[nodiscard]] constexpr double slope(double h, double direction) const {
-    return p_.a - p_.b * direction * h - p_.gamma * abs(h);
-  }
-
-  [[nodiscard]] constexpr double midpoint(double h, double dv) const {
-    const double direction = dv < 0.0 ? -1.0 : 1.0;
-    const double k1 = slope(h, direction);
-    const double k2 = slope(h + 0.5 * dv * k1, direction);
-    return h + dv * k2;
-  }
 
   BoucWenParameters p_{};
   double h_ = 0.0;

@@ -35,12 +35,14 @@ class Xoshiro256 {
   // Zero mean, unit variance: sum of 8 uniforms on {0..65535}, mean 8 * 32767.5, variance
   // 8 (65536^2 - 1) / 12; kScale = 1 / sqrt(that).
   constexpr double gaussian() {
-    std::uint64_t sum = 0;
-    for (int word = 0; word < 2; ++word) {
-      const std::uint64_t bits = next();
-      sum +=
-          (bits & 0xFFFFU) + ((bits >> 16U) & 0xFFFFU) + ((bits >> 32U) & 0xFFFFU) + (bits >> 48U);
-    }
+    // The four 16-bit fields of each word, added pairwise in two 32-bit lanes (no carry can
+    // cross a lane: each lane sum is below 2^19).
+    constexpr std::uint64_t kLowFields = 0x0000FFFF0000FFFFULL;
+    const std::uint64_t first = next();
+    const std::uint64_t second = next();
+    const std::uint64_t lanes = (first & kLowFields) + ((first >> 16U) & kLowFields) +
+                                (second & kLowFields) + ((second >> 16U) & kLowFields);
+    const std::uint64_t sum = (lanes & 0xFFFFFFFFULL) + (lanes >> 32U);
     constexpr double kMean = 8.0 * 32767.5;
     constexpr double kScale = 1.0 / 53509.91992145008;  // sqrt(8 * (65536^2 - 1) / 12)
     return (static_cast<double>(sum) - kMean) * kScale;
