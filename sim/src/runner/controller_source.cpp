@@ -18,6 +18,10 @@
 #include "nanoservo/generated/paper_5hz.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_5HZ 1
 #endif
+#if __has_include("nanoservo/generated/paper_50hz_robust.hpp")
+#include "nanoservo/generated/paper_50hz_robust.hpp"
+#define NANOSERVO_SIM_HAVE_PAPER_50HZ_ROBUST 1
+#endif
 
 namespace nanoservo::sim {
 
@@ -37,6 +41,13 @@ ControllerSet builtin_controller(const std::string& name) {
   if (name == "paper_5hz") {
     set.coefficients.f32 = generated::paper_5hz::kControllerF32;
     set.coefficients.q31 = generated::paper_5hz::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_PAPER_50HZ_ROBUST
+  if (name == "paper_50hz_robust") {  // robust-mode stabilizer (tools/designs/paper-50hz-robust.toml)
+    set.coefficients.f32 = generated::paper_50hz_robust::kControllerF32;
+    set.coefficients.q31 = generated::paper_50hz_robust::kControllerQ31;
     return set;
   }
 #endif
