@@ -41,15 +41,11 @@ add_executable(target_bench_json_check bench_json_check.cpp)
 target_link_libraries(target_bench_json_check PRIVATE nlohmann_json::nlohmann_json
                       nanoservo_host_flags)
 foreach(check structure constant_time_f32_m4f constant_time_q31 robust_f32_m4f_within_400
-              robust_f32_m4f_not_above_df2t)
+              robust_f32_m4f_not_above_df2t injected_steps)
   add_test(NAME target.bench.${check}
            COMMAND target_bench_json_check ${CMAKE_CURRENT_BINARY_DIR}/bench-out/bench.json ${check})
   set_tests_properties(target.bench.${check} PROPERTIES FIXTURES_REQUIRED bench_json)
 endforeach()
-# Known shortfall (issue 6): with the shipped paper_50hz design the robust f32 step on Cortex-M4F
-# is 306 instructions against 305 for a df2T cascade of the same 13 sections. The check keeps its
-# bound; WILL_FAIL records the miss and turns red once the step is no longer above the cascade.
-set_tests_properties(target.bench.robust_f32_m4f_not_above_df2t PROPERTIES WILL_FAIL TRUE)
 
 # Processor-in-the-loop equivalence: the closed loop with the simulated stage on the target
 # (QEMU) against the host run of the same input, for the paper's Table I and II scenarios.
@@ -81,4 +77,17 @@ if(TARGET nanoservo_sim_runner)
                    ${NANOSERVO_PIL_IMAGE_cortex_m4f} ${CMAKE_CURRENT_BINARY_DIR}/pil)
   set_tests_properties(target.pil.table1-50hz_cortex-m3_f32 target.pil.table1-50hz_cortex-m4f_q31
                        PROPERTIES TIMEOUT 300)
+  # The scenario's periodic interference as the firmware's test-signal injection (added ahead of
+  # the controller's saturation) on the target: still bit-identical to the host run.
+  foreach(combo "cortex-m4f;mps2-an386;f32" "cortex-m3;mps2-an385;q31")
+    list(GET combo 0 mcu)
+    list(GET combo 1 machine)
+    list(GET combo 2 numeric)
+    string(REPLACE "-" "_" id ${mcu})
+    add_test(NAME target.pil.table2-saturation_interference_${mcu}_${numeric}
+             COMMAND target_pil_host table2-saturation ${numeric} robust ${NANOSERVO_QEMU} ${machine}
+                     ${NANOSERVO_PIL_IMAGE_${id}} ${CMAKE_CURRENT_BINARY_DIR}/pil interference)
+    set_tests_properties(target.pil.table2-saturation_interference_${mcu}_${numeric}
+                         PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

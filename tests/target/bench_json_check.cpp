@@ -87,6 +87,27 @@ void check_constant_time(const json& report, const std::string& target,
   }
 }
 
+// The robust step with an injected test signal (injected_steps): measured for both cores and
+// formats, the (un)saturated conditions held, and constant time where the plain step is
+// (hardware float on the M4F, Q31 on both; soft-float f32 on the M3 is data-dependent libgcc).
+void check_injected(const json& report) {
+  int found = 0;
+  for (const json& r : report["injected_steps"]) {
+    ++found;
+    const std::string what = name(r) + "+d";
+    expect(r["saturated_case_saturated"].get<bool>(), what + ": the saturated case saturated");
+    expect(r["unsaturated_case_unsaturated"].get<bool>(), what + ": the unsaturated case did not");
+    const bool soft_float = r["target"] == "cortex-m3" && r["numeric"] == "f32";
+    if (!soft_float) {
+      expect(r["instructions_per_step"] == r["instructions_per_step_saturated"],
+             what + ": same count saturated (" + r["instructions_per_step_saturated"].dump() +
+                 ") and unsaturated (" + r["instructions_per_step"].dump() + ")");
+    }
+    expect(r["instructions_per_step"].get<std::uint64_t>() > 50, what + ": measured");
+  }
+  expect(found == 4, "four injected rows (cortex-m4f/cortex-m3 x f32/q31)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,6 +124,8 @@ int main(int argc, char** argv) {
   const std::string check = argv[2];
   if (check == "structure") {
     check_structure(report);
+  } else if (check == "injected_steps") {
+    check_injected(report);
   } else if (check == "constant_time_f32_m4f") {
     check_constant_time(report, "cortex-m4f", "f32");
   } else if (check == "constant_time_q31") {

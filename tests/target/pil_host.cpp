@@ -7,7 +7,12 @@
 // Controller: the generated paper design when firmware/generated has it; until then the sim
 // tests' fixture integral controller (tests/sim/fixture_controller.hpp), named in the output.
 //
+// The scenario's [interference] (when enabled, or forced on by a trailing `interference`
+// argument, like `nanoservo sim --interference`) runs as the firmware's test-signal injection
+// on both sides.
+//
 // usage: target_pil_host <scenario> <f32|q31> <none|wp|robust> <qemu> <machine> <image> <work dir>
+//        [interference]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,19 +64,23 @@ std::uint32_t mode_of(const std::string& aw) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 8) {
-    std::fprintf(stderr, "usage: %s scenario f32|q31 none|wp|robust qemu machine image workdir\n",
+  const bool force_interference = argc == 9 && std::string(argv[8]) == "interference";
+  if (argc != 8 && !force_interference) {
+    std::fprintf(stderr,
+                 "usage: %s scenario f32|q31 none|wp|robust qemu machine image workdir "
+                 "[interference]\n",
                  argv[0]);
     return 2;
   }
   const std::string numeric = argv[2];
   const sim::Scenario scenario = sim::load_scenario(argv[1]);
   const sim::CaseSpec spec = sim::scenario_cases(scenario).front();
-  if (scenario.interference.enabled || scenario.output_disturbance.enabled) {
-    std::fprintf(stderr, "%s: periodic disturbances are not transferred to the target yet\n",
+  if (scenario.output_disturbance.enabled) {
+    std::fprintf(stderr, "%s: output disturbances are not transferred to the target yet\n",
                  argv[1]);
     return 2;
   }
+  const bool interference = force_interference || scenario.interference.enabled;
 
   // The plant, as sim/src/runner/run.cpp builds it for this case.
   const sim::BoucWenParameters hysteresis = sim::hysteresis_preset(scenario.stage.preset);
@@ -113,6 +122,15 @@ int main(int argc, char** argv) {
   run.reference_phase_rad = scenario.reference.phase_rad;
   run.reference_ramp_samples =
       static_cast<std::uint32_t>(std::llround(scenario.reference.ramp_s * fs));
+  if (interference) {  // as sim/src/runner/run.cpp configures the injection
+    const sim::InterferenceSpec& d = scenario.interference;
+    run.injection_shape = static_cast<std::uint32_t>(
+        d.shape == "sine" ? reference::InjectionShape::kSine : reference::InjectionShape::kPulse);
+    run.injection_amplitude_v = d.amplitude_v;
+    run.injection_frequency_hz = d.frequency_hz;
+    run.injection_width_s = d.width_s;
+    run.injection_start_s = d.start_s;
+  }
 
   sim::ControllerSet controllers;
   try {
@@ -141,7 +159,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path work = argv[7];
   std::filesystem::create_directories(work);
   const std::filesystem::path file =
-      work / (std::string(argv[1]) + "-" + numeric + "-" + argv[3] + "-" + argv[5] + ".pil");
+      work / (std::string(argv[1]) + "-" + numeric + "-" + argv[3] + "-" + argv[5] +
+              (interference ? "-interference" : "") + ".pil");
   {
     std::ofstream out(file, std::ios::binary);
     out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(size));
@@ -174,16 +193,17 @@ int main(int argc, char** argv) {
           ? std::sqrt(host_result.sum_e2_um2 / static_cast<double>(host_result.window_samples)) *
                 1e3
           : 0.0;
-  std::printf("scenario %s, %s, aw %s, controller: %s, %s\n", argv[1], numeric.c_str(), argv[3],
-              controllers.origin.c_str(), argv[5]);
+  std::printf("scenario %s, %s, aw %s, controller: %s, %s%s\n", argv[1], numeric.c_str(), argv[3],
+              controllers.origin.c_str(), argv[5],
+              interference ? ", interference injected ahead of the saturation" : "");
   std::printf("host:   %s", host_line);
   std::printf("target: %s", target_line.c_str());
   std::printf(
       "indices (host = target when the lines match): e_m = %.1f nm, L2[e] = %.1f nm, "
-      "sat[u]_m = %.4f V, saturated samples %lld of %lld\n",
+      "sat[u]_m = %.4f V, saturated samples %lld of %lld, final state %u\n",
       host_result.e_m_nm, l2_nm, host_result.sat_u_m_v,
       static_cast<long long>(host_result.saturated_samples),
-      static_cast<long long>(host_result.window_samples));
+      static_cast<long long>(host_result.window_samples), host_result.fault);
   if (status != 0) {
     std::printf("FAILED: the target run exited with status %d\n", status);
     return 1;

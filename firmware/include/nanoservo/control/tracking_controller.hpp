@@ -281,10 +281,11 @@ class TrackingController {
     const float upper = u < sigma2_ ? u : sigma2_;
     const float u_m = upper > sigma1_ ? upper : sigma1_;
     s.u_m = u_m;
-    step_antiwindup_f32(u - u_m);
     // One sticky test per step, without a compare: (0 + u) - u is exactly +0 for a finite u
-    // and NaN for ±inf or NaN, and NaN stays (why u alone suffices: header comment).
+    // and NaN for ±inf or NaN, and NaN stays (why u alone suffices: header comment). Before the
+    // mode dispatch, so each mode's path ends the step without a jump back.
     nonfinite_probe_ = (nonfinite_probe_ + u) - u;
+    step_antiwindup_f32(u - u_m);
     return u_m;
   }
 

@@ -16,6 +16,7 @@
 #include "bench_controllers.hpp"
 #include "console.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/reference/injection_generator.hpp"
 #include "reference_cascade.hpp"
 
 extern "C" {
@@ -55,6 +56,8 @@ volatile std::int32_t input_r_q31;
 volatile std::int32_t input_y_q31;
 volatile float sink_f32;
 volatile std::int32_t sink_q31;
+volatile float input_d_f32;
+volatile std::int32_t input_d_q31;
 template <class Sample>
 volatile Sample output_sink;
 
@@ -65,6 +68,14 @@ __attribute__((noinline)) float step_f32(float r, float y) {
 }
 __attribute__((noinline)) std::int32_t step_q31(std::int32_t r, std::int32_t y) {
   return controller_q31.step(r, y);
+}
+// The step with a test signal injected ahead of the saturation (step(r, y, d)); d is read from
+// a volatile inside the step, as the ISR passes the generator's sample.
+__attribute__((noinline)) float step_f32_injected(float r, float y) {
+  return controller_f32.step(r, y, input_d_f32);
+}
+__attribute__((noinline)) std::int32_t step_q31_injected(std::int32_t r, std::int32_t y) {
+  return controller_q31.step(r, y, input_d_q31);
 }
 
 // Stack use of one call: paint below the current stack pointer, run, find the deepest word
@@ -181,6 +192,54 @@ void run_q31(AntiwindupMode mode, bool saturate) {
              static_cast<std::uint32_t>(s.u_m), static_cast<std::uint32_t>(s.u_tilde));
 }
 
+// The robust step with a 0.25 V test signal through step(r, y, d), labelled "robust+d"; copies
+// of the two functions above, so their measured regions stay exactly as they were.
+void run_f32_injected(bool saturate) {
+  const AntiwindupMode mode = AntiwindupMode::kRobust;
+  const auto& coefficients = nanoservo::bench::kBenchControllerF32;
+  static_cast<void>(controller_f32.configure(coefficients));
+  controller_f32.reset();
+  controller_f32.set_mode(mode);
+  const float margin = 0.05F * (coefficients.sigma2_v - coefficients.sigma1_v);
+  input_r_f32 = saturate ? 80.0F : 0.3F;
+  input_y_f32 = saturate ? -20.0F : 0.29F;
+  input_d_f32 = 0.25F;
+  drive_into(controller_f32, &step_f32_injected, input_r_f32, input_y_f32,
+             coefficients.sigma1_v + margin, coefficients.sigma2_v - (saturate ? -margin : margin),
+             saturate, sink_f32);
+  const unsigned id = next_id++;
+  bench_begin(id);
+  sink_f32 = step_f32_injected(input_r_f32, input_y_f32);
+  bench_end(id);
+  const auto& s = controller_f32.signals();
+  print_case(id, "f32", "robust+d", saturate ? "sat" : "unsat", bits(s.u_m), bits(s.u_tilde));
+}
+
+void run_q31_injected(bool saturate) {
+  const AntiwindupMode mode = AntiwindupMode::kRobust;
+  const auto& coefficients = nanoservo::bench::kBenchControllerQ31;
+  static_cast<void>(controller_q31.configure(coefficients));
+  controller_q31.reset();
+  controller_q31.set_mode(mode);
+  // Position full scale 128 µm: 0.3 µm ≈ 5.0e6, 80 µm ≈ 1.34e9.
+  input_r_q31 = saturate ? 1342177280 : 5033165;
+  input_y_q31 = saturate ? -335544320 : 4865393;
+  const float vfs = coefficients.scaling.voltage_full_scale_v;
+  const float margin = 0.05F * (coefficients.sigma2_v - coefficients.sigma1_v);
+  const auto to_q31 = [vfs](float v) { return static_cast<std::int32_t>(v / vfs * 2147483648.0F); };
+  input_d_q31 = to_q31(0.25F);
+  drive_into(controller_q31, &step_q31_injected, input_r_q31, input_y_q31,
+             to_q31(coefficients.sigma1_v + margin),
+             to_q31(coefficients.sigma2_v - (saturate ? 0.0F : margin)), saturate, sink_q31);
+  const unsigned id = next_id++;
+  bench_begin(id);
+  sink_q31 = step_q31_injected(input_r_q31, input_y_q31);
+  bench_end(id);
+  const auto& s = controller_q31.signals();
+  print_case(id, "q31", "robust+d", saturate ? "sat" : "unsat", static_cast<std::uint32_t>(s.u_m),
+             static_cast<std::uint32_t>(s.u_tilde));
+}
+
 template <class Cascade, class Sample>
 void run_cascade(Cascade& cascade, const char* name, Sample small, Sample large) {
   for (auto& k : cascade.c) {
@@ -227,6 +286,38 @@ void run_stage(const char* name, const nanoservo::CascadeCoefficients<nanoservo:
   print(" ");
   print_unsigned(static_cast<unsigned>(kLayout.count));
   print("\n");
+}
+
+// One sample of the test-signal generator (the table2 pulse), measured inside a pulse.
+template <class Format>
+void run_injection_stage(const char* name) {
+  static nanoservo::reference::InjectionGenerator<Format> generator;
+  nanoservo::reference::InjectionConfig c;
+  c.shape = nanoservo::reference::InjectionShape::kPulse;
+  c.amplitude_v = 0.5F;
+  c.voltage_full_scale_v = nanoservo::bench::kBenchControllerQ31.scaling.voltage_full_scale_v;
+  static_cast<void>(generator.configure(c));
+  for (int i = 0; i < 10; ++i) output_sink<typename Format::Sample> = generator.next();
+  const unsigned id = next_id++;
+  bench_begin(id);
+  output_sink<typename Format::Sample> = generator.next();
+  bench_end(id);
+  print("case ");
+  print_unsigned(id);
+  print(" stage ");
+  print(name);
+  print(" 0\n");
+}
+
+// The injection cases in a function of their own, kept out of main, so adding them left the code
+// the compiler generates for the other cases in main (the comparison cascades) unchanged.
+__attribute__((noinline)) void run_injection_cases() {
+  for (const bool saturate : {false, true}) {
+    run_f32_injected(saturate);
+    run_q31_injected(saturate);
+  }
+  run_injection_stage<nanoservo::F32>("injection_pulse_f32");
+  run_injection_stage<nanoservo::Q31>("injection_pulse_q31");
 }
 
 constexpr nanoservo::numeric::ControllerLayout kLayoutF32 =
@@ -278,6 +369,7 @@ int main() {
     run_q31(mode, false);
     run_q31(mode, true);
   }
+  run_injection_cases();
   run_cascade(df2t_same_sections, "df2t_f32", 0.001F, 1.0e30F);
   run_cascade(df2t_eight_sections, "df2t_f32", 0.001F, 1.0e30F);
   run_cascade(df1_same_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});

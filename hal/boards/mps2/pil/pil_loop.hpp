@@ -2,7 +2,8 @@
 // The processor-in-the-loop run itself, compiled unchanged for the host and for the MPS2
 // images: the firmware's ServoApp<SimBoard, Format> on the simulated stage, as the host
 // simulator runs it, with the paper's indices (Sec. V-B) over the window and an FNV-1a hash of
-// every sample's DAC code, encoder count and controller signals. Firmware-clean (no heap, no
+// every sample's DAC code, encoder count, controller signals and injected test signal (the
+// scenario's interference, when the input asks for it). Firmware-clean (no heap, no
 // libm): the square root of the L2 index is taken by whoever prints it.
 #include <array>
 #include <bit>
@@ -71,6 +72,11 @@ PilResult run_pil(const PilInput& in, sim::SimBoard& board, PilApp<Format>& serv
   config.reference.phase_rad = static_cast<float>(p.reference_phase_rad);
   config.reference.sample_rate_hz = static_cast<float>(p.sample_rate_hz);
   config.reference.ramp_samples = p.reference_ramp_samples;
+  config.injection.shape = static_cast<reference::InjectionShape>(p.injection_shape);
+  config.injection.amplitude_v = static_cast<float>(p.injection_amplitude_v);
+  config.injection.frequency_hz = static_cast<float>(p.injection_frequency_hz);
+  config.injection.width_s = static_cast<float>(p.injection_width_s);
+  config.injection.start_s = static_cast<float>(p.injection_start_s);
   if (servo.load_coefficients(std::span<const std::byte>(in.blob, in.blob_size)) !=
       app::AppStatus::kOk) {
     result.status = 1;
@@ -113,6 +119,7 @@ PilResult run_pil(const PilInput& in, sim::SimBoard& board, PilApp<Format>& serv
     hash_word(result.hash, raw_bits(s.u_m), 4);
     hash_word(result.hash, raw_bits(s.y_d), 4);
     hash_word(result.hash, raw_bits(s.u_d), 4);
+    hash_word(result.hash, raw_bits(servo.last_injection()), 4);
     hash_word(result.hash, std::bit_cast<std::uint64_t>(board.plant().position_m()), 8);
     if (n >= p.window_first && n <= p.window_last) {
       const double e = r_um - y_true_um;

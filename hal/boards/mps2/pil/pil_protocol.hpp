@@ -15,7 +15,7 @@
 namespace nanoservo::pil {
 
 inline constexpr std::uint32_t kMagic = 0x4C50534EU;  // "NSPL"
-inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kVersion = 2;          // 2: test-signal injection fields
 inline constexpr std::size_t kMaxBlobBytes = 8192;
 
 struct RunParameters {
@@ -34,6 +34,13 @@ struct RunParameters {
   double reference_frequency_hz = 50.0;
   double reference_phase_rad = 0.0;
   std::uint32_t reference_ramp_samples = 0;
+  // Test signal added ahead of the controller's saturation (ServoConfig::injection), the
+  // scenario's [interference]; shape 0 (reference::InjectionShape::kOff) injects nothing.
+  std::uint32_t injection_shape = 0;
+  double injection_amplitude_v = 0.0;
+  double injection_frequency_hz = 5.0;
+  double injection_width_s = 0.004;
+  double injection_start_s = 0.0;
 };
 
 struct PilInput {
@@ -180,6 +187,11 @@ void transfer(Stream& s, Input& in) {
   d(r.reference_frequency_hz);
   d(r.reference_phase_rad);
   d(r.reference_ramp_samples);
+  d(r.injection_shape);
+  d(r.injection_amplitude_v);
+  d(r.injection_frequency_hz);
+  d(r.injection_width_s);
+  d(r.injection_start_s);
   d(in.blob_size);
 }
 

@@ -162,6 +162,39 @@ void run(const Options& o) {
            {"code_bytes", c.code_bytes}});
     }
   }
+  // The robust step with a test signal injected ahead of the saturation (step(r, y, d), the
+  // paper's interference): its own rows, so the plain rows above stay the budget figures.
+  json injected = json::array();
+  for (const auto& image : images) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      const auto* unsat = find_case(image, numeric, "robust+d", false);
+      const auto* sat = find_case(image, numeric, "robust+d", true);
+      const auto* plain = find_case(image, numeric, "robust", false);
+      if (unsat == nullptr || sat == nullptr || plain == nullptr) {
+        throw std::runtime_error(image.spec.target + ": missing case " + numeric + "/robust+d");
+      }
+      injected.push_back({{"target", image.spec.target},
+                          {"numeric", numeric},
+                          {"aw", "robust"},
+                          {"instructions_per_step", unsat->instructions},
+                          {"instructions_per_step_saturated", sat->instructions},
+                          {"constant_instruction_count", unsat->instructions == sat->instructions},
+                          {"saturated_case_saturated", sat->output_saturated},
+                          {"unsaturated_case_unsaturated", !unsat->output_saturated},
+                          {"plain_step_instructions", plain->instructions},
+                          {"est_cycles_per_step", std::max(unsat->cycles, sat->cycles)}});
+    }
+  }
+  table << "\nrobust step with a test signal injected ahead of the saturation, step(r, y, d) "
+           "(d read from a volatile; the generator's own cost is the injection_pulse stage):\n";
+  for (const auto& row : injected) {
+    table << "  " << std::left << std::setw(11) << row["target"].get<std::string>() << std::setw(5)
+          << row["numeric"].get<std::string>() << std::right << std::setw(6)
+          << row["instructions_per_step"].get<std::uint64_t>() << " instructions ("
+          << row["instructions_per_step_saturated"].get<std::uint64_t>()
+          << " saturated), plain step " << row["plain_step_instructions"].get<std::uint64_t>()
+          << "\n";
+  }
   // Per-stage counts (each block of the step alone, and one section of each kind alone; every
   // stage region also reads a volatile input and writes a volatile sink).
   json stages = json::array();
@@ -254,6 +287,7 @@ void run(const Options& o) {
       {"comparisons", comparisons},
       {"comparison_definition", comparison_definition},
       {"stages", stages},
+      {"injected_steps", injected},
       {"marker_overhead_instructions",
        {{"cortex-m4f", images[0].calibration_instructions},
         {"cortex-m3", images[1].calibration_instructions}}}};
