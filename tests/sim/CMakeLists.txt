@@ -7,6 +7,7 @@ add_executable(sim_tests
   runner_test.cpp
   substep_test.cpp
   discrete_stage_test.cpp
+  saturation_depth_test.cpp
   tracking_targets_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep

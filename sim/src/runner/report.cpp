@@ -58,6 +58,42 @@ std::string verdicts(const std::map<Key, Entry>& runs, const Key& key) {
   return out;
 }
 
+// Whether the paper's ordering robust < W-P < adaptive IM (Table II) reproduces, from the runs.
+std::string ordering_paragraph(const std::map<Key, Entry>& runs, const std::string& scenario) {
+  std::string out =
+      "**Ordering (Table II: robust < W-P < adaptive IM).** The adaptive internal model [20] is "
+      "not implemented in nanoservo, so only robust against W-P can be compared; the third "
+      "place of the ordering is not checked.";
+  for (const std::string stage : {"paper", "stress"}) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      const auto r = runs.find({scenario, "nominal", "robust", numeric, stage});
+      const auto w = runs.find({scenario, "nominal", "wp", numeric, stage});
+      if (r == runs.end() || w == runs.end()) continue;
+      const Metrics& a = r->second.result.metrics;
+      const Metrics& b = w->second.result.metrics;
+      out += " " + stage + " stage, " + numeric + ": ";
+      if (a.diverged || b.diverged || !a.fault.empty() || !b.fault.empty()) {
+        out += "a run failed (see the table).";
+        continue;
+      }
+      auto compare = [](const std::string& name, double robust, double wp, int digits,
+                        const std::string& unit) {
+        return name + " " + fixed(robust, digits) + (robust < wp ? " < " : " ≥ ") +
+               fixed(wp, digits) + unit;
+      };
+      out += compare("e_m", a.e_m_nm, b.e_m_nm, 1, " nm") + ", " +
+             compare("L2", a.l2_nm, b.l2_nm, 1, " nm") + ", " +
+             compare("sat[u]_m", a.sat_u_m_v, b.sat_u_m_v, 4, " V") + ";";
+    }
+  }
+  out +=
+      " Why the two stay close: both compensators use the nominal stage model, and then W-P "
+      "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
+      "differs from the model (NOTES §8). In Table II that difference is the Bouc-Wen "
+      "hysteresis alone; the parameter and load sweeps below widen it.";
+  return out;
+}
+
 ControllerSet controller_for(const Scenario& s, const AllOptions& o,
                              std::map<std::string, ControllerSet>& cache) {
   if (o.controller_dir) {
@@ -80,8 +116,12 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   std::vector<Job> jobs;
   for (const std::string& name : builtin_scenario_names()) {
     const Scenario s = load_scenario(name);
+    // Issue 5: the Fig. 12 and Table I/II scenarios also on the stress stage (12 % hysteresis;
+    // for Fig. 12 that adds the hysteresis its simulation leaves out).
     std::vector<std::string> stages = {s.stage.preset};
-    if (s.stage.preset == "paper" && s.cases.empty()) stages.push_back("stress");
+    if ((s.stage.preset == "paper" || s.stage.preset == "linear") && s.cases.empty()) {
+      stages.push_back("stress");
+    }
     for (const CaseSpec& spec : scenario_cases(s)) {
       for (const std::string& stage : stages) {
         for (const std::string& aw : s.aw_modes) {
@@ -103,12 +143,17 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   std::map<Key, Entry> runs;
   nlohmann::json all = nlohmann::json::array();
   double simulated = 0.0, wall = 0.0;
+  double untraced_samples = 0.0, untraced_wall = 0.0;  // issue 5's throughput: trace writing off
   std::size_t done = 0;
   for (const Job& job : jobs) {
     const ControllerSet controllers = controller_for(job.scenario, options, cache);
     RunResult result = run_case(job.scenario, job.spec, job.request, controllers);
     simulated += result.metrics.simulated_s;
     wall += result.metrics.wall_s;
+    if (!job.request.keep_trace) {
+      untraced_samples += static_cast<double>(result.metrics.samples);
+      untraced_wall += result.metrics.wall_s;
+    }
     const std::string sub = job.scenario.name + "/" +
                             (job.scenario.cases.empty() ? "" : job.spec.label + "/") +
                             job.request.aw + "-" + job.request.numeric + "-" + result.stage.preset;
@@ -170,16 +215,25 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   md << "\n";
 
   md << "## Fig. 12: simulation without saturation (hysteresis off)\n\n"
-     << "| scenario | paper | f32 e_m | q31 e_m | f32 L2 | q31 L2 | target "
-        "|\n|---|---|---|---|---|---|---|\n";
+     << "| scenario | paper | f32 e_m | q31 e_m | f32 L2 | q31 L2 | target | stress f32 e_m | "
+        "stress q31 e_m | stress f32 L2 | stress q31 L2 "
+        "|\n|---|---|---|---|---|---|---|---|---|---|"
+        "---|\n";
   for (const std::string name : {"fig12-50hz", "fig12-5hz"}) {
     const Key f{name, "nominal", "robust", "f32", "linear"};
     const Key q{name, "nominal", "robust", "q31", "linear"};
+    const Key sf{name, "nominal", "robust", "f32", "stress"};
+    const Key sq{name, "nominal", "robust", "q31", "stress"};
     md << "| " << name << " | " << (name == std::string("fig12-50hz") ? "< 57 nm" : "< 30 nm")
        << " | " << cell(runs, f, "e_m") << " | " << cell(runs, q, "e_m") << " | "
        << cell(runs, f, "l2") << " | " << cell(runs, q, "l2")
-       << " | e_m ≤ 5 nm: " << verdicts(runs, f) << " / " << verdicts(runs, q) << " |\n";
+       << " | e_m ≤ 5 nm: " << verdicts(runs, f) << " / " << verdicts(runs, q) << " | "
+       << cell(runs, sf, "e_m") << " | " << cell(runs, sq, "e_m") << " | " << cell(runs, sf, "l2")
+       << " | " << cell(runs, sq, "l2") << " |\n";
   }
+  md << "\nThe stress columns run the same scenario with the stress stage's 12 % Bouc-Wen "
+        "hysteresis (the paper's simulation used the linear model): the targets apply to the "
+        "linear stage only.\n";
 
   md << "\n## Table I: tracking without saturation (robust AW)\n\n"
      << "| f | paper e_m | paper L2[e] | sim f32 e_m | sim f32 L2 | sim q31 e_m | sim q31 L2 | "
@@ -251,6 +305,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
     }
     md << " |\n";
   }
+
+  md << "\n" << ordering_paragraph(runs, t2) << "\n";
 
   auto sweep_section = [&](const std::string& name, const std::string& heading) {
     const Scenario s = load_scenario(name);
@@ -342,6 +398,12 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
      << jobs.size() << " runs, " << fixed(simulated, 1) << " s simulated in " << fixed(wall, 2)
      << " s of loop time (" << fixed(simulated / wall, 0)
      << "x real time, including trace recording where figures were drawn).\n";
+  if (untraced_samples > 0.0) {
+    md << "The runs without a trace (" << fixed(untraced_samples, 0)
+       << " samples): " << fixed(untraced_wall * 1e9 / untraced_samples, 1)
+       << " ns per simulated sample of wall time, loop bookkeeping and metrics included "
+          "(issue 5: ≤ 100 ns; Google Benchmark figures: tools/bench/sim).\n";
+  }
   std::ofstream(dir / "report.md") << md.str();
   return md.str();
 }

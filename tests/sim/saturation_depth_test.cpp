@@ -1,0 +1,50 @@
+// Fig. 17 without antiwindup, as a function of the saturation depth (sim/README.md, "Fig. 17").
+// At the scenario's sigma2 = 6.75 V the loop without antiwindup settles into a bounded orbit
+// (the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges). The orbit grows as
+// sigma2 drops (measured: 6.72 V 10.3 um, 6.70 V 13.7 um) and from about 6.69 V the first
+// saturation at the end of the reference ramp winds the internal model up into a growing
+// oscillation. This test pins both sides of that statement at sigma2 = 6.60 V, 2 % deeper than
+// the scenario: `none` must diverge, and robust AW must keep the same loop bounded.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "controller_source.hpp"
+#include "run.hpp"
+#include "scenario.hpp"
+
+namespace nanoservo::sim {
+namespace {
+
+Metrics run_deeper(const std::string& aw) {
+  Scenario scenario = load_scenario("table2-saturation");
+  scenario.actuator.sigma2_v = 6.60;
+  RunRequest request;
+  request.aw = aw;
+  request.keep_trace = false;
+  const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request,
+                               builtin_controller(scenario.controller));
+  std::printf("sigma2 6.60 V, aw=%s f32: e_m %.1f nm, L2 %.1f nm%s%s%s\n", aw.c_str(),
+              r.metrics.e_m_nm, r.metrics.l2_nm, r.metrics.diverged ? ", diverged: " : "",
+              r.metrics.divergence.c_str(),
+              r.metrics.fault.empty() ? "" : (", fault " + r.metrics.fault).c_str());
+  return r.metrics;
+}
+
+TEST(SaturationDepth, WithoutAntiwindupTheLoopDivergesOnceTheSaturationDeepens) {
+  try {
+    builtin_controller("paper_50hz");
+  } catch (const ScenarioError&) {
+    GTEST_SKIP() << "no generated controller in firmware/generated yet";
+  }
+  const Metrics none = run_deeper("none");
+  EXPECT_TRUE(none.diverged);
+  const Metrics robust = run_deeper("robust");
+  EXPECT_FALSE(robust.diverged) << robust.divergence;
+  EXPECT_TRUE(robust.fault.empty()) << robust.fault;
+  // Bounded: the 20 um divergence limit is what robust AW must stay well inside.
+  EXPECT_LT(robust.e_m_nm, 10000.0);
+}
+
+}  // namespace
+}  // namespace nanoservo::sim
