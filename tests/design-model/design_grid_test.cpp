@@ -67,6 +67,9 @@ TEST_P(DesignGrid, ShipsAVerifiedDesignOrRefusesWithAReason) {
     // acceptance flag: poles inside the circle, exact internal model, Lemma 2, both formats.
     EXPECT_TRUE(r.loop.stable);
     EXPECT_LT(r.loop.max_pole_radius, 1.0);
+    // Issue 3: no shipped loop keeps a mode slower than τ = 20 ms (−50 rad/s).
+    EXPECT_LE(r.loop.slowest_time_constant_s, kMaxSlowestTimeConstantS);
+    EXPECT_LE(r.loop.slowest_pole_real_rad_s, -50.0);
     EXPECT_LT(r.loop.s_at_reference, 1e-6);
     EXPECT_LE(r.discrete.lemma2_max_rel_residual, 1e-9);
     EXPECT_TRUE(r.realization.accepted);
@@ -87,6 +90,50 @@ TEST_P(DesignGrid, ShipsAVerifiedDesignOrRefusesWithAReason) {
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_GT(message.size(), 30u) << "a reason, not just a word: " << message;
   }
+}
+
+std::string grid_text(double reference_hz) {
+  return replace_line(replace_line(replace_line(paper_text(), "frequency_hz", number(reference_hz)),
+                                   "load_points", "5"),
+                      "resonance_points", "5");
+}
+
+// A K whose slowest mode is slower than τ = 20 ms is refused with that reason: the paper-shape
+// stand-in (NOTES §7, a 50 Hz K) at 200 Hz keeps a mode at about −41 rad/s.
+TEST(DesignGridAnchor, TooSlowAModeIsRefusedWithTheReason) {
+  DesignSpec spec = parse_design_text(grid_text(200.0), "grid.toml");
+  spec.stabilizer.method = StabilizerMethod::kPaperShape;
+  try {
+    (void)run_design(spec);
+    ADD_FAILURE() << "a loop with a mode slower than 20 ms was shipped";
+  } catch (const DesignRefused& refused) {
+    const std::string message = refused.what();
+    EXPECT_NE(message.find("slowest closed-loop time constant"), std::string::npos) << message;
+    EXPECT_NE(message.find("exceeds 20 ms"), std::string::npos) << message;
+  }
+}
+
+// The H∞ design at 200 Hz: ρ = 0.1 leaves the internal-model pair at about −20 rad/s; the tool
+// doubles ρ until the mode meets τ ≤ 20 ms (ρ = 0.4, about −81 rad/s), before realization.
+TEST(DesignGridAnchor, HinfAt200HzRaisesRhoUntilTheSlowModeIsFastEnough) {
+  const DesignSpec spec = parse_design_text(grid_text(200.0), "grid.toml");
+  const ContinuousDesign continuous = make_continuous_design(spec);
+  const DiscreteDesign discrete = discretize(spec, continuous, design_antiwindup(spec, continuous));
+  const StabilizerResult k = design_stabilizer(spec, continuous, discrete);
+  ASSERT_FALSE(k.fallback) << k.fallback_reason;
+  EXPECT_EQ(k.rho_doublings, 2);
+  EXPECT_DOUBLE_EQ(k.rho_used, 0.4);
+  const LoopFigures loop =
+      analyze_loop(loop_transfer(k.discrete, discrete, discrete.plant), continuous.omega0_rad_s);
+  EXPECT_TRUE(loop.stable);
+  EXPECT_LE(loop.slowest_time_constant_s, kMaxSlowestTimeConstantS);
+  // The shipped 50 Hz file needs no remedy: its ρ is used as written.
+  const DesignSpec paper = parse_design_text(grid_text(50.0), "grid.toml");
+  const ContinuousDesign c50 = make_continuous_design(paper);
+  const StabilizerResult k50 =
+      design_stabilizer(paper, c50, discretize(paper, c50, design_antiwindup(paper, c50)));
+  EXPECT_EQ(k50.rho_doublings, 0);
+  EXPECT_DOUBLE_EQ(k50.rho_used, 0.1);
 }
 
 std::vector<GridCase> grid() {

@@ -60,10 +60,11 @@ MixedSensitivitySpec stage_spec(const lti::TransferFunction& plant, double omega
   return s;
 }
 
-StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double omega0, double T,
-                                    const lti::TransferFunction& w1,
-                                    const lti::TransferFunction& w2,
-                                    const StageDesignSettings& settings) {
+namespace {
+
+StageDesign design_at_rho(const lti::TransferFunction& plant, double omega0, double T,
+                          const lti::TransferFunction& w1, const lti::TransferFunction& w2,
+                          const StageDesignSettings& settings) {
   StageDesign out;
   out.match = match_augmented_plant(plant, omega0, T);
   DiscretizationSettings ds;
@@ -160,6 +161,30 @@ StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double o
     out.synthesis.reason = "the discretized stabilizer does not stabilize the 20 kHz loop";
   }
   return out;
+}
+
+}  // namespace
+
+StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double omega0, double T,
+                                    const lti::TransferFunction& w1,
+                                    const lti::TransferFunction& w2,
+                                    const StageDesignSettings& settings) {
+  // ρ is what damps the internal-model pair (NOTES §9); the damping it buys falls with ω0
+  // (W1 ∝ 1/ω² weighs the disturbance response at ω0 less): ρ = 0.1 gives −159 rad/s at 5 Hz,
+  // −79 at 50 Hz and −20 at 200 Hz, and ρ = 0.4 gives −81 at 200 Hz. So when the slowest mode
+  // misses the time-constant bound, ρ is doubled (up to max_rho_doublings times) and the whole
+  // design repeated; a design that meets the bound at the stated ρ is never touched.
+  StageDesignSettings s = settings;
+  StageDesign out;
+  for (int k = 0;; ++k) {
+    out = design_at_rho(plant, omega0, T, w1, w2, s);
+    out.rho_used = s.rho;
+    out.rho_doublings = k;
+    if (!out.synthesis.ok || !(s.rho > 0.0) || k == settings.max_rho_doublings ||
+        out.nominal.slowest_time_constant_s <= settings.max_time_constant_s)
+      return out;
+    s.rho *= 2.0;
+  }
 }
 
 SmallGainBound discrete_small_gain_bound(const StateSpace& kd, const lti::TransferFunction& nominal,

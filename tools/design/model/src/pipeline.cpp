@@ -21,6 +21,11 @@ std::string loop_problem(const LoopFigures& f) {
     return "discrete closed loop unstable (largest pole radius " + fixed(f.max_pole_radius, 9) +
            ", slowest mode " + fixed(f.slowest_pole_real_rad_s) + " rad/s)";
   }
+  if (!(f.slowest_time_constant_s <= kMaxSlowestTimeConstantS)) {
+    return "slowest closed-loop time constant " + fixed(1e3 * f.slowest_time_constant_s) +
+           " ms exceeds " + fixed(1e3 * kMaxSlowestTimeConstantS) + " ms (mode at " +
+           fixed(f.slowest_pole_real_rad_s) + " rad/s)";
+  }
   return {};
 }
 

@@ -84,7 +84,9 @@ json design_json(const DesignResult& r) {
                {"discrete_gain_ratio", json_number(r.stabilizer.gain_ratio)},
                {"tustin_prewarp_rad_s", json_number(r.stabilizer.prewarp_rad_s)},
                {"synthesized", !r.stabilizer.fallback},
-               {"mode", robustness_mode_name(spec.stabilizer.hinf.mode)}};
+               {"mode", robustness_mode_name(spec.stabilizer.hinf.mode)},
+               {"rho_used", json_number(r.stabilizer.rho_used)},
+               {"rho_doublings", r.stabilizer.rho_doublings}};
   if (r.stabilizer.robust) {
     const hinf::RobustWeighting& rw = *r.stabilizer.robust;
     json steps = json::array();

@@ -167,6 +167,8 @@ StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesig
               : h.mode == RobustnessMode::kResonanceTerm ? "resonance-term: (36) + resonance term"
                                                          : "paper (36)";
   r.robust = stage.robust;
+  r.rho_used = stage.rho_used;
+  r.rho_doublings = stage.rho_doublings;
   return r;
 }
 

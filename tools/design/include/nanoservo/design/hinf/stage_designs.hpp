@@ -43,6 +43,10 @@ struct StageDesignSettings {
   double robust_margin = 0.1;      // robust: synthesis bound ‖W_Δ,fit T‖∞ ≤ 1/(1 + margin)
   int robust_fit_sections = 2;     // robust: second-order factors of W_Δ,fit
   int robust_max_iterations = 12;  // robust: doublings of c while bracketing
+  // Issue 3: the slowest closed-loop mode decays with τ ≤ 20 ms. When the discrete loop misses
+  // it, ρ is doubled and the design repeated, at most max_rho_doublings times.
+  double max_time_constant_s = 0.020;
+  int max_rho_doublings = 5;
 };
 
 // One step of the robust mode's search for c (one Riccati pair per step).
@@ -76,6 +80,8 @@ struct RobustWeighting {
 struct StageDesign {
   StabilizerDesign synthesis;
   std::optional<RobustWeighting> robust;  // robust mode only
+  double rho_used = 0.0;                  // ρ of this design (settings.rho · 2^rho_doublings)
+  int rho_doublings = 0;
   DiscreteStabilizer discrete;
   DiscreteLoopReport nominal;
   AugmentedPlantMatch match;

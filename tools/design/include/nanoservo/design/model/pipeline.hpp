@@ -17,6 +17,9 @@
 
 namespace nanoservo::design::model {
 
+// Issue 3: a shipped loop's slowest mode decays with τ ≤ 20 ms; a K that misses it is refused.
+inline constexpr double kMaxSlowestTimeConstantS = 0.020;
+
 // The design cannot be shipped; the message says why (one line).
 class DesignRefused : public DesignInputError {
  public:

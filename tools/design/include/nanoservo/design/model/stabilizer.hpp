@@ -42,6 +42,10 @@ struct StabilizerResult {
   // mode = "robust": K_d of the paper-weight design (same settings, no W_Δ channel), for the
   // comparison in the report.
   std::optional<Zpk> paper_mode_discrete;
+  // ρ the synthesis used: the file's, doubled rho_doublings times when the slowest mode missed
+  // τ ≤ 20 ms (hinf::design_stage_stabilizer).
+  double rho_used = 0.0;
+  int rho_doublings = 0;
 };
 
 // The [robustness] set as hinf's uncertainty set, sampled densely (1 g and 0.002 steps) for
