@@ -1,8 +1,11 @@
 #include "nanoservo/sim/plant_setup.hpp"
 
 #include <Eigen/Dense>
+#include <array>
+#include <mutex>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
 namespace nanoservo::sim {
 
@@ -61,8 +64,10 @@ BoucWenParameters hysteresis_preset(const std::string& name) {
   return p;
 }
 
-HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
-                                           const StagePhysics& physics, double stroke_m) {
+namespace {
+
+HysteresisCalibration calibrate_uncached(const BoucWenParameters& hysteresis,
+                                         const StagePhysics& physics, double stroke_m) {
   HysteresisCalibration c{};
   c.full_stroke_drive_v = stroke_m / physics.static_gain_m_per_v();
   if (!hysteresis.enabled) return c;
@@ -93,6 +98,35 @@ HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
   c.h_at_zero_v = bw.h();
   c.zero_offset_m = c.gain_compensation * physics.static_gain_m_per_v() * (0.0 - c.h_at_zero_v);
   return c;
+}
+
+}  // namespace
+
+// Every run of a scenario sweep calibrates the same preset again (96 000 Bouc-Wen increments,
+// about 2 ms): the inputs are a handful of numbers, so the last few results are kept.
+HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
+                                           const StagePhysics& physics, double stroke_m) {
+  struct Entry {
+    std::array<double, 6> key;
+    HysteresisCalibration value;
+  };
+  // All the result depends on: the Bouc-Wen parameters, the stroke and the static gain.
+  const std::array<double, 6> key = {
+      hysteresis.enabled ? 1.0 : 0.0, hysteresis.a, hysteresis.b, hysteresis.gamma, stroke_m,
+      physics.static_gain_m_per_v()};
+  static std::mutex mutex;
+  static std::vector<Entry> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const Entry& e : cache) {
+      if (e.key == key) return e.value;
+    }
+  }
+  const HysteresisCalibration value = calibrate_uncached(hysteresis, physics, stroke_m);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.push_back({key, value});
+  return value;
 }
 
 StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c) {

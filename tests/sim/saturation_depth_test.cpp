@@ -1,10 +1,13 @@
 // Fig. 17 without antiwindup, as a function of the saturation depth (sim/README.md, "Fig. 17").
 // At the scenario's sigma2 = 6.75 V the loop without antiwindup settles into a bounded orbit
 // (the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges). The orbit grows as
-// sigma2 drops (measured: 6.72 V 10.3 um, 6.70 V 13.7 um) and from about 6.69 V the first
+// sigma2 drops (measured: 6.72 V 10.3 um, 6.70 V 13.7 um), and from about 6.69 V the first
 // saturation at the end of the reference ramp winds the internal model up into a growing
-// oscillation. This test pins both sides of that statement at sigma2 = 6.60 V, 2 % deeper than
-// the scenario: `none` must diverge, and robust AW must keep the same loop bounded.
+// oscillation (error swings +3.0 um, then -10.9 um within 2 ms) until the stage moves faster
+// than the supervisor's 48 mm/s encoder-jump limit (three times the reference's peak speed); the
+// supervisor stops tracking and |e| passes 20 um. This test pins both sides of that statement at
+// sigma2 = 6.60 V, 2 % deeper than the scenario: `none` must diverge, and robust AW must keep
+// the same loop bounded.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -39,6 +42,7 @@ TEST(SaturationDepth, WithoutAntiwindupTheLoopDivergesOnceTheSaturationDeepens) 
   }
   const Metrics none = run_deeper("none");
   EXPECT_TRUE(none.diverged);
+  EXPECT_FALSE(none.fault.empty());  // the supervisor caught the oscillation
   const Metrics robust = run_deeper("robust");
   EXPECT_FALSE(robust.diverged) << robust.divergence;
   EXPECT_TRUE(robust.fault.empty()) << robust.fault;
