@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -108,6 +109,32 @@ void check_injected(const json& report) {
   expect(found == 4, "four injected rows (cortex-m4f/cortex-m3 x f32/q31)");
 }
 
+// The injection generator costs the same in its delay, inside a pulse and between pulses
+// (hardware float on the M4F, Q31 on both cores; soft-float f32 on the M3 is libgcc).
+void check_injection_constant_time(const json& report) {
+  for (const std::string target : {"cortex-m4f", "cortex-m3"}) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      if (target == "cortex-m3" && numeric == "f32") continue;
+      std::vector<std::uint64_t> counts;
+      for (const std::string where : {"_delay", "_pulse", "_gap"}) {
+        for (const json& st : report["stages"]) {
+          if (st["target"] == target && st["stage"] == "injection_pulse_" + numeric + where) {
+            counts.push_back(st["instructions"].get<std::uint64_t>());
+          }
+        }
+      }
+      const std::string what = target + " injection generator " + numeric;
+      expect(counts.size() == 3, what + ": delay, pulse and gap measured");
+      if (counts.size() == 3) {
+        expect(counts[0] == counts[1] && counts[1] == counts[2],
+               what + ": same count in the delay (" + std::to_string(counts[0]) +
+                   "), in a pulse (" + std::to_string(counts[1]) + ") and between pulses (" +
+                   std::to_string(counts[2]) + ")");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,6 +153,8 @@ int main(int argc, char** argv) {
     check_structure(report);
   } else if (check == "injected_steps") {
     check_injected(report);
+  } else if (check == "injection_constant_time") {
+    check_injection_constant_time(report);
   } else if (check == "constant_time_f32_m4f") {
     check_constant_time(report, "cortex-m4f", "f32");
   } else if (check == "constant_time_q31") {

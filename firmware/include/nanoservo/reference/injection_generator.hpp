@@ -83,18 +83,23 @@ class InjectionGenerator {
 
   constexpr bool enabled() const { return config_.shape != InjectionShape::kOff; }
 
-  // One sample of d; constant time. Returns 0 while off.
+  // One sample of d; constant time (counters, gate and wrap as masks, no data branch).
+  // Returns 0 while off.
   constexpr Sample next() {
     const std::int32_t unit = unit_value();
-    const bool started = delay_ == 0U;
-    const bool gate = started && index_ < derived_.width_samples;
+    const auto waiting = static_cast<std::uint32_t>(delay_ != 0U);  // 1 during the delay
+    const std::uint32_t running = waiting ^ 1U;
     const std::uint32_t following = index_ + 1U;
-    const bool wrap = following == derived_.period_samples;
-    // While delayed, index_ and phase_ stay at 0; afterwards they advance and wrap per period.
-    index_ = started ? (wrap ? 0U : following) : 0U;
-    phase_ = started && !wrap ? phase_ + derived_.increment : 0U;
-    delay_ = started ? 0U : delay_ - 1U;
-    last_ = scale(gate ? unit : 0);
+    const auto wrap = static_cast<std::uint32_t>(following == derived_.period_samples);
+    const std::uint32_t gate =
+        static_cast<std::uint32_t>(index_ < derived_.width_samples) & running;
+    // While delayed, index_ and phase_ stay at 0; afterwards they advance and restart at 0
+    // every period.
+    const std::uint32_t advance = running & (wrap ^ 1U);
+    index_ = following & (0U - advance);
+    phase_ = (phase_ + derived_.increment) & (std::uint64_t{0} - advance);
+    delay_ -= waiting;
+    last_ = scale(unit & -static_cast<std::int32_t>(gate));
     return last_;
   }
 

@@ -73,15 +73,19 @@ constexpr std::int32_t unit_sine_q31(std::uint32_t phase) {
   constexpr unsigned kFractionBits = 20;  // 30 bits per quadrant = 10 index + 20 fraction
   const std::uint32_t quadrant = phase >> 30U;
   std::uint32_t within = phase & 0x3FFFFFFFU;
-  if ((quadrant & 1U) != 0U) within = 0x40000000U - within;  // mirror: sin(π − x) = sin x
-  const std::uint32_t index = within >> kFractionBits;       // 0 .. 1024
+  // Mirror in odd quadrants, sin(π − x) = sin x: within → 2^30 − within, as a mask (no branch,
+  // so the sample costs the same in every quadrant; arithmetic modulo 2^32).
+  const std::uint32_t odd = 0U - (quadrant & 1U);
+  within += (0x40000000U - 2U * within) & odd;
+  const std::uint32_t index = within >> kFractionBits;  // 0 .. 1024
   const auto fraction = static_cast<std::int64_t>(within & ((1U << kFractionBits) - 1U));
   const std::int64_t a = detail::kQuarterSineTable[index];
   const std::int64_t b = detail::kQuarterSineTable[index + 1];
   const std::int64_t value =
       a + (((b - a) * fraction + (std::int64_t{1} << (kFractionBits - 1))) >> kFractionBits);
-  const auto magnitude = static_cast<std::int32_t>(value);
-  return (quadrant & 2U) != 0U ? -magnitude : magnitude;
+  const auto magnitude = static_cast<std::int32_t>(value);  // 0 .. 2^31 − 1
+  const std::int32_t negative = -static_cast<std::int32_t>((quadrant >> 1U) & 1U);  // 0 or −1
+  return (magnitude ^ negative) - negative;  // −magnitude in the lower half period
 }
 
 constexpr std::int32_t unit_triangle_q31(std::uint32_t phase) {

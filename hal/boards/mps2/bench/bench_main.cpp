@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #include "bench_controllers.hpp"
 #include "console.hpp"
@@ -288,25 +289,33 @@ void run_stage(const char* name, const nanoservo::CascadeCoefficients<nanoservo:
   print("\n");
 }
 
-// One sample of the test-signal generator (the table2 pulse), measured inside a pulse.
+// One sample of the test-signal generator (the table2 pulse shape, 10 samples of delay), measured
+// in the delay, inside a pulse and between pulses: constant time means the three counts agree.
 template <class Format>
 void run_injection_stage(const char* name) {
   static nanoservo::reference::InjectionGenerator<Format> generator;
   nanoservo::reference::InjectionConfig c;
   c.shape = nanoservo::reference::InjectionShape::kPulse;
   c.amplitude_v = 0.5F;
+  c.start_s = 0.0005F;
   c.voltage_full_scale_v = nanoservo::bench::kBenchControllerQ31.scaling.voltage_full_scale_v;
   static_cast<void>(generator.configure(c));
-  for (int i = 0; i < 10; ++i) output_sink<typename Format::Sample> = generator.next();
-  const unsigned id = next_id++;
-  bench_begin(id);
-  output_sink<typename Format::Sample> = generator.next();
-  bench_end(id);
-  print("case ");
-  print_unsigned(id);
-  print(" stage ");
-  print(name);
-  print(" 0\n");
+  int sample = 0;
+  for (const auto& [at, where] :
+       {std::pair{5, "_delay"}, std::pair{20, "_pulse"}, std::pair{200, "_gap"}}) {
+    for (; sample < at; ++sample) output_sink<typename Format::Sample> = generator.next();
+    const unsigned id = next_id++;
+    bench_begin(id);
+    output_sink<typename Format::Sample> = generator.next();
+    bench_end(id);
+    ++sample;
+    print("case ");
+    print_unsigned(id);
+    print(" stage ");
+    print(name);
+    print(where);
+    print(" 0\n");
+  }
 }
 
 // The injection cases in a function of their own, kept out of main, so adding them left the code
