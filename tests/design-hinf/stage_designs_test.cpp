@@ -77,6 +77,34 @@ TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheResonanceTermDoes) 
   EXPECT_GE(rr.max_stable_resonance_scale, 1.2 - 1e-9);
 }
 
+// NOTES §8: table1-50hz's L2 ≤ 160 nm needs |S(3f)| ≈ 0.2. The optional harmonic channel
+// (harmonic_gain = 1: W_h peaks at |W1(jkω0)| at 2f and 3f) gets there: measured in the 20 kHz
+// loop |S(2f)| 0.101, |S(3f)| 0.209, ‖S‖∞ 1.74 (paper weights: 0.112, 0.256, 2.01), at the cost
+// of a larger γ and controller gain above 2 kHz (1.5e7 against 1.2e7 V/m). Bounds: the
+// measured values plus 5 %.
+TEST(StageDesigns, HarmonicChannelLowersTheSensitivityAtTheHarmonics) {
+  const PaperData p;
+  StageDesignSettings s;
+  s.harmonic_gain = 1.0;
+  const StageDesign h =
+      design_stage_stabilizer(p.plant, 2.0 * std::numbers::pi * 50.0, kT, p.w1, p.w2, s);
+  ASSERT_TRUE(h.synthesis.ok) << h.synthesis.reason;
+  const StageDesign paper = design(50.0, Mode::kPaper);
+  EXPECT_TRUE(h.nominal.stable);
+  EXPECT_LE(h.nominal.slowest_time_constant_s, 0.020);
+  EXPECT_LT(h.nominal.s_at_2f, paper.nominal.s_at_2f);
+  EXPECT_LT(h.nominal.s_at_3f, paper.nominal.s_at_3f);
+  EXPECT_LE(h.nominal.s_at_2f, 0.106);
+  EXPECT_LE(h.nominal.s_at_3f, 0.22);
+  EXPECT_LE(h.nominal.max_sensitivity, 1.83);
+  EXPECT_LE(h.nominal.controller_max_gain_above_2khz, 1.6e7);
+  EXPECT_EQ(h.rho_doublings, 0);
+  std::printf(
+      "[harmonic] |S(2f)| %.4f, |S(3f)| %.4f, |S|max %.3f, |C| above 2 kHz %.3g, gamma %.4g\n",
+      h.nominal.s_at_2f, h.nominal.s_at_3f, h.nominal.max_sensitivity,
+      h.nominal.controller_max_gain_above_2khz, h.synthesis.gamma);
+}
+
 // The robust mode: W_Δ from the set, c iterated to (1 + m)·γ. The synthesis bound is exactly
 // 1/(1 + m) by construction (γ = c/(1 + m)); the discrete certificate against the unfitted
 // envelope differs from it by the fit's overbound (≥ 1.01) and by continuous-vs-discrete T.

@@ -147,6 +147,23 @@ TEST(Pipeline, Robust5HzHoldsTheWholeSet) {
   expect_robust(design("paper-5hz-robust.toml"));
 }
 
+// A robust-mode file never ships a loop that is not certified over its set: the paper-shape
+// stand-in (45 g, NOTES §7) is refused with the reason instead of shipped as a fallback.
+TEST(Pipeline, RobustModeRefusesAnUncertifiedStabilizer) {
+  DesignSpec spec =
+      parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/paper-50hz-robust.toml");
+  spec.stabilizer.method = StabilizerMethod::kPaperShape;
+  spec.robustness.load_points = 9;
+  spec.robustness.resonance_points = 9;
+  try {
+    (void)run_design(spec);
+    ADD_FAILURE() << "an uncertified stabilizer was shipped in robust mode";
+  } catch (const DesignRefused& refused) {
+    EXPECT_NE(std::string(refused.what()).find("robust mode: not certified"), std::string::npos)
+        << refused.what();
+  }
+}
+
 // NOTES §7 in the discrete loop: the paper-shape stand-in keeps the printed K's loop shape.
 // The continuous figures are |S(2f)| = 0.111, |S(3f)| = 0.254 and a slowest mode of −51 rad/s;
 // the 20 kHz loop adds 1.5 samples of lag (4° at 150 Hz), which moves |S| there by about

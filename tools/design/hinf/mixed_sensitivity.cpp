@@ -39,6 +39,7 @@ std::pair<double, double> sweep_range(const MixedSensitivitySpec& spec) {
   include(spec.w2);
   if (spec.w3) include(*spec.w3);
   if (spec.robust_stability_weight) include(*spec.robust_stability_weight);
+  if (spec.harmonic_weight) include(*spec.harmonic_weight);
   return {std::max(low, 1e-6) / 100.0, std::max(high, 2.0 * M_PI * 2e4) * 100.0};
 }
 
@@ -84,6 +85,7 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
   require_weight(spec.w2, "W2", false);
   if (spec.w3) require_weight(*spec.w3, "W3", false);
   if (spec.robust_stability_weight) require_weight(*spec.robust_stability_weight, "W_Δ", false);
+  if (spec.harmonic_weight) require_weight(*spec.harmonic_weight, "W_h", true);
 
   const StateSpace g = lti::to_state_space(
       augmented_plant(spec.plant_gain, spec.reference_omega, spec.synthesis_damping));
@@ -103,15 +105,21 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
   const bool with_rs = spec.robust_stability_weight.has_value();
   StateSpace wr;
   if (with_rs) wr = lti::to_state_space(*spec.robust_stability_weight);
+  const bool with_h = spec.harmonic_weight.has_value();
+  StateSpace wh;
+  if (with_h) wh = lti::to_state_space(*spec.harmonic_weight);
 
   const Index ng = g.states(), np = p.states(), n1 = w1.states(), n2 = w2.states();
   const Index n3 = spec.w3 ? w3.states() : 0;
   const Index nr = with_rs ? wr.states() : 0;
-  const Index ig = 0, ip = ng, i1 = ip + np, i2 = i1 + n1, i3 = i2 + n2, ir = i3 + n3, n = ir + nr;
+  const Index nh = with_h ? wh.states() : 0;
+  const Index ig = 0, ip = ng, i1 = ip + np, i2 = i1 + n1, i3 = i2 + n2, ir = i3 + n3, ih = ir + nr,
+              n = ih + nh;
   const bool with_d = spec.input_disturbance_weight > 0.0;
   const bool with_eps = spec.control_regularization > 0.0;
   const Index nw = with_d ? 2 : 1;
-  const Index nz = 2 + (spec.w3 ? 1 : 0) + (with_eps ? 1 : 0) + (with_rs ? 1 : 0);
+  const Index nz =
+      2 + (spec.w3 ? 1 : 0) + (with_eps ? 1 : 0) + (with_rs ? 1 : 0) + (with_h ? 1 : 0);
   const Index iu = nw;  // column of u
   const Index iy = nz;  // row of y
   const double rho = spec.input_disturbance_weight;
@@ -161,6 +169,14 @@ GeneralizedPlant build_mixed_sensitivity_plant(const MixedSensitivitySpec& spec)
     P.A.block(ir, ig, nr, ng) = wr.B * g.C;
     P.C.block(row, ir, 1, nr) = wr.C;
     P.C.block(row, ig, 1, ng) = wr.D * g.C;
+    ++row;
+  }
+  // W_h on e = r − y_p (strictly proper: D11 stays 0).
+  if (with_h) {
+    P.A.block(ih, ih, nh, nh) = wh.A;
+    P.A.block(ih, ig, nh, ng) = -wh.B * g.C;
+    P.B.block(ih, 0, nh, 1) = wh.B;
+    P.C.block(row, ih, 1, nh) = wh.C;
   }
   // Measurement y = e.
   P.C.block(iy, ig, 1, ng) = -g.C;

@@ -52,6 +52,16 @@ MixedSensitivitySpec stage_spec(const lti::TransferFunction& plant, double omega
                                                settings.robust_zeta)
              : w2;
   if (settings.w3 > 0.0) s.w3 = lti::TransferFunction::constant(settings.w3);
+  if (settings.harmonic_gain > 0.0) {
+    lti::TransferFunction wh = lti::TransferFunction::constant(0.0);
+    for (const int k : {2, 3}) {
+      const double wk = k * omega0;
+      const double gk = settings.harmonic_gain * std::abs(w1.frequency_response(wk));
+      const double c = 2.0 * settings.harmonic_zeta * wk;
+      wh = wh + lti::TransferFunction::continuous_descending({gk * c, 0.0}, {1.0, c, wk * wk});
+    }
+    s.harmonic_weight = wh;
+  }
   s.input_disturbance_weight = settings.rho;
   s.control_regularization = settings.epsilon;
   s.loop_delay_s = match_augmented_plant(plant, omega0, T).delay_s;

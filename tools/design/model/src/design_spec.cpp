@@ -293,6 +293,11 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
     }
     s.robust_fit_sections =
         static_cast<int>(t.integer_or("robust_fit_sections", 1, 3, s.robust_fit_sections));
+    s.harmonic_gain = t.number_or("harmonic_gain", s.harmonic_gain);
+    if (!(s.harmonic_gain >= 0.0) || !(s.harmonic_gain <= 100.0)) {
+      t.fail("harmonic_gain", "must be in [0, 100] (0 switches the harmonic weight off), got " +
+                                  format_number(s.harmonic_gain));
+    }
     t.reject_unknown_keys();
   }
   if (top.has("robustness")) {

@@ -105,6 +105,14 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
     say("robustness grid: " + std::to_string(spec.robustness.load_points) + " loads, " +
         std::to_string(spec.robustness.resonance_points) + " resonance scales");
     r.robustness = analyze_robustness(spec, k.discrete, r.discrete);
+    // A robust-mode design ships only with both certificates over its set.
+    if (spec.stabilizer.hinf.mode == RobustnessMode::kRobust &&
+        !(r.robustness.certified && r.robustness.small_gain_certified)) {
+      return "robust mode: not certified over the [robustness] set (grid " +
+             std::string(r.robustness.certified ? "stable" : "not stable") + ", max stable load " +
+             fixed(1e3 * r.robustness.max_stable_load_kg) + " g, analytic bound " +
+             fixed(r.robustness.small_gain_peak) + ")";
+    }
     r.paper_mode_loop.reset();
     r.paper_mode_robustness.reset();
     if (k.paper_mode_discrete) {

@@ -128,6 +128,7 @@ StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesig
   settings.robust_margin = h.robust_margin;
   settings.robust_fit_sections = h.robust_fit_sections;
   settings.uncertainty = uncertainty_set(spec.robustness);
+  settings.harmonic_gain = h.harmonic_gain;
 
   hinf::StageDesign stage;
   std::string failure;

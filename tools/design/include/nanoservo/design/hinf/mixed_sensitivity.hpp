@@ -42,9 +42,12 @@ struct MixedSensitivitySpec {
   lti::TransferFunction w2;                 // on T
   std::optional<lti::TransferFunction> w3;  // on K S: control effort / sensor noise
   std::optional<lti::TransferFunction> robust_stability_weight;  // W_Δ on T (channel z5)
-  double input_disturbance_weight = 0.0;                         // ρ; 0 removes the channel
-  double control_regularization = 1e-9;                          // ε (V⁻¹ scaling of u in z4)
-  double loop_delay_s = 0.0;                                     // τ; 0 means no delay model
+  // W_h on S (channel z6, strictly proper, states and row after W_Δ's): extra weight at the
+  // hysteresis harmonics 2f, 3f (stage_designs.hpp harmonic_gain), its own channel like W_Δ.
+  std::optional<lti::TransferFunction> harmonic_weight;
+  double input_disturbance_weight = 0.0;  // ρ; 0 removes the channel
+  double control_regularization = 1e-9;   // ε (V⁻¹ scaling of u in z4)
+  double loop_delay_s = 0.0;              // τ; 0 means no delay model
   int pade_order = 2;
   // The central controller is built at γ = gamma_factor · γ_opt (γ_opt from bisection).
   // Slightly above 1 keeps I − γ⁻²YX well conditioned.

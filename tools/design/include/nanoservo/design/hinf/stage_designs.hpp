@@ -47,6 +47,11 @@ struct StageDesignSettings {
   // it, ρ is doubled and the design repeated, at most max_rho_doublings times.
   double max_time_constant_s = 0.020;
   int max_rho_doublings = 5;
+  // > 0: the channel W_h S with W_h = Σ_{k=2,3} g_k 2ζh kω0 s/(s² + 2ζh kω0 s + (kω0)²),
+  // g_k = harmonic_gain·|W1(jkω0)|: asks the synthesis for |S(kω0)| ≤ γ/(harmonic_gain·|W1|) at
+  // the hysteresis harmonics (NOTES §8). Off by default (the paper designs do not use it).
+  double harmonic_gain = 0.0;
+  double harmonic_zeta = 0.1;
 };
 
 // One step of the robust mode's search for c (one Riccati pair per step).

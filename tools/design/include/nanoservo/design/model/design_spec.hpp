@@ -103,6 +103,9 @@ struct HinfSettings {
   double robust_zeta = 0.25;    // resonance-term: ζp
   double robust_margin = 0.1;   // robust: synthesis enforces ‖W_Δ,fit T‖∞ ≤ 1/(1 + margin)
   int robust_fit_sections = 2;  // robust: second-order factors of W_Δ,fit
+  // > 0: extra weight on S at 2f and 3f (hinf/stage_designs.hpp harmonic_gain); 0 = off, as
+  // in the paper designs.
+  double harmonic_gain = 0.0;
 };
 
 struct StabilizerSpec {
