@@ -86,6 +86,7 @@ json design_json(const DesignResult& r) {
                {"synthesized", !r.stabilizer.fallback},
                {"mode", robustness_mode_name(spec.stabilizer.hinf.mode)},
                {"rho_used", json_number(r.stabilizer.rho_used)},
+               {"harmonic_gain", json_number(spec.stabilizer.hinf.harmonic_gain)},
                {"rho_doublings", r.stabilizer.rho_doublings}};
   if (r.stabilizer.robust) {
     const hinf::RobustWeighting& rw = *r.stabilizer.robust;
@@ -287,6 +288,17 @@ std::vector<std::string> write_plots(const DesignResult& r, const std::filesyste
     f.series.push_back(series("|T|", hz, tm));
     f.series.push_back(series("γ/|W1|", hz, w1, Style::kDashed));
     f.series.push_back(series("γ/|W2|", hz, w2, Style::kDashed));
+    if (r.stabilizer.robust) {
+      // Robust mode: |T| must stay below 1/W_Δ (the unfitted set envelope) for the certificate.
+      std::vector<double> ehz, inv;
+      const hinf::ErrorEnvelope& e = r.stabilizer.robust->envelope;
+      for (std::size_t i = 0; i < e.omega_rad_s.size(); ++i) {
+        if (!(e.magnitude[i] > 0.0)) continue;
+        ehz.push_back(e.omega_rad_s[i] / (2 * M_PI));
+        inv.push_back(1.0 / e.magnitude[i]);
+      }
+      f.series.push_back(series("1/W_Δ (set)", ehz, inv, Style::kDashed));
+    }
     write_png(f, dir / "bode_s_t.png");
     files.push_back("bode_s_t.png");
   }
