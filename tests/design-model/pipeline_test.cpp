@@ -104,6 +104,10 @@ void expect_robust(const DesignResult& r) {
   EXPECT_NEAR(r.robustness.small_gain_peak, synthesis_bound, 0.05);
   EXPECT_EQ(r.robustness.small_gain_points, kSmallGainPoints);
   EXPECT_EQ(r.robustness.small_gain_set_members, 402);
+  // With K's realized (f32/Q31) coefficients as an extra multiplicative error (≈ 1e-5).
+  EXPECT_LT(r.robustness.k_quantization_rel_error, 1e-3);
+  EXPECT_GE(r.robustness.small_gain_peak_with_k_quantization, r.robustness.small_gain_peak);
+  EXPECT_LT(r.robustness.small_gain_peak_with_k_quantization, 1.0);
   EXPECT_LE(r.loop.slowest_pole_real_rad_s, -50.0);
   // The comparison with the paper-weight design is computed, and that design is not robust.
   ASSERT_TRUE(r.paper_mode_loop.has_value() && r.paper_mode_robustness.has_value());

@@ -255,6 +255,8 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const Complex l = frequency_response(nominal_loop, grid[i]);
     const double tm = std::abs(l / (1.0 + l));
+    r.small_gain_t.push_back(tm);
+    r.small_gain_envelope.push_back(envelope.magnitude[i]);
     if (tm * envelope.magnitude[i] > r.small_gain_peak) {
       r.small_gain_peak = tm * envelope.magnitude[i];
       r.small_gain_peak_hz = grid[i] / (2.0 * M_PI);

@@ -129,6 +129,19 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
     } catch (const std::exception& error) {
       return std::string("realization failed: ") + error.what();
     }
+    {
+      const auto& k_block = r.realization.blocks[0];  // realize's block order: k first
+      const double e =
+          std::max(k_block.realized_max_rel_error_f32, k_block.realized_max_rel_error_q31);
+      RobustnessFigures& rb = r.robustness;
+      rb.k_quantization_rel_error = e;
+      rb.small_gain_peak_with_k_quantization = 0.0;
+      for (std::size_t i = 0; i < rb.small_gain_t.size(); ++i) {
+        rb.small_gain_peak_with_k_quantization =
+            std::max(rb.small_gain_peak_with_k_quantization,
+                     rb.small_gain_t[i] * ((1.0 + rb.small_gain_envelope[i]) * (1.0 + e) - 1.0));
+      }
+    }
     if (!r.realization.accepted) {
       std::string reasons;
       for (const std::string& reason : r.realization.refusals) {

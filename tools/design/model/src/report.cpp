@@ -213,6 +213,8 @@ json design_json(const DesignResult& r) {
         {"t_at_peak", json_number(rb.small_gain_t_at_peak)},
         {"envelope_at_peak", json_number(rb.small_gain_envelope_at_peak)},
         {"frequency_points", rb.small_gain_points},
+        {"with_k_quantization", json_number(rb.small_gain_peak_with_k_quantization)},
+        {"k_quantization_rel_error", json_number(rb.k_quantization_rel_error)},
         {"set_members", rb.small_gain_set_members}}},
       {"loads_g",
        [&] {

@@ -76,6 +76,14 @@ struct RobustnessFigures {
   int small_gain_points = 0;
   int small_gain_set_members = 0;
   bool small_gain_certified = false;
+  // The sweep itself (|T| and W_Δ per frequency), for the bound with quantized K below.
+  std::vector<double> small_gain_t;
+  std::vector<double> small_gain_envelope;
+  // sup |T| · ((1 + W_Δ)(1 + e_K) − 1), e_K = the realized K's largest relative error (f32 or
+  // Q31, realize): the set and K's quantization together as one multiplicative perturbation.
+  // Set by the pipeline after realization; −1 until then.
+  double small_gain_peak_with_k_quantization = -1.0;
+  double k_quantization_rel_error = 0.0;
 };
 inline constexpr int kSmallGainPoints = 4000;
 [[nodiscard]] RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
