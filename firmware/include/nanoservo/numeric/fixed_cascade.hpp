@@ -77,9 +77,10 @@ class FixedCascade {
   [[gnu::always_inline]] static std::int32_t step_q31_as(PreparedSectionQ31& s, std::int32_t x,
                                                          std::uint32_t& saturations) {
     if constexpr (kKind == SectionKind::kBiquad) {
-      return step_biquad_q31(s, x, saturations);
+      return step_biquad_q31_inline(s, x, saturations);
     } else {
-      return step_delta_q31(s, x, saturations);
+      return step_delta_q31_inline<Q31Rounding::kNearest, kKind == SectionKind::kDelta2>(
+          s, x, saturations);
     }
   }
 

@@ -51,10 +51,11 @@ struct PreparedSectionQ31 {
   std::array<std::int32_t, kSectionCoefficients> m{};
   // kBiquad: unused. δ: right shift of each product after its exact part (4 - e or 2 - e).
   std::array<std::uint8_t, kSectionCoefficients> shift{};
-  // kBiquad: clip 2^(60 - postShift), room for the rounding bias 2^(28 - postShift) (0 for δ),
-  // state scale 2^(postShift + 3). δ: clip 2^58.
-  std::int64_t clip = 0;
-  std::int64_t round_room = 0;
+  // kBiquad: the accumulator clamp [-2^(60 - postShift), 2^(60 - postShift) - 1 - 2^(28 -
+  // postShift)] (the top leaves room for the rounding bias), precomputed so the step spends no
+  // instructions on the bounds; state scale 2^(postShift + 3). δ: unused (its clamp is constant).
+  std::int64_t clip_low = 0;
+  std::int64_t clip_high = 0;
   std::int64_t state_scale = 0;
   std::int64_t w1 = 0;  // Y1 (biquad) or S1 (δ)
   std::int64_t w2 = 0;  // Y2 (biquad) or S2 (δ)
@@ -69,8 +70,9 @@ constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
   if (s.kind == SectionKind::kBiquad) {
     const int post_shift = s.exponent[0];
     p.m = s.mantissa;
-    p.clip = std::int64_t{1} << (60 - post_shift);
-    p.round_room = std::int64_t{1} << (28 - post_shift);
+    const std::int64_t clip = std::int64_t{1} << (60 - post_shift);
+    p.clip_low = -clip;
+    p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
     p.state_scale = std::int64_t{1} << (post_shift + 3);
     return p;
   }
@@ -83,7 +85,6 @@ constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
   p.m = m;
   for (std::size_t i = 0; i < 3; ++i) p.shift[i] = static_cast<std::uint8_t>(4 - e[i]);
   for (std::size_t i = 3; i < 5; ++i) p.shift[i] = static_cast<std::uint8_t>(2 - e[i]);
-  p.clip = std::int64_t{1} << 58;
   return p;
 }
 
@@ -92,9 +93,15 @@ constexpr std::int64_t rounding_bias(unsigned shift) {
   return kRounding == Q31Rounding::kNearest ? (std::int64_t{1} << (shift - 1)) : 0;
 }
 
+// The *_inline kernels are always inlined, for the unrolled FixedCascade: as calls (GCC keeps
+// them out of line at -O3 on x86-64, with 9 biquads and 4 δ sections per step) the call, the
+// spills and the reloads of the section's fields cost about as much as the arithmetic. The
+// run-time Cascade calls step_biquad_q31 / step_delta_q31, which the compiler may keep out of
+// line (one copy each, which is smaller and, in its loop, no slower).
 template <Q31Rounding kRounding = Q31Rounding::kNearest>
-inline std::int32_t step_biquad_q31(PreparedSectionQ31& s, std::int32_t x,
-                                    std::uint32_t& saturations) {
+[[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31& s,
+                                                                  std::int32_t x,
+                                                                  std::uint32_t& saturations) {
   // Two exact 62-bit products sum without overflow, so the /4 is applied per pair.
   const std::int64_t feedforward =
       ((static_cast<std::int64_t>(s.m[0]) * x + static_cast<std::int64_t>(s.m[1]) * s.x1) >> 2) +
@@ -103,7 +110,7 @@ inline std::int32_t step_biquad_q31(PreparedSectionQ31& s, std::int32_t x,
                            (mul_32x64_floor<32>(s.m[4], s.w2) >> 2);
   // The top of the clip range leaves room for the rounding bias, so the rounded output never
   // exceeds INT32_MAX and Y + 2^31 never overflows.
-  const std::int64_t clipped = clamp64(acc, -s.clip, s.clip - 1 - s.round_room);
+  const std::int64_t clipped = clamp64(acc, s.clip_low, s.clip_high);
   saturations += differs(clipped, acc);
   s.x2 = s.x1;
   s.x1 = x;
@@ -117,21 +124,47 @@ inline std::int32_t step_biquad_q31(PreparedSectionQ31& s, std::int32_t x,
   return static_cast<std::int32_t>(static_cast<std::int64_t>(rounded) >> 32);
 }
 
-template <Q31Rounding kRounding = Q31Rounding::kNearest>
-inline std::int32_t step_delta_q31(PreparedSectionQ31& s, std::int32_t x,
-                                   std::uint32_t& saturations) {
+// kSecondState = false is the kDelta1 path when the kind is known at compile time (FixedCascade):
+// with d0 = c0 = 0 the S2 update is S2 + floor(0) - floor(0), so S2 stays at its reset value 0,
+// its clamp never acts, and S1' = S1 + S2 + ... equals S1 + ... exactly. Dropping the S2 work
+// is bit-identical to the kDelta2 form the run-time cascade executes (same saturation count).
+template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
+[[gnu::always_inline]] inline std::int32_t step_delta_q31_inline(PreparedSectionQ31& s,
+                                                                 std::int32_t x,
+                                                                 std::uint32_t& saturations) {
+  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
   constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
   constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
   const std::int64_t y = ((static_cast<std::int64_t>(s.m[0]) * x) >> s.shift[0]) + s.w1;
-  const std::int64_t yc = clamp64(y, -s.clip, s.clip - 1 - kBias);
-  const std::int64_t s1 = s.w1 + s.w2 + ((static_cast<std::int64_t>(s.m[1]) * x) >> s.shift[1]) -
-                          (mul_32x64_floor<29>(s.m[3], yc) >> s.shift[3]);
-  const std::int64_t s2 = s.w2 + ((static_cast<std::int64_t>(s.m[2]) * x) >> s.shift[2]) -
-                          (mul_32x64_floor<29>(s.m[4], yc) >> s.shift[4]);
-  s.w1 = clamp64(s1, -kStateClip, kStateClip);
-  s.w2 = clamp64(s2, -kStateClip, kStateClip);
-  saturations += differs(yc, y) + differs(s.w1, s1) + differs(s.w2, s2);
+  const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
+  const std::int64_t s1_feed = s.w1 + ((static_cast<std::int64_t>(s.m[1]) * x) >> s.shift[1]) -
+                               (mul_32x64_floor<29>(s.m[3], yc) >> s.shift[3]);
+  std::uint32_t clamps = differs(yc, y);
+  if constexpr (kSecondState) {
+    const std::int64_t s1 = s1_feed + s.w2;
+    const std::int64_t s2 = s.w2 + ((static_cast<std::int64_t>(s.m[2]) * x) >> s.shift[2]) -
+                            (mul_32x64_floor<29>(s.m[4], yc) >> s.shift[4]);
+    s.w1 = clamp64(s1, -kStateClip, kStateClip);
+    s.w2 = clamp64(s2, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1) + differs(s.w2, s2);
+  } else {
+    s.w1 = clamp64(s1_feed, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1_feed);
+  }
+  saturations += clamps;
   return static_cast<std::int32_t>((yc + kBias) >> 27);
+}
+
+template <Q31Rounding kRounding = Q31Rounding::kNearest>
+inline std::int32_t step_biquad_q31(PreparedSectionQ31& s, std::int32_t x,
+                                    std::uint32_t& saturations) {
+  return step_biquad_q31_inline<kRounding>(s, x, saturations);
+}
+
+template <Q31Rounding kRounding = Q31Rounding::kNearest>
+inline std::int32_t step_delta_q31(PreparedSectionQ31& s, std::int32_t x,
+                                   std::uint32_t& saturations) {
+  return step_delta_q31_inline<kRounding>(s, x, saturations);
 }
 
 template <Q31Rounding kRounding = Q31Rounding::kNearest>

@@ -11,26 +11,50 @@ namespace nanoservo::numeric {
 // wh = (w + 2^31) >> 32; then m * w / 2^shift = m * wh * 2^(32 - shift) + m * wl / 2^shift and
 // the first term is an integer. Needs w < 2^63 - 2^31 (so wh fits 32 bits) and
 // |m * wh| * 2^(32 - shift) < 2^62, which callers guarantee by bounding |w|.
+//
+// Where the compiler has a 128-bit integer (x86-64 and other 64-bit hosts, never the MCU) the
+// same floor is one widening multiply and a shift: both forms compute floor(m * w / 2^shift)
+// exactly for every input that meets the bounds above, so the results are bit-identical (the
+// host-target equivalence tests compare them) and only the instruction count differs.
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef __int128 WideProduct;
+#endif
+
 template <int kShift>
 constexpr std::int64_t mul_32x64_floor(std::int32_t m, std::int64_t w) {
   static_assert(kShift >= 0 && kShift <= 32);
+#if defined(__SIZEOF_INT128__)
+  return static_cast<std::int64_t>((static_cast<WideProduct>(m) * w) >> kShift);
+#else
   const auto wh = static_cast<std::int32_t>((static_cast<std::uint64_t>(w) + 0x80000000U) >> 32);
   const auto wl = static_cast<std::int32_t>(static_cast<std::uint32_t>(w));
   const std::int64_t hi = static_cast<std::int64_t>(wh) * m;
   const std::int64_t lo = static_cast<std::int64_t>(wl) * m;
   return hi * (std::int64_t{1} << (32 - kShift)) + (lo >> kShift);
+#endif
 }
 
-// Branch-free min, max and clamp for |a - b| < 2^63 (all callers stay below 2^62): a mask
-// from the sign of the difference selects, so GCC cannot turn the select into a branch (it
-// did for the plain ternary on Cortex-M3 at -Os), and the instruction path never depends on
-// the data.
+// Branch-free min, max and clamp for |a - b| < 2^63 (all callers stay below 2^62). On the MCU a
+// mask from the sign of the difference selects, so GCC cannot turn the select into a branch (it
+// did for the plain ternary on Cortex-M3 at -Os), and the instruction path never depends on the
+// data. Hosts with a conditional-move instruction (x86-64 cmov, AArch64 csel) use the plain
+// comparisons, which GCC compiles to those selects in fewer instructions; the values are the
+// same (a < b gives a - b < 0 and the mask form returns a), and the callgrind constant-time
+// test (tests/firmware-kernels/constant_time) guards that no branch appears.
+#if defined(__x86_64__) || defined(__aarch64__)
+inline constexpr bool kHostConditionalSelect = true;
+#else
+inline constexpr bool kHostConditionalSelect = false;
+#endif
+
 constexpr std::int64_t min64(std::int64_t a, std::int64_t b) {
+  if constexpr (kHostConditionalSelect) return a < b ? a : b;
   const std::int64_t d = a - b;
   return b + (d & (d >> 63));
 }
 
 constexpr std::int64_t max64(std::int64_t a, std::int64_t b) {
+  if constexpr (kHostConditionalSelect) return a < b ? b : a;
   const std::int64_t d = a - b;
   return a - (d & (d >> 63));
 }
@@ -39,8 +63,9 @@ constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lo, std::int64_t hi)
   return max64(min64(v, hi), lo);
 }
 
-// 1 if a != b, else 0, without a branch.
+// 1 if a != b, else 0, without a branch (a compare and a set-on-condition on the hosts above).
 constexpr std::uint32_t differs(std::int64_t a, std::int64_t b) {
+  if constexpr (kHostConditionalSelect) return a != b ? 1U : 0U;
   const auto x = static_cast<std::uint64_t>(a ^ b);
   return static_cast<std::uint32_t>((x | (0U - x)) >> 63);
 }
