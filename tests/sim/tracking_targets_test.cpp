@@ -4,6 +4,7 @@
 // (1 s window); the figures go to the test log.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -19,15 +20,24 @@ struct Outcome {
   Metrics q31;
 };
 
-// Runs `scenario` (nominal case) in both formats; skips when this build has no generated design.
+// Runs `scenario` (its first case, or the case labelled `case_label`) in both formats; skips
+// when this build has no generated design.
 std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
-                                const std::string& stage = "") {
+                                const std::string& stage = "", const std::string& case_label = "") {
   const Scenario scenario = load_scenario(name);
   ControllerSet controllers;
   try {
     controllers = builtin_controller(scenario.controller);
   } catch (const ScenarioError&) {
     return std::nullopt;
+  }
+  const std::vector<CaseSpec> cases = scenario_cases(scenario);
+  CaseSpec selected = cases.front();
+  if (!case_label.empty()) {
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&](const CaseSpec& c) { return c.label == case_label; });
+    if (it == cases.end()) ADD_FAILURE() << name << " has no case " << case_label;
+    if (it != cases.end()) selected = *it;
   }
   Outcome out;
   for (const std::string numeric : {"f32", "q31"}) {
@@ -36,9 +46,9 @@ std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
     request.numeric = numeric;
     request.stage_preset = stage;
     request.keep_trace = false;
-    const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request, controllers);
-    std::printf("%s aw=%s %s stage=%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n", name.c_str(),
-                aw.c_str(), numeric.c_str(), r.stage.preset.c_str(), r.metrics.e_m_nm,
+    const RunResult r = run_case(scenario, selected, request, controllers);
+    std::printf("%s [%s] aw=%s %s stage=%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n", name.c_str(),
+                selected.label.c_str(), aw.c_str(), numeric.c_str(), r.stage.preset.c_str(), r.metrics.e_m_nm,
                 r.metrics.l2_nm, r.metrics.sat_u_m_v, r.metrics.diverged ? ", DIVERGED " : "",
                 r.metrics.divergence.c_str(),
                 r.metrics.fault.empty() ? "" : (", fault " + r.metrics.fault).c_str());
@@ -92,6 +102,14 @@ TEST(TrackingTargets, TableOneAt5HzRobust) {
   RUN_OR_SKIP(o, "table1-5hz", "robust");
   expect_tracks(o.f32, 60.0, 30.0, "f32");
   expect_tracks(o.q31, 60.0, 30.0, "q31");
+}
+
+// Issue 5's Q31-within-10 %-of-f32 rule for table1-5hz on its own, so the targets above guard
+// the Q31 table (it latched a saturation fault at t = 10 ms until session 2) while this stays
+// a known shortfall: e_m here is set by a few samples where the encoder-driven DAC noise
+// crosses σ1 = 0 at the reference minimum, and those events differ between the formats.
+TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32) {
+  RUN_OR_SKIP(o, "table1-5hz", "robust");
   expect_q31_close(o);
 }
 
@@ -115,6 +133,40 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
     EXPECT_LE(m.sat_u_m_v, 1.1 * w.sat_u_m_v + 1e-4) << numeric;  // 0.1 mV: ~10 DAC LSB
   }
   expect_q31_close(robust);
+}
+
+// Issue 5's Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in
+// table2-saturation, and the perturbed stages of Figs. 14 and 19 where the loop still holds
+// its bounds (the nominal cases of both sweeps are table2-saturation itself). Cases where the
+// linear loop is unstable (r0.90, loads of 100 g and more: design.json max_stable_load_g is
+// about 85 g) stop on a fault in both formats and have no figure to compare.
+void expect_both_hold_and_match(const Outcome& o) {
+  for (const Metrics* m : {&o.f32, &o.q31}) {
+    EXPECT_FALSE(m->diverged) << m->divergence;
+    EXPECT_TRUE(m->fault.empty()) << m->fault;
+  }
+  expect_q31_close(o);
+  EXPECT_LE(std::abs(o.q31.sat_u_m_v - o.f32.sat_u_m_v), std::max(1e-3, 0.1 * o.f32.sat_u_m_v));
+}
+
+TEST(Q31MatchesF32, TableTwoWestonPostlethwaite) {
+  RUN_OR_SKIP(o, "table2-saturation", "wp");
+  expect_both_hold_and_match(o);
+}
+
+TEST(Q31MatchesF32, Fig14ResonanceAt95Percent) {
+  RUN_OR_SKIP(o, "fig14-parameters", "robust", "", "r0.95");
+  expect_both_hold_and_match(o);
+}
+
+TEST(Q31MatchesF32, Fig14DampingDoubled) {
+  RUN_OR_SKIP(o, "fig14-parameters", "robust", "", "damping-x2");
+  expect_both_hold_and_match(o);
+}
+
+TEST(Q31MatchesF32, Fig19Load50g) {
+  RUN_OR_SKIP(o, "fig19-load", "robust", "", "50g");
+  expect_both_hold_and_match(o);
 }
 
 }  // namespace

@@ -226,6 +226,7 @@ nlohmann::json blocks_json(const ControllerRealization& r) {
     j["discrete_tf"] = tf;
     j["q31_input_full_scale"] = json_number(b.input_full_scale);
     j["q31_output_full_scale"] = json_number(b.output_full_scale);
+    j["q31_input_bound"] = json_number(b.input_bound);
     j["realized_max_rel_error"] = {{"f32", json_number(b.realized_max_rel_error_f32)},
                                    {"q31", json_number(b.realized_max_rel_error_q31)}};
     nlohmann::json sections = nlohmann::json::array();
@@ -239,6 +240,21 @@ nlohmann::json blocks_json(const ControllerRealization& r) {
       sj["node_peak"] = json_number(s.node_peak);
       sj["node_l1_bound"] =
           s.l1_applicable ? json_number(s.node_l1_bound) : nlohmann::json(nullptr);
+      // The Q31 scaling rule (controller_realization.hpp): which bound the node's full scale
+      // holds, the bound, and the headroom full_scale / bound (>= 1 for internal nodes).
+      nlohmann::json scale;
+      scale["bound_kind"] = s.block_output    ? "block_output_signal"
+                            : s.l1_applicable ? "l1_of_saturated_block_input"
+                            : s.node_measurement_l1 > 0.0
+                                ? "closed_loop_reference_peak_plus_measurement_l1"
+                                : "simulated_peak";
+      scale["bound"] = json_number(s.node_bound);
+      scale["measurement_l1_per_um"] = s.node_measurement_l1 > 0.0
+                                           ? json_number(s.node_measurement_l1)
+                                           : nlohmann::json(nullptr);
+      scale["headroom"] = s.node_bound > 0.0 ? json_number(s.node_full_scale / s.node_bound)
+                                             : nlohmann::json(nullptr);
+      sj["q31_scaling"] = scale;
       sj["f32"] = choice_json(s.f32, Format::kF32);
       sj["f32"]["noise_gain"] = json_number(s.noise_gain_f32);
       sj["q31"] = choice_json(s.q31, Format::kQ31);

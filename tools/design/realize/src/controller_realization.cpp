@@ -191,6 +191,49 @@ double designed_closed_loop_radius(const RealizationInput& in,
   return radius;
 }
 
+// Scaling rule (b): ||T_n||_1 from a perturbation n added to the measurement (µm) to every
+// section output of K (index 0) and of the internal model (index 1), in the linear closed loop
+// of the exact sections, the ZOH plant and the computation delay (impulse response in δ form
+// until the slowest mode has decayed by e^-40). +inf for every node if the loop is unstable.
+std::array<std::vector<double>, 2> closed_loop_measurement_l1(
+    const RealizationInput& in, const std::array<BlockPlan, 5>& plans) {
+  std::vector<DeltaElement> chain;
+  for (std::size_t b = 0; b < 2; ++b) {
+    for (const SectionPlan& s : plans[b].sections) {
+      const bool first_order =
+          s.poles.size() <= 1 && s.zeros.size() + static_cast<std::size_t>(s.delays) <= 1;
+      chain.push_back(section_state_space(
+          section_coefficients(s, first_order ? SectionKind::kDelta1 : SectionKind::kDelta2)));
+    }
+  }
+  const std::size_t nodes = chain.size();
+  for (int d = 0; d < in.computation_delay_samples; ++d) chain.push_back(delay_element());
+  chain.push_back(from_state_space(in.plant, kMicro));
+  const DeltaLoop loop = interconnect(chain, true);
+  double radius = 0.0;
+  for (Complex p : delta_poles(loop.a_delta)) radius = std::max(radius, std::abs(p));
+  std::array<std::vector<double>, 2> out;
+  out[0].assign(plans[0].sections.size(), std::numeric_limits<double>::infinity());
+  out[1].assign(plans[1].sections.size(), std::numeric_limits<double>::infinity());
+  if (!(radius < 1.0)) return out;
+  const Eigen::Index n_col = static_cast<Eigen::Index>(chain.size() - 1);
+  const auto rows = static_cast<Eigen::Index>(nodes);
+  Eigen::VectorXd sums = loop.d_noise.block(0, n_col, rows, 1).cwiseAbs();
+  Eigen::VectorXd x = loop.b_noise.col(n_col);
+  const auto samples = static_cast<std::size_t>(
+      std::min(4.0e6, std::ceil(40.0 / std::max(-std::log(radius), 1e-12)) + 64.0));
+  const Eigen::MatrixXd c = loop.c_out.topRows(rows);
+  for (std::size_t k = 0; k < samples; ++k) {
+    sums += (c * x).cwiseAbs();
+    x += loop.a_delta * x;
+  }
+  for (std::size_t j = 0; j < nodes; ++j) {
+    const std::size_t k_count = plans[0].sections.size();
+    (j < k_count ? out[0][j] : out[1][j - k_count]) = sums(static_cast<Eigen::Index>(j));
+  }
+  return out;
+}
+
 template <class Section>
 CascadeCoefficients<Section> cascade_of(const BlockReport& b, Format f) {
   CascadeCoefficients<Section> c;
@@ -207,7 +250,9 @@ CascadeCoefficients<Section> cascade_of(const BlockReport& b, Format f) {
 }
 
 void verify_format(ControllerRealization& out, const RealizationOptions& o, Format f,
-                   const std::vector<double>& u_double) {
+                   const std::vector<double>& u_double,
+                   const std::array<detail::ReferenceRun, 2>& starts,
+                   const detail::MeasurementModel& sensor) {
   FormatVerification& v = f == Format::kF32 ? out.verify_f32 : out.verify_q31;
   const RealizationInput& in = out.input;
   const char* name = format_name(f);
@@ -279,22 +324,31 @@ void verify_format(ControllerRealization& out, const RealizationOptions& o, Form
       in, o, [&](std::size_t b, double w) { return realized_response(out.blocks[b], f, w); });
   v.lemma2_max_rel_residual = l2.excluding_band;
   v.lemma2_max_rel_residual_full = l2.full;
-  // The firmware's own controller on the reference, robust and W-P.
-  for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
-    const detail::KernelRunResult r = f == Format::kF32
-                                          ? detail::run_kernel_loop(in, out.f32, mode, u_double)
-                                          : detail::run_kernel_loop(in, out.q31, mode, u_double);
-    v.saturations += r.saturations;
-    v.error_clips += r.error_clips;
-    v.nonfinite = v.nonfinite || r.nonfinite;
-    if (mode == AntiwindupMode::kRobust) {
-      v.max_tracking_error_um = r.max_tracking_error_last_period_um;
-      v.max_u_deviation_v = r.max_u_deviation_v;
+  // The firmware's own controller on the reference, robust and W-P: the raised-cosine start
+  // with an ideal sensor (compared with the double-precision run), then the linear start with
+  // the encoder's quantization and noise (the sensor's high-frequency content reaches every
+  // node of K through the loop, which is what scaling rule (b) bounds).
+  for (std::size_t start = 0; start < starts.size(); ++start) {
+    const detail::MeasurementModel measurement = start == 0 ? detail::MeasurementModel{} : sensor;
+    for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
+      const std::vector<double> no_reference;
+      const std::vector<double>& u_ref = start == 0 ? u_double : no_reference;
+      const detail::KernelRunResult r =
+          f == Format::kF32
+              ? detail::run_kernel_loop(in, out.f32, mode, u_ref, starts[start], measurement)
+              : detail::run_kernel_loop(in, out.q31, mode, u_ref, starts[start], measurement);
+      v.saturations += r.saturations;
+      v.error_clips += r.error_clips;
+      v.nonfinite = v.nonfinite || r.nonfinite;
+      if (start == 0 && mode == AntiwindupMode::kRobust) {
+        v.max_tracking_error_um = r.max_tracking_error_last_period_um;
+        v.max_u_deviation_v = r.max_u_deviation_v;
+      }
     }
   }
   if (v.saturations != 0)
     v.failures.push_back(std::string(name) + ": " + std::to_string(v.saturations) +
-                         " saturations inside the Q31 kernels on the reference run");
+                         " saturations inside the Q31 kernels on the reference runs");
   if (v.error_clips != 0)
     v.failures.push_back(std::string(name) + ": error clipped at its full scale " +
                          std::to_string(v.error_clips) + " times on the reference run");
@@ -328,21 +382,44 @@ ControllerRealization realize_controller(const RealizationInput& input,
       throw std::invalid_argument(std::string("block ") + kBlockNames[b] + ": " + e.what());
     }
   }
+  const detail::MeasurementModel sensor{input.sensor_resolution_m * kMicro,
+                                        input.sensor_noise_rms_m * kMicro, 1};
+  const double measurement_bound_um =
+      input.sensor_resolution_m * kMicro +
+      options.measurement_sigmas * input.sensor_noise_rms_m * kMicro;
+  const std::array<detail::ReferenceRun, 2> starts = {
+      detail::reference_run(input, detail::RampShape::kRaisedCosine),
+      detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
   for (int attempt = 0;; ++attempt) {
-    // Double-precision loop runs (robust and W-P) give the signal peaks and node peaks (b).
-    const detail::DoubleRunResult robust =
-        detail::run_double_loop(input, plans, AntiwindupMode::kRobust);
-    const detail::DoubleRunResult wp =
-        detail::run_double_loop(input, plans, AntiwindupMode::kWestonPostlethwaite);
+    // Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
+    // reference part of the node bounds (b).
+    std::vector<detail::DoubleRunResult> runs;
+    for (const detail::ReferenceRun& start : starts) {
+      for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
+        runs.push_back(detail::run_double_loop(input, plans, mode, start));
+      }
+    }
+    const detail::DoubleRunResult& robust = runs[0];
     out.double_max_tracking_error_um = robust.max_tracking_error_last_period_um;
     const auto peak = [&](double detail::SignalPeaks::*m) {
-      return std::max(robust.peaks.*m, wp.peaks.*m);
+      double v = 0.0;
+      for (const detail::DoubleRunResult& run : runs) v = std::max(v, run.peaks.*m);
+      return v;
     };
     if (!(peak(&detail::SignalPeaks::u) < 1e6) || !(peak(&detail::SignalPeaks::y) < 1e9)) {
       throw std::invalid_argument(
           "realize: the unquantized loop diverges on the reference (|u| reached " +
           fmt(peak(&detail::SignalPeaks::u)) + " V); the blocks do not form a stable loop");
     }
+    const std::array<std::vector<double>, 2> measurement_l1 =
+        closed_loop_measurement_l1(input, plans);
+    const double error_bound_floor_um =
+        std::max(options.min_error_bound_um, options.signal_margin * peak(&detail::SignalPeaks::e));
+    const double error_bound_um = std::max(options.error_bound_um, error_bound_floor_um);
+    const double excess_bound_floor_v =
+        std::max(options.min_saturation_excess_bound_v,
+                 options.signal_margin * peak(&detail::SignalPeaks::u_tilde));
+    const double excess_bound_v = std::max(options.saturation_excess_bound_v, excess_bound_floor_v);
     ControllerScaling scaling;
     const double m = options.signal_margin;
     scaling.position_full_scale_um = static_cast<float>(std::max(
@@ -371,69 +448,116 @@ ControllerRealization realize_controller(const RealizationInput& input,
       rep.sections.clear();
       const std::vector<double> l1 = prefix_l1_norms(plans[b]);
       const std::size_t count = plans[b].sections.size();
-      std::vector<double> node_fs(count + 1);
-      node_fs[0] = in_fs[b];
+      // The stated bound of the block's input for rule (a): K's error and θ's excess start at
+      // the options (or the simulated peaks, if larger) and are halved while the block's gains
+      // do not fit, down to the floor; the bound used is reported (design.json).
+      double input_bound = b == 0 ? error_bound_um : b == 1 ? in_fs[b] : excess_bound_v;
+      const double floor_bound = b == 0   ? error_bound_floor_um
+                                 : b == 1 ? in_fs[b]
+                                          : excess_bound_floor_v;
+      std::vector<double> node_fs;
       std::vector<SectionReport> sections;
-      for (std::size_t i = 0; i < count; ++i) {
-        SectionReport s;
-        s.plan = plans[b].sections[i];
-        s.node_peak = std::max(robust.node_peaks[b][i], wp.node_peaks[b][i]);
-        s.l1_applicable = l1[i] >= 0.0;
-        s.node_l1_bound = s.l1_applicable ? l1[i] * in_fs[b] : 0.0;
-        const double bound = std::max(s.node_l1_bound, s.node_peak);
-        node_fs[i + 1] = i + 1 == count ? out_fs[b] : pow2_ceil(options.node_margin * bound);
-        sections.push_back(s);
-      }
-      // Gains that do not fit the Q31 formats move toward the input (see the header). A Q31
-      // biquad shares one exponent (the CMSIS postShift) between its gain-scaled numerator and
-      // its denominator, so a large section gain that is "in range" still costs the pole
-      // coefficients log2(gain) bits: the gain moves on until the section is realized within
-      // the root tolerance, and only if no reduction achieves that, until it merely fits.
-      for (std::size_t i = count; i-- > 0;) {
-        const auto reduced = [&](double reduction) {
-          return normalized(sections[i].plan, node_fs[i], node_fs[i + 1] * reduction);
-        };
-        double reduction = 1.0;
-        while (reduction < 0x1p60 &&
-               !choose_structure(reduced(reduction), Format::kQ31, options.tolerance).meets) {
-          reduction *= 2.0;
+      for (bool fits = false; !fits && !split;) {
+        node_fs.assign(count + 1, 0.0);
+        node_fs[0] = in_fs[b];
+        sections.clear();
+        fits = true;
+        for (std::size_t i = 0; i < count; ++i) {
+          SectionReport s;
+          s.plan = plans[b].sections[i];
+          for (const detail::DoubleRunResult& run : runs)
+            s.node_peak = std::max(s.node_peak, run.node_peaks[b][i]);
+          s.l1_applicable = l1[i] >= 0.0;
+          s.node_l1_bound = s.l1_applicable ? l1[i] * in_fs[b] : 0.0;
+          s.block_output = i + 1 == count;
+          if (s.l1_applicable && b == 0) {
+            // K's input e is clipped only at the error full scale, and K's high-frequency gain
+            // times that would already exceed u_lin's full scale; its nodes hold the L1 norm
+            // times the stated error bound (or the simulated error peak, if larger), and the
+            // closed-loop bound (b) with its margin if that is larger still.
+            s.node_l1_bound = l1[i] * input_bound;
+            s.node_measurement_l1 = measurement_l1[b][i];
+            const double closed = s.node_peak + (std::isfinite(s.node_measurement_l1)
+                                                     ? s.node_measurement_l1 * measurement_bound_um
+                                                     : 0.0);
+            s.node_bound = std::max(s.node_l1_bound, options.node_margin * closed);
+            node_fs[i + 1] = pow2_ceil(s.node_bound);
+          } else if (s.l1_applicable) {
+            // Internal model: u_lin − u_d is saturated at the voltage full scale. θ blocks: ũ is
+            // bounded by the stated excess bound.
+            s.node_l1_bound = l1[i] * input_bound;
+            s.node_bound = s.node_l1_bound;
+            node_fs[i + 1] = pow2_ceil(s.node_bound);
+          } else if (b < 2) {
+            s.node_measurement_l1 = measurement_l1[b][i];
+            // An unstable loop has no closed-loop bound; it is refused, scale by the peak.
+            s.node_bound = std::isfinite(s.node_measurement_l1)
+                               ? s.node_peak + s.node_measurement_l1 * measurement_bound_um
+                               : s.node_peak;
+            node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
+          } else {
+            // θ blocks have stable poles (NOTES §3): (a) applies unless a pole is within
+            // kL1PoleMargin of the circle, which leaves only the simulated peak.
+            s.node_bound = s.node_peak;
+            node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
+          }
+          if (s.block_output) {
+            if (!s.l1_applicable || s.node_bound > out_fs[b]) s.node_bound = s.node_peak;
+            node_fs[i + 1] = out_fs[b];
+          }
+          sections.push_back(s);
         }
-        if (!(reduction < 0x1p60)) {
-          reduction = 1.0;
-          while (reduction < 0x1p60 && !q31_gain_fits(reduced(reduction))) reduction *= 2.0;
+        // Gains that do not fit the Q31 formats move toward the OUTPUT: a section whose
+        // normalized coefficients are out of range, or (a Q31 biquad shares one exponent, the
+        // CMSIS postShift, between its gain-scaled numerator and its denominator) whose poles
+        // lose the root tolerance to a large gain, coarsens its output node by powers of two.
+        // A coarser node cannot overflow; no node is made finer than its bound.
+        for (std::size_t i = 0; i < count; ++i) {
+          const bool last = i + 1 == count;
+          const auto raised = [&](double factor) {
+            return normalized(sections[i].plan, node_fs[i], node_fs[i + 1] * factor);
+          };
+          if (last) {
+            const SectionPlan& plan = sections[i].plan;
+            if (!q31_gain_fits(raised(1.0)) && plan.poles.size() == 2 &&
+                plan.poles[0].imag() == 0.0 && count < kMaxSections && attempt < 16) {
+              split_section(plans[b], i);
+              split = true;
+              break;
+            }
+            if (!q31_gain_fits(raised(1.0)) && b != 1 && 0.5 * input_bound >= floor_bound) {
+              input_bound *= 0.5;
+              fits = false;
+              break;
+            }
+            if (!q31_gain_fits(raised(1.0))) {
+              throw std::invalid_argument(
+                  std::string("block ") + kBlockNames[b] +
+                  ": its last section's gain does not fit "
+                  "the Q31 formats with every node at its bound (output full scale " +
+                  fmt(out_fs[b]) + ", input node full scale " + fmt(node_fs[i]) +
+                  ", input bound " + fmt(input_bound) + ")");
+            }
+            break;
+          }
+          double factor = 1.0;
+          while (factor < 0x1p60 &&
+                 !choose_structure(raised(factor), Format::kQ31, options.tolerance).meets) {
+            factor *= 2.0;
+          }
+          if (!(factor < 0x1p60)) {
+            factor = 1.0;
+            while (factor < 0x1p60 && !q31_gain_fits(raised(factor))) factor *= 2.0;
+          }
+          node_fs[i + 1] *= factor;
         }
-        node_fs[i] /= reduction;
       }
-      const double prefix_gain = in_fs[b] / node_fs[0];  // a power of two >= 1
-      node_fs[0] = in_fs[b];
-      const double input_peak = std::max(robust.input_peaks[b], wp.input_peaks[b]);
-      if (prefix_gain > 1.0 && !(options.node_margin * input_peak * prefix_gain <= in_fs[b])) {
-        rep.sections.clear();
-        throw std::invalid_argument(std::string("block ") + kBlockNames[b] + ": its gain needs " +
-                                    fmt(prefix_gain) +
-                                    "x more Q31 headroom than its input leaves (input peak " +
-                                    fmt(input_peak) + " of full scale " + fmt(in_fs[b]) + ")");
-      }
+      if (split) break;
+      rep.input_bound = input_bound;
       std::vector<double> scales{in_fs[b]};
-      int remaining = static_cast<int>(std::lround(std::log2(prefix_gain)));
-      while (remaining > 0) {
-        SectionReport g;
-        g.gain_log2 = std::min(remaining, 7);
-        remaining -= g.gain_log2;
-        g.plan.gain = 1.0;
-        g.node_peak = input_peak;
-        scales.push_back(scales.back() / std::exp2(g.gain_log2));
-        rep.sections.push_back(g);
-      }
       for (std::size_t i = 0; i < count; ++i) {
         rep.sections.push_back(sections[i]);
         scales.push_back(node_fs[i + 1]);
-      }
-      if (rep.sections.size() > kMaxSections) {
-        throw std::invalid_argument(std::string("block ") + kBlockNames[b] + ": needs " +
-                                    std::to_string(rep.sections.size()) +
-                                    " sections with its gain sections, more than " +
-                                    std::to_string(kMaxSections));
       }
       const std::size_t total = rep.sections.size();
       for (std::size_t i = 0; i < total; ++i) {
@@ -448,7 +572,7 @@ ControllerRealization realize_controller(const RealizationInput& input,
         const bool fails = !s.f32.meets || !s.q31.meets;
         if (fails && s.plan.poles.size() == 2 && s.plan.poles[0].imag() == 0.0 &&
             total < kMaxSections && attempt < 16) {
-          split_section(plans[b], i - (total - count));
+          split_section(plans[b], i);
           split = true;
           break;
         }
@@ -511,8 +635,8 @@ ControllerRealization realize_controller(const RealizationInput& input,
       }
     }
     out.designed_closed_loop_max_radius = designed_closed_loop_radius(input, plans);
-    verify_format(out, options, Format::kF32, robust.u);
-    verify_format(out, options, Format::kQ31, robust.u);
+    verify_format(out, options, Format::kF32, robust.u, starts, sensor);
+    verify_format(out, options, Format::kQ31, robust.u, starts, sensor);
     break;
   }
   if (!(out.designed_closed_loop_max_radius < 1.0)) {

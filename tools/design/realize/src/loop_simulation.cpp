@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <numbers>
+#include <random>
 
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/design/realize/section_math.hpp"
@@ -77,10 +78,11 @@ DoubleCascade exact_cascade(const BlockPlan& plan) {
   return cascade;
 }
 
-ReferenceRun reference_run(const RealizationInput& input) {
+ReferenceRun reference_run(const RealizationInput& input, RampShape shape, double linear_ramp_s) {
   ReferenceRun run;
+  run.shape = shape;
   run.period_s = 1.0 / input.reference_frequency_hz;
-  run.ramp_s = std::max(0.1, 2.0 * run.period_s);
+  run.ramp_s = shape == RampShape::kLinear ? linear_ramp_s : std::max(0.1, 2.0 * run.period_s);
   run.total_s = run.ramp_s + std::max(0.2, 4.0 * run.period_s);
   run.samples = static_cast<std::size_t>(std::ceil(run.total_s * input.sample_rate_hz));
   return run;
@@ -88,17 +90,21 @@ ReferenceRun reference_run(const RealizationInput& input) {
 
 double reference_um(const RealizationInput& input, const ReferenceRun& run, std::size_t n) {
   const double t = static_cast<double>(n) / input.sample_rate_hz;
-  const double w = t >= run.ramp_s ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * t / run.ramp_s);
+  double w = 1.0;
+  if (t < run.ramp_s) {
+    w = run.shape == RampShape::kLinear ? t / run.ramp_s
+                                        : 0.5 - 0.5 * std::cos(std::numbers::pi * t / run.ramp_s);
+  }
   const double phase =
       2.0 * std::numbers::pi * input.reference_frequency_hz * t + 0.5 * std::numbers::pi;
   return 1e6 * w * (input.reference_offset_m + input.reference_amplitude_m * std::sin(phase));
 }
 
 DoubleRunResult run_double_loop(const RealizationInput& input,
-                                const std::array<BlockPlan, 5>& plans, AntiwindupMode mode) {
+                                const std::array<BlockPlan, 5>& plans, AntiwindupMode mode,
+                                const ReferenceRun& run) {
   std::array<DoubleCascade, 5> blocks;
   for (std::size_t b = 0; b < 5; ++b) blocks[b] = exact_cascade(plans[b]);
-  const ReferenceRun run = reference_run(input);
   const std::size_t last_period_start =
       run.samples - static_cast<std::size_t>(run.period_s * input.sample_rate_hz);
   PlantRun plant(input.plant, input.computation_delay_samples);
@@ -152,7 +158,8 @@ namespace {
 
 template <class Format, class Controller>
 KernelRunResult run_kernel(const RealizationInput& input, const Controller& c, AntiwindupMode mode,
-                           const std::vector<double>& u_reference) {
+                           const std::vector<double>& u_reference, const ReferenceRun& run,
+                           const MeasurementModel& sensor) {
   TrackingController<Format> controller;
   KernelRunResult out;
   if (controller.configure(c) != ConfigureStatus::kOk) {
@@ -161,7 +168,8 @@ KernelRunResult run_kernel(const RealizationInput& input, const Controller& c, A
     return out;
   }
   controller.set_mode(mode);
-  const ReferenceRun run = reference_run(input);
+  std::mt19937_64 generator(sensor.seed);
+  std::normal_distribution<double> gaussian(0.0, 1.0);
   const std::size_t last_period_start =
       run.samples - static_cast<std::size_t>(run.period_s * input.sample_rate_hz);
   PlantRun plant(input.plant, input.computation_delay_samples);
@@ -174,14 +182,20 @@ KernelRunResult run_kernel(const RealizationInput& input, const Controller& c, A
   for (std::size_t n = 0; n < run.samples; ++n) {
     const double r = reference_um(input, run, n);
     const double y = plant.output_um();
+    double y_measured = y;
+    if (sensor.noise_rms_um > 0.0) y_measured += sensor.noise_rms_um * gaussian(generator);
+    if (sensor.resolution_um > 0.0) {
+      y_measured = sensor.resolution_um * std::round(y_measured / sensor.resolution_um);
+    }
     double u_m = 0.0;
     double u = 0.0;
     if constexpr (std::is_same_v<Format, Q31>) {
-      const std::int32_t cmd = controller.step(to_q31(r / pfs), to_q31(y / pfs));
+      const std::int32_t cmd = controller.step(to_q31(r / pfs), to_q31(y_measured / pfs));
       u_m = static_cast<double>(cmd) * vfs / 2147483648.0;
       u = static_cast<double>(controller.signals().u) * vfs / 2147483648.0;
     } else {
-      u_m = static_cast<double>(controller.step(static_cast<float>(r), static_cast<float>(y)));
+      u_m = static_cast<double>(
+          controller.step(static_cast<float>(r), static_cast<float>(y_measured)));
       u = static_cast<double>(controller.signals().u);
     }
     if (n >= last_period_start) {
@@ -205,13 +219,15 @@ KernelRunResult run_kernel(const RealizationInput& input, const Controller& c, A
 }  // namespace
 
 KernelRunResult run_kernel_loop(const RealizationInput& input, const ControllerF32& c,
-                                AntiwindupMode mode, const std::vector<double>& u_reference) {
-  return run_kernel<F32>(input, c, mode, u_reference);
+                                AntiwindupMode mode, const std::vector<double>& u_reference,
+                                const ReferenceRun& run, const MeasurementModel& sensor) {
+  return run_kernel<F32>(input, c, mode, u_reference, run, sensor);
 }
 
 KernelRunResult run_kernel_loop(const RealizationInput& input, const ControllerQ31& c,
-                                AntiwindupMode mode, const std::vector<double>& u_reference) {
-  return run_kernel<Q31>(input, c, mode, u_reference);
+                                AntiwindupMode mode, const std::vector<double>& u_reference,
+                                const ReferenceRun& run, const MeasurementModel& sensor) {
+  return run_kernel<Q31>(input, c, mode, u_reference, run, sensor);
 }
 
 }  // namespace nanoservo::design::realize::detail

@@ -47,13 +47,21 @@ struct DoubleCascade {
 // Exact δ-form sections (physical gains) of a plan.
 DoubleCascade exact_cascade(const BlockPlan& plan);
 
+// How the reference starts from rest (0 µm): a raised-cosine envelope over max(0.1 s, two
+// periods), or the firmware's linear envelope (reference_generator.hpp) over
+// RealizationOptions::min_linear_ramp_s, the shortest start ramp the scaling is stated for.
+// The linear start has a velocity step, so its error transient is the larger one.
+enum class RampShape { kRaisedCosine, kLinear };
+
 struct ReferenceRun {
+  RampShape shape = RampShape::kRaisedCosine;
   double ramp_s = 0.0;
   double total_s = 0.0;
   double period_s = 0.0;
   std::size_t samples = 0;
 };
-ReferenceRun reference_run(const RealizationInput& input);
+ReferenceRun reference_run(const RealizationInput& input,
+                           RampShape shape = RampShape::kRaisedCosine, double linear_ramp_s = 0.1);
 // r in µm at sample n.
 double reference_um(const RealizationInput& input, const ReferenceRun& run, std::size_t n);
 
@@ -71,7 +79,8 @@ struct DoubleRunResult {
 
 // blocks in order k, internal_model, theta1, theta2, theta2_wp (firmware units, stored form).
 DoubleRunResult run_double_loop(const RealizationInput& input,
-                                const std::array<BlockPlan, 5>& plans, AntiwindupMode mode);
+                                const std::array<BlockPlan, 5>& plans, AntiwindupMode mode,
+                                const ReferenceRun& run);
 
 struct KernelRunResult {
   std::uint32_t saturations = 0;
@@ -80,9 +89,20 @@ struct KernelRunResult {
   double max_tracking_error_last_period_um = 0.0;
   double max_u_deviation_v = 0.0;
 };
+// The measurement the kernels see: the true position, optionally with the encoder's
+// quantization (round to the nearest count) and Gaussian noise from a fixed-seed generator, so
+// the verification runs carry the sensor's high-frequency content as the real loop does.
+struct MeasurementModel {
+  double resolution_um = 0.0;  // 0: ideal
+  double noise_rms_um = 0.0;
+  std::uint64_t seed = 1;
+};
+
 KernelRunResult run_kernel_loop(const RealizationInput& input, const ControllerF32& c,
-                                AntiwindupMode mode, const std::vector<double>& u_reference);
+                                AntiwindupMode mode, const std::vector<double>& u_reference,
+                                const ReferenceRun& run, const MeasurementModel& sensor);
 KernelRunResult run_kernel_loop(const RealizationInput& input, const ControllerQ31& c,
-                                AntiwindupMode mode, const std::vector<double>& u_reference);
+                                AntiwindupMode mode, const std::vector<double>& u_reference,
+                                const ReferenceRun& run, const MeasurementModel& sensor);
 
 }  // namespace nanoservo::design::realize::detail

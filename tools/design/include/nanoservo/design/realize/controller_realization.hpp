@@ -11,25 +11,40 @@
 //
 // SCALING RULE (Q31). Every section output is a Q31 node with its own power-of-two full scale
 // (the section gains absorb the ratios; float32 uses the same normalized node levels, so its
-// nodes are O(1) too). A node's bound is the larger of
-//   (a) the L1 (peak-gain) norm from the block input to the node times the input's full scale,
-//       when every pole upstream of the node is at least kL1PoleMargin inside the unit circle:
-//       a guarantee for every input the Q31 input can carry;
-//   (b) the node's peak in a double-precision simulation of the whole loop (ZOH plant, the
-//       computation delay, saturation, robust and W-P antiwindup) on the design's reference,
-//       started with a raised-cosine ramp: the steady-state amplitude the loop needs, which is
-//       the only finite bound for nodes behind near-DC poles and the internal model;
-// times node_margin, rounded up to a power of two. Section gains must also fit the Q31 formats
-// (|value| < 4 for δ coefficients, < 256 for biquads): walking from the output back, a section
-// whose gain does not fit makes its input node coarser by the missing power of two; what is
-// left at the block input is taken by pure-gain sections (b0 = 2^k, k <= 7) at the front,
-// allowed only while the simulated input peak times node_margin stays below the input's full
-// scale divided by that gain (the internal model's input u_lin − u_d is ~1e-4 of the voltage
-// full scale, and its gain A_d(1)/Λ_d(1) ≈ 2e4 could not be held otherwise). The block outputs are
-// the controller's signals, whose full scales (ControllerScaling) are the smallest powers of two
-// that hold signal_margin times the simulated peaks, σ1 and σ2 (never below the defaults of
-// coefficients.hpp for position and error). Verification then runs the firmware's own
-// TrackingController<Q31> on the same loop and requires zero saturation counts.
+// nodes are O(1) too). The full scale of every internal node holds a BOUND, never only an
+// observed peak:
+//   (a) L1: where every pole upstream of the node (inside its block) is at least
+//       kL1PoleMargin inside the unit circle, the L1 (peak-to-peak) norm from the block input
+//       to the node times the input's bound. For the internal model the input u_lin − u_d is
+//       saturated at the voltage full scale, so the bound holds for every input the firmware
+//       can produce. For the θ blocks the input is ũ, bounded by the stated
+//       saturation_excess_bound_v (θ1's output u_d could not even hold θ1 times the voltage
+//       full scale). For K, e is clipped at the error full scale,
+//       but K's high-frequency gain times that already exceeds u_lin's full scale, so K uses
+//       the stated error bound error_bound_um (or the simulated error peak, if larger), and at
+//       least node_margin times the closed-loop bound (b). Full scale = 2^ceil(log2 bound).
+//   (b) CLOSED LOOP, for the nodes of K and of the internal model behind near-DC or
+//       unit-circle poles (no finite open-loop L1): in the robust and W-P modes with the
+//       nominal plant, Lemma 2 makes e = S (r − n) and u_lin = K e whether or not the actuator
+//       saturates, so every such node is T_r r + T_n n with T the stable linear closed loop
+//       (realized K and internal model, ZOH plant, computation delay). Its bound is the peak of
+//       T_r r for the stated reference (double-precision runs of the whole loop: a
+//       raised-cosine start and the firmware's linear start over min_linear_ramp_s, robust and
+//       W-P, with saturation) plus ||T_n||_1 · n_max, n_max = one encoder count +
+//       measurement_sigmas · the sensor noise RMS (any measurement perturbation of that size,
+//       of any spectrum). Full scale = 2^ceil(log2(node_margin · bound)).
+// The block outputs are the controller's signals, whose full scales (ControllerScaling) are the
+// smallest powers of two that hold signal_margin times the simulated peaks, σ1 and σ2 (never
+// below the defaults of coefficients.hpp for position and error).
+// GAINS: a section whose normalized coefficients do not fit the Q31 formats (|value| < 4 for δ
+// coefficients, < 256 for biquads), or whose biquad postShift costs its poles the root
+// tolerance, makes its OUTPUT node coarser by powers of two (walking from the input to the
+// output). Coarsening a node never overflows it; a node is never made finer than its bound.
+// If the last section (whose output is the block's signal) still does not fit, the block
+// cannot be scaled and realize throws. Verification then runs the firmware's own
+// TrackingController<Q31> on the loop (both starts, with the encoder's quantization and noise)
+// and requires zero saturation counts; design.json reports every node's bound, its kind and
+// the headroom full_scale / bound.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -76,24 +91,49 @@ struct RealizationInput {
   std::string design_name;        // symbol-safe name, e.g. "paper_50hz"
   std::string source_name;        // the design file's name (no directory)
   std::uint64_t source_hash = 0;  // FNV-1a 64 of the design file's bytes
+  // The position sensor (scaling rule (b) and the verification runs). Defaults: the paper's
+  // 1.2 nm linear encoder with 0.3 nm RMS noise (issue 5).
+  double sensor_resolution_m = 1.2e-9;
+  double sensor_noise_rms_m = 0.3e-9;
 };
 
 struct RealizationOptions {
   StructureTolerance tolerance;
-  double node_margin = 2.0;     // stated headroom of every internal Q31 node over its bound
+  double node_margin = 2.0;     // headroom of every closed-loop (b) Q31 node over its bound
   double signal_margin = 1.25;  // headroom of the controller's signals over their peaks
   double im_target_hz_f32 = 1e-3;
   double im_target_hz_q31 = 1e-4;
   double lemma2_band_fraction = 0.01;  // grid excludes |f − f0| < this · f0 (see lemma2 fields)
+  // Shortest linear start ramp of the reference the scaling holds for (the firmware's
+  // ReferenceConfig::ramp_samples default, 2000 samples at 20 kHz).
+  double min_linear_ramp_s = 0.1;
+  double measurement_sigmas = 6.0;  // n_max = one encoder count + this · noise RMS
+  // The largest tracking error |e| the loop is stated to run with: issue 5's largest target
+  // (table2-saturation, e_m <= 1.6 µm) with 25 % margin. K's nodes ahead of its near-DC poles
+  // hold their L1 norm times this (or times the simulated error peak, if larger); a larger
+  // error saturates a Q31 node, which the firmware counts and the supervisor latches.
+  double error_bound_um = 2.0;
+  // The largest actuator excess |ũ| = |u − u_m| the θ filters are scaled for (10 % of the
+  // paper's 0-10 V range; issue 5's table2-saturation asks sat[u]_m <= 0.08 V). θ's nodes hold
+  // their L1 norm times this (or times the simulated peak of ũ, if larger).
+  double saturation_excess_bound_v = 1.0;
+  // When a block's gains do not fit with these bounds, the bound is halved down to this floor
+  // (or to signal_margin times the simulated peak, if larger) and the bound used is reported
+  // (BlockReport::input_bound); below it realize throws.
+  double min_error_bound_um = 0.25;
+  double min_saturation_excess_bound_v = 0.125;
 };
 
 struct SectionReport {
-  SectionPlan plan;              // roots and the physical (firmware-unit) gain
-  int gain_log2 = 0;             // > 0: a pure-gain section of 2^gain_log2 (Q31 headroom)
-  double node_full_scale = 1.0;  // of this section's output node, in the block's plan units
-  double node_l1_bound = 0.0;    // (a), 0 when not applicable
-  double node_peak = 0.0;        // (b)
-  bool l1_applicable = false;
+  SectionPlan plan;                  // roots and the physical (firmware-unit) gain
+  int gain_log2 = 0;                 // > 0: a pure-gain section of 2^gain_log2 (not produced now)
+  double node_full_scale = 1.0;      // of this section's output node, in the block's plan units
+  double node_l1_bound = 0.0;        // (a), 0 when not applicable
+  double node_peak = 0.0;            // largest |node| over the double-precision reference runs
+  double node_measurement_l1 = 0.0;  // (b) ||T_n||_1 from the measurement (µm) to the node
+  double node_bound = 0.0;           // the bound the full scale holds: (a), or (b) peak + L1 n_max
+  bool l1_applicable = false;        // (a) applies; else (b) (K and internal model)
+  bool block_output = false;         // the node is the block's signal (ControllerScaling)
   SectionChoice f32;
   SectionChoice q31;
   double noise_gain_f32 = 0.0;  // H2 from an injection at this output to the block output
@@ -105,6 +145,7 @@ struct BlockReport {
   std::string input_signal;
   std::string output_signal;
   double input_full_scale = 1.0;  // firmware units (µm or V)
+  double input_bound = 0.0;       // the input bound rule (a) holds (error, ũ; u_lin − u_d: its FS)
   double output_full_scale = 1.0;
   CleanZpk model;  // firmware units, in the stored form (z·θ for θ blocks)
   std::vector<SectionReport> sections;
