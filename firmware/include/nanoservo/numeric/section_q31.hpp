@@ -57,6 +57,11 @@ struct PreparedSectionQ31 {
   std::int64_t clip_low = 0;
   std::int64_t clip_high = 0;
   std::int64_t state_scale = 0;
+  // kBiquad on 64-bit hosts: the output round(Y / 2^32) computed from the clamped accumulator,
+  // (acc + 2^(28 - postShift)) >> (29 - postShift), which is the same value (Y = acc *
+  // 2^(postShift + 3) and postShift <= 8 < 29) without the multiply on the input-output path.
+  std::int64_t output_half_lsb = 0;
+  std::uint8_t output_shift = 0;
   std::int64_t w1 = 0;  // Y1 (biquad) or S1 (δ)
   std::int64_t w2 = 0;  // Y2 (biquad) or S2 (δ)
   std::int32_t x1 = 0;
@@ -74,6 +79,8 @@ constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
     p.clip_low = -clip;
     p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
     p.state_scale = std::int64_t{1} << (post_shift + 3);
+    p.output_half_lsb = std::int64_t{1} << (28 - post_shift);
+    p.output_shift = static_cast<std::uint8_t>(29 - post_shift);
     return p;
   }
   std::array<std::int32_t, 5> m = s.mantissa;
@@ -102,12 +109,15 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
 [[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31& s,
                                                                   std::int32_t x,
                                                                   std::uint32_t& saturations) {
-  // Two exact 62-bit products sum without overflow, so the /4 is applied per pair.
-  const std::int64_t feedforward =
+  // Two exact 62-bit products sum without overflow, so the /4 is applied per pair. The terms
+  // that do not depend on x are summed first (integer sums below 2^62, so the order does not
+  // change the value): only b0 x lies on the path from the input to the output.
+  const std::int64_t past = ((static_cast<std::int64_t>(s.m[2]) * s.x2) >> 2) -
+                            (mul_32x64_floor<32>(s.m[3], s.w1) >> 2) -
+                            (mul_32x64_floor<32>(s.m[4], s.w2) >> 2);
+  const std::int64_t acc =
       ((static_cast<std::int64_t>(s.m[0]) * x + static_cast<std::int64_t>(s.m[1]) * s.x1) >> 2) +
-      ((static_cast<std::int64_t>(s.m[2]) * s.x2) >> 2);
-  const std::int64_t acc = feedforward - (mul_32x64_floor<32>(s.m[3], s.w1) >> 2) -
-                           (mul_32x64_floor<32>(s.m[4], s.w2) >> 2);
+      past;
   // The top of the clip range leaves room for the rounding bias, so the rounded output never
   // exceeds INT32_MAX and Y + 2^31 never overflows.
   const std::int64_t clipped = clamp64(acc, s.clip_low, s.clip_high);
@@ -118,6 +128,10 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   // Y = clipped * 2^(postShift + 3), exact; as a multiply it costs two instructions on the MCU.
   const std::int64_t y = clipped * s.state_scale;
   s.w1 = y;
+  if constexpr (kNative64BitShift) {
+    const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
+    return static_cast<std::int32_t>((clipped + bias) >> s.output_shift);
+  }
   // Q31 output = Y / 2^32 rounded: the high word of Y + 2^31 (or of Y for truncation).
   const std::uint64_t rounded =
       static_cast<std::uint64_t>(y) + (kRounding == Q31Rounding::kNearest ? 0x80000000U : 0U);

@@ -46,6 +46,9 @@ inline constexpr bool kHostConditionalSelect = true;
 #else
 inline constexpr bool kHostConditionalSelect = false;
 #endif
+// A 64-bit shift by a run-time count is one instruction on these hosts (a libcall or a
+// branch-free sequence of about eight on the MCU), so kernels may prefer it to a multiply.
+inline constexpr bool kNative64BitShift = kHostConditionalSelect;
 
 constexpr std::int64_t min64(std::int64_t a, std::int64_t b) {
   if constexpr (kHostConditionalSelect) return a < b ? a : b;
