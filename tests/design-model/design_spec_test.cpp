@@ -46,7 +46,8 @@ TEST(DesignSpec, Paper5HzDiffersOnlyInTheReference) {
 }
 
 // The robust design files restate the same paper data; only the name and the stabilizer mode
-// (with its margin and fit order) differ.
+// (with its margin and fit order) differ, and paper-50hz's harmonic weight (harmonic_gain),
+// which the robust 50 Hz design cannot carry through Q31 realization yet.
 TEST(DesignSpec, RobustFilesAreThePaperDataInRobustMode) {
   for (const std::string hz : {"50hz", "5hz"}) {
     const std::string dir = std::string(NANOSERVO_DESIGNS_DIR) + "/";
@@ -169,8 +170,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"robust fit sections", "robust_zeta = 0.25",
                  "robust_zeta = 0.25\nrobust_fit_sections = 4",
                  "[stabilizer] robust_fit_sections: must be between 1 and 3"},
-        BadInput{"harmonic gain negative", "robust_zeta = 0.25",
-                 "robust_zeta = 0.25\nharmonic_gain = -1.0",
+        BadInput{"harmonic gain negative", "harmonic_gain = 1.0", "harmonic_gain = -1.0",
                  "[stabilizer] harmonic_gain: must be in [0, 100]"},
         BadInput{"robust fit sections real", "robust_zeta = 0.25",
                  "robust_zeta = 0.25\nrobust_fit_sections = 2.0",

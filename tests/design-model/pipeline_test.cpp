@@ -40,9 +40,19 @@ void expect_verified(const DesignResult& r) {
   EXPECT_TRUE(std::isfinite(r.noise.dac_rms_v_per_lsb));
 }
 
+// Issue 3: the shipped paper-weight loop is at least as good as the loop the paper intended (the
+// printed K with its right-half-plane zero pair moved into the left half plane: ‖S‖∞ 2.07-2.17,
+// |S(j2ω0)| ≈ 0.111, |S(j3ω0)| ≈ 0.253), measured on the discrete loop with the delay.
+void expect_paper_loop_shape(const DesignResult& r) {
+  EXPECT_LE(r.loop.max_sensitivity, 2.2);
+  EXPECT_LE(r.loop.s_at_2f, 0.12);
+  EXPECT_LE(r.loop.s_at_3f, 0.26);
+}
+
 TEST(Pipeline, Paper50HzShipsAVerifiedDesign) {
   const DesignResult r = design("paper-50hz.toml");
   expect_verified(r);
+  expect_paper_loop_shape(r);
   std::printf(
       "paper-50hz: %s%s; slowest %.2f rad/s, |S|max %.3f @ %.0f Hz, BW %.0f Hz, GM %.2f dB,"
       " PM %.1f deg, |S(2f)| %.4f, |S(3f)| %.4f, noise %.3e V/LSB, |C(10k)| %.3e,"
@@ -60,7 +70,7 @@ TEST(Pipeline, Paper50HzShipsAVerifiedDesign) {
     EXPECT_FALSE(r.rejected_hinf_reason.empty());
   }
   // NOTES §7, an honest negative result: the paper weights ask for no robustness, and the
-  // paper-mode design does not hold the 0-200 g set (measured 85 g; 5 g grid steps).
+  // paper-mode design does not hold the 0-200 g set (measured 110 g; 5 g grid steps).
   EXPECT_GE(r.robustness.max_stable_load_kg, 0.0);
   EXPECT_LT(r.robustness.max_stable_load_kg, 0.2);
   EXPECT_FALSE(r.robustness.certified);
@@ -70,6 +80,7 @@ TEST(Pipeline, Paper50HzShipsAVerifiedDesign) {
 TEST(Pipeline, Paper5HzShipsAVerifiedDesign) {
   const DesignResult r = design("paper-5hz.toml");
   expect_verified(r);
+  expect_paper_loop_shape(r);
   std::printf(
       "paper-5hz: %s%s; slowest %.2f rad/s, |S|max %.3f, BW %.0f Hz, |S(2f)| %.4g, "
       "|S(3f)| %.4g, max load %.0f g\n",

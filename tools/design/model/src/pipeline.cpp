@@ -87,6 +87,8 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   in.reference_frequency_hz = spec.reference.frequency_hz;
   in.reference_amplitude_m = spec.reference.amplitude_m;
   in.reference_offset_m = spec.reference.offset_m;
+  in.sensor_resolution_m = spec.sensor.resolution_m;
+  in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
   in.design_name = r.symbol;
   in.source_name = spec.source_name;
   in.source_hash = spec.source_hash;
