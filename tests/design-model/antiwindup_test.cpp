@@ -111,11 +111,6 @@ TEST(Antiwindup, ThetaMatchesThePrintedCoefficients) {
   ASSERT_EQ(cmp.denominator.size(), 6u);
   std::printf("theta comparison: max relative difference %.3e\n", cmp.max_relative_difference);
   EXPECT_LT(cmp.max_relative_difference, 5e-3);
-  // And a wrong sign convention would not pass: θ1 with (Λ + A) instead of Λ differs at once.
-  EXPECT_GT(std::abs(aw.theta1.frequency_response(10.0) /
-                     (3.78 / ((1.0 + 1.0 / (200 * M_PI) * std::complex<double>(0, 10)) *
-                              (1.0 + 1.0 / (400 * M_PI) * std::complex<double>(0, 10))))),
-            0.0);
 }
 
 }  // namespace
