@@ -13,15 +13,13 @@ target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flag
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons
-# are in the issue notes: fig12-5hz e_m 33 nm > 5 nm (the encoder's 1.2 nm steps put ~3 mV RMS
-# on the DAC command through C; at the 5 Hz reference minimum r = 0 the command is only 0.4 mV
-# above σ1 = 0 V, so the clipped noise lifts the mean drive by ~2 mV = ~30 nm; with the amplitude
-# 0.1 µm smaller both formats give 0.6 nm), table1-5hz Q31 e_m 27.4 nm vs f32 24.3 nm (the same
-# σ1 events; f32 alone ranges 24-30 nm over noise seeds), table1-50hz L2 166 nm > 160 nm, and
-# without antiwindup the table2 loop settles into a bounded orbit instead of diverging (Fig. 17
-# not reproduced). The 5 Hz Q31 accumulator-saturation fault at t = 10 ms is fixed (realize).
+# are in the issue notes: table1-5hz Q31 e_m 27.4 nm vs f32 24.3 nm (a max statistic set at
+# the reference minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise
+# seeds 1-8 f32 gives 24-40 nm and Q31 24-37 nm, mean Q31/f32 0.96, sim/README.md), table1-50hz
+# L2 166 nm > 160 nm, and without antiwindup the table2 loop settles into a bounded orbit
+# instead of diverging (Fig. 17 not reproduced). The 5 Hz Q31 accumulator-saturation fault at
+# t = 10 ms is fixed (realize).
 set(sim_known_shortfalls
-  TrackingTargets.Fig12At5HzWithoutHysteresis
   TrackingTargets.TableOneAt50HzRobust
   TrackingTargets.TableOneAt5HzQ31MatchesF32
   TrackingTargets.TableTwoWithoutAntiwindupDiverges)

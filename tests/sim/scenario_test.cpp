@@ -107,6 +107,19 @@ TEST(Scenario, WrongTypesAndValuesAreRejected) {
             "bad.toml: [case] label: duplicate 'a'");
 }
 
+// 1 pm is the finest count (an ideal sensor, fig12-*); a finer one overflows the travel range.
+TEST(Scenario, SensorResolutionBelowOnePicometreIsRejected) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\nresolution_nm = 0\n"),
+            "bad.toml: [sensor] resolution_nm: must be positive, got 0");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\nresolution_nm = 0.0001\n"),
+            "bad.toml: [sensor] resolution_nm: must be at least 0.001 nm (the 32-bit count must "
+            "span the travel), got 0.0001");
+  EXPECT_DOUBLE_EQ(
+      parse_scenario(std::string(kMinimal) + "[sensor]\nresolution_nm = 0.001\n", "ok.toml")
+          .sensor.resolution_nm,
+      0.001);
+}
+
 TEST(Scenario, SyntaxErrorNamesLine) {
   const std::string e = error_of(std::string(kMinimal) + "[run\n");
   EXPECT_EQ(e.rfind("bad.toml:2:", 0), 0U) << e;

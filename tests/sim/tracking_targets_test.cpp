@@ -5,8 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "controller_source.hpp"
 #include "run.hpp"
@@ -18,13 +22,15 @@ namespace {
 struct Outcome {
   Metrics f32;
   Metrics q31;
+  std::vector<TraceRow> f32_trace;  // filled only when asked for (keep_trace)
+  std::vector<TraceRow> q31_trace;
 };
 
 // Runs `scenario` (its first case, or the case labelled `case_label`) in both formats; skips
 // when this build has no generated design.
-std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
-                                const std::string& stage = "", const std::string& case_label = "") {
-  const Scenario scenario = load_scenario(name);
+std::optional<Outcome> run_both(const Scenario& scenario, const std::string& aw,
+                                const std::string& stage = "", const std::string& case_label = "",
+                                bool keep_trace = false) {
   ControllerSet controllers;
   try {
     controllers = builtin_controller(scenario.controller);
@@ -36,7 +42,7 @@ std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
   if (!case_label.empty()) {
     const auto it = std::find_if(cases.begin(), cases.end(),
                                  [&](const CaseSpec& c) { return c.label == case_label; });
-    if (it == cases.end()) ADD_FAILURE() << name << " has no case " << case_label;
+    if (it == cases.end()) ADD_FAILURE() << scenario.name << " has no case " << case_label;
     if (it != cases.end()) selected = *it;
   }
   Outcome out;
@@ -45,16 +51,23 @@ std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
     request.aw = aw;
     request.numeric = numeric;
     request.stage_preset = stage;
-    request.keep_trace = false;
-    const RunResult r = run_case(scenario, selected, request, controllers);
-    std::printf("%s [%s] aw=%s %s stage=%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n", name.c_str(),
-                selected.label.c_str(), aw.c_str(), numeric.c_str(), r.stage.preset.c_str(), r.metrics.e_m_nm,
-                r.metrics.l2_nm, r.metrics.sat_u_m_v, r.metrics.diverged ? ", DIVERGED " : "",
-                r.metrics.divergence.c_str(),
+    request.keep_trace = keep_trace;
+    RunResult r = run_case(scenario, selected, request, controllers);
+    std::printf("%s [%s] aw=%s %s stage=%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n",
+                scenario.name.c_str(), selected.label.c_str(), aw.c_str(), numeric.c_str(),
+                r.stage.preset.c_str(), r.metrics.e_m_nm, r.metrics.l2_nm, r.metrics.sat_u_m_v,
+                r.metrics.diverged ? ", DIVERGED " : "", r.metrics.divergence.c_str(),
                 r.metrics.fault.empty() ? "" : (", fault " + r.metrics.fault).c_str());
-    (numeric == std::string("f32") ? out.f32 : out.q31) = r.metrics;
+    const bool f32 = numeric == std::string("f32");
+    (f32 ? out.f32 : out.q31) = r.metrics;
+    (f32 ? out.f32_trace : out.q31_trace) = std::move(r.trace);
   }
   return out;
+}
+
+std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
+                                const std::string& stage = "", const std::string& case_label = "") {
+  return run_both(load_scenario(name), aw, stage, case_label);
 }
 
 #define RUN_OR_SKIP(var, ...)                                                          \
@@ -91,6 +104,68 @@ TEST(TrackingTargets, Fig12At5HzWithoutHysteresis) {
   expect_q31_close(o);
 }
 
+// Fig. 12 with the paper's 1.2 nm encoder in place of the scenarios' ideal sensor.
+Scenario with_encoder(const std::string& name) {
+  Scenario s = load_scenario(name);
+  s.sensor.resolution_nm = 1.2;
+  return s;
+}
+
+// The reference loop's 0.5 nm (NOTES §8, 50 Hz, hysteresis off) was computed with this
+// encoder; at 50 Hz the target holds with it too.
+TEST(TrackingTargets, Fig12At50HzWithTheEncoder) {
+  RUN_OR_SKIP(o, with_encoder("fig12-50hz"), "robust");
+  expect_tracks(o.f32, 5.0, 0.0, "f32");
+  expect_tracks(o.q31, 5.0, 0.0, "q31");
+  expect_q31_close(o);
+}
+
+// Why fig12-5hz misses 5 nm with the encoder (33 nm f32, 31 nm Q31). The reference minimum
+// r = 0 needs u only 0.4 mV above σ1 = 0 V (the a2·r'' term of G⁻¹), while the encoder's
+// 1.2 nm steps reach the command through C's high-frequency gain as about 3 mV RMS: u clips
+// at σ1 at every minimum, the clipped noise lifts the mean drive, and e_m is set there.
+// Asserted: u clips only at the minimum (r < 0.5 µm; the DC gain of 14.6 µm/V leaves 34 mV of
+// headroom there, ten times the noise); the largest |e| lies there; away from it (r > 1 µm)
+// the 5 nm target holds; and with the minimum lifted by 0.2 µm (14 mV of headroom) nothing
+// clips and e_m ≤ 5 nm in both formats.
+TEST(TrackingTargets, Fig12At5HzWithTheEncoderClipsOnlyAtTheReferenceMinimum) {
+  const Scenario scenario = with_encoder("fig12-5hz");
+  RUN_OR_SKIP(o, scenario, "robust", "", "", true);
+  const double t_end = scenario.t0_s + scenario.tf_s;
+  for (const auto& [trace, numeric] :
+       {std::pair{&o.f32_trace, "f32"}, std::pair{&o.q31_trace, "q31"}}) {
+    int clipped = 0;
+    double r_clipped_max_um = 0.0;
+    TraceRow worst{};
+    double e_away_max_um = 0.0;
+    for (const TraceRow& row : *trace) {
+      if (row.t < scenario.t0_s || row.t > t_end) continue;
+      if (row.u < scenario.actuator.sigma1_v) {
+        ++clipped;
+        r_clipped_max_um = std::max(r_clipped_max_um, row.r);
+      }
+      if (std::abs(row.e) > std::abs(worst.e)) worst = row;
+      if (row.r > 1.0) e_away_max_um = std::max(e_away_max_um, std::abs(row.e));
+    }
+    std::printf(
+        "%s: %d clipped samples, at r <= %.3f um; max |e| %.1f nm at r = %.3f um; "
+        "max |e| at r > 1 um %.2f nm\n",
+        numeric, clipped, r_clipped_max_um, std::abs(worst.e) * 1e3, worst.r, e_away_max_um * 1e3);
+    EXPECT_GT(clipped, 0) << numeric;
+    EXPECT_LT(r_clipped_max_um, 0.5) << numeric;
+    EXPECT_LT(worst.r, 0.5) << numeric;
+    EXPECT_LE(e_away_max_um * 1e3, 5.0) << numeric;
+  }
+  Scenario lifted = scenario;
+  lifted.reference.amplitude_um -= 0.2;
+  RUN_OR_SKIP(l, lifted, "robust");
+  for (const auto& [m, numeric] : {std::pair{l.f32, "f32"}, std::pair{l.q31, "q31"}}) {
+    expect_tracks(m, 5.0, 0.0, numeric);
+    EXPECT_EQ(m.sat_u_m_v, 0.0) << numeric;
+  }
+  expect_q31_close(l);
+}
+
 TEST(TrackingTargets, TableOneAt50HzRobust) {
   RUN_OR_SKIP(o, "table1-50hz", "robust");
   expect_tracks(o.f32, 450.0, 160.0, "f32");
@@ -106,8 +181,11 @@ TEST(TrackingTargets, TableOneAt5HzRobust) {
 
 // Issue 5's Q31-within-10 %-of-f32 rule for table1-5hz on its own, so the targets above guard
 // the Q31 table (it latched a saturation fault at t = 10 ms until session 2) while this stays
-// a known shortfall: e_m here is set by a few samples where the encoder-driven DAC noise
-// crosses σ1 = 0 at the reference minimum, and those events differ between the formats.
+// a known shortfall. e_m here is the largest of five reference minima, where the encoder-driven
+// DAC noise clips at σ1 = 0 V (the mechanism Fig12At5HzWithTheEncoder* asserts); which minimum
+// gets the worst clip pattern differs between the formats. Same noise seed in both: over seeds
+// 1-8, f32 gives 24-40 nm and Q31 24-37 nm (mean Q31/f32 0.96, Q31 higher for four seeds,
+// lower for four), so no format is worse; the rule on one max sample fails either way.
 TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32) {
   RUN_OR_SKIP(o, "table1-5hz", "robust");
   expect_q31_close(o);
@@ -133,6 +211,22 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
     EXPECT_LE(m.sat_u_m_v, 1.1 * w.sat_u_m_v + 1e-4) << numeric;  // 0.1 mV: ~10 DAC LSB
   }
   expect_q31_close(robust);
+}
+
+// Fig. 19 with the robust-mode stabilizer (paper_50hz_robust, certified stable over 0-200 g):
+// robust AW holds Table II's bounds at no load, half and full load, in both formats. The
+// paper-mode design loses the linear loop itself near 85 g, so only this design can carry the
+// paper's 200 g claim.
+TEST(TrackingTargets, Fig19RobustDesignHoldsTableTwoBoundsUpTo200g) {
+  for (const std::string load : {"0g", "100g", "200g"}) {
+    SCOPED_TRACE(load);
+    RUN_OR_SKIP(o, "fig19-load-robust-design", "robust", "", load);
+    for (const auto& [m, numeric] : {std::pair{o.f32, "f32"}, std::pair{o.q31, "q31"}}) {
+      expect_tracks(m, 1600.0, 400.0, numeric);
+      EXPECT_LE(m.sat_u_m_v, 0.08) << numeric;
+    }
+    expect_q31_close(o);
+  }
 }
 
 // Issue 5's Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in

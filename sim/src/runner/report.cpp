@@ -191,7 +191,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
         "(each run's `metrics.json`; all of them in `all.json`). Controller: "
      << (options.controller_dir ? options.controller_dir->string() + "/controller.bin"
                                 : std::string("the generated paper_50hz / paper_5hz headers"))
-     << ". 20 kHz, 20-bit DAC over 0–10 V, 1.2 nm encoder with 0.3 nm RMS noise (none in Fig. 12), "
+     << ". 20 kHz, 20-bit DAC over 0–10 V, 1.2 nm encoder with 0.3 nm RMS noise (Fig. 12: an ideal "
+        "1 pm sensor, no noise), "
         "one-sample computation delay, window t0 = 1 s, T_f = 1 s. The tracking error is the true "
         "stage position against r (sensor noise and quantization excluded).\n\n";
 

@@ -104,6 +104,22 @@ LoopSignals<double> physical(const LoopSignals<typename Format::Sample>& s,
   return out;
 }
 
+// The supervisor's limits are in encoder counts, its defaults for the 1.2 nm encoder; a
+// scenario with another resolution keeps their physical values (travel -5 ... 120 um, a jump
+// of 2.4 um per sample).
+supervisor::SupervisorConfig supervisor_for_resolution(double resolution_nm) {
+  constexpr double kDefaultResolutionNm = 1.2;
+  const double scale = kDefaultResolutionNm / resolution_nm;
+  supervisor::SupervisorConfig c;
+  c.travel_min_counts =
+      static_cast<std::int32_t>(std::llround(static_cast<double>(c.travel_min_counts) * scale));
+  c.travel_max_counts =
+      static_cast<std::int32_t>(std::llround(static_cast<double>(c.travel_max_counts) * scale));
+  c.max_encoder_step_counts = static_cast<std::uint32_t>(
+      std::llround(static_cast<double>(c.max_encoder_step_counts) * scale));
+  return c;
+}
+
 // The coefficients as the firmware receives them: a blob (controller.bin format), with the
 // scenario's actuator bounds, through ServoApp::load_coefficients.
 std::vector<std::byte> scenario_blob(const ControllerSet& set, const Scenario& scenario) {
@@ -140,6 +156,7 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
 
   app::ServoConfig config;
   config.um_per_count = static_cast<float>(scenario.sensor.resolution_nm * 1e-3);
+  config.supervisor = supervisor_for_resolution(scenario.sensor.resolution_nm);
   config.zero_count = 0;  // homed: count 0 at rest with 0 V (plant_setup.encoder.zero_offset_m)
   config.dac_full_scale_v = static_cast<float>(plant_setup.dac.span_v);
   config.latch = scenario.actuator.computation_delay ? app::LatchTiming::kNextTick

@@ -92,6 +92,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (auto sensor = top.optional_table("sensor")) {
     SensorSpec& e = s.sensor;
     e.resolution_nm = sensor->positive_or("resolution_nm", e.resolution_nm);
+    // A finer count models an ideal sensor (fig12); below 1 pm the travel would no longer fit
+    // the firmware's count range (Q31 position clamps at 2^30 counts).
+    if (e.resolution_nm < kFinestResolutionNm) {
+      sensor->fail("resolution_nm", "must be at least " + format_number(kFinestResolutionNm) +
+                                        " nm (the 32-bit count must span the travel), got " +
+                                        format_number(e.resolution_nm));
+    }
     e.noise_rms_nm = sensor->non_negative_or("noise_rms_nm", e.noise_rms_nm);
     e.seed = static_cast<std::uint64_t>(sensor->integer_or("seed", 0, 1LL << 62, 1));
     e.jump_at_s = sensor->optional_non_negative("jump_at_s");

@@ -38,8 +38,13 @@ struct ActuatorSpec {
   bool computation_delay = true;
 };
 
+// The finest encoder count a scenario may ask for: 1 pm, an ideal sensor for the controller
+// (f32 resolves about 7.6 pm at 100 um; the 1.2 nm encoder's quantization is 1200 times
+// coarser) while 120 um of travel stays below 2^30 counts.
+inline constexpr double kFinestResolutionNm = 0.001;
+
 struct SensorSpec {
-  double resolution_nm = 1.2;
+  double resolution_nm = 1.2;  // encoder count; the MicroE encoder of the paper
   double noise_rms_nm = 0.3;
   std::uint64_t seed = 1;
   std::optional<double> jump_at_s;
