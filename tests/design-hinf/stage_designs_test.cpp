@@ -105,6 +105,24 @@ TEST(StageDesigns, HarmonicChannelLowersTheSensitivityAtTheHarmonics) {
       h.nominal.controller_max_gain_above_2khz, h.synthesis.gamma);
 }
 
+// At 5 Hz the harmonic terms would need ζh ≥ 1.25/(τmax·2ω0) ≈ 0.99 to decay within the slowest
+// mode allowed (a lightly damped weight pole becomes a closed-loop pole: with ζh = 0.1 the
+// loop's slowest mode was −8.9 rad/s, τ = 112 ms); such a term is not selective and is dropped.
+// So harmonic_gain changes nothing at 5 Hz, and the loop keeps τ ≤ 20 ms.
+TEST(StageDesigns, HarmonicTermsTooSlowForTheTimeConstantRuleAreDropped) {
+  const PaperData p;
+  StageDesignSettings s;
+  s.harmonic_gain = 1.0;
+  const double w0 = 2.0 * std::numbers::pi * 5.0;
+  EXPECT_FALSE(stage_spec(p.plant, w0, kT, p.w1, p.w2, s).harmonic_weight.has_value());
+  const StageDesign h = design_stage_stabilizer(p.plant, w0, kT, p.w1, p.w2, s);
+  ASSERT_TRUE(h.synthesis.ok) << h.synthesis.reason;
+  EXPECT_LE(h.nominal.slowest_time_constant_s, 0.020);
+  EXPECT_EQ(h.synthesis.gamma, design(5.0, Mode::kPaper).synthesis.gamma);
+  // At 50 Hz both terms stay (ζh kω0 = 62.8 and 94.2 rad/s ≥ 62.5 rad/s).
+  EXPECT_TRUE(stage_spec(p.plant, 10.0 * w0, kT, p.w1, p.w2, s).harmonic_weight.has_value());
+}
+
 // The robust mode: W_Δ from the set, c iterated to (1 + m)·γ. The synthesis bound is exactly
 // 1/(1 + m) by construction (γ = c/(1 + m)); the discrete certificate against the unfitted
 // envelope differs from it by the fit's overbound (≥ 1.01) and by continuous-vs-discrete T.

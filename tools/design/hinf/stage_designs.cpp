@@ -1,5 +1,6 @@
 #include "nanoservo/design/hinf/stage_designs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -54,13 +55,23 @@ MixedSensitivitySpec stage_spec(const lti::TransferFunction& plant, double omega
   if (settings.w3 > 0.0) s.w3 = lti::TransferFunction::constant(settings.w3);
   if (settings.harmonic_gain > 0.0) {
     lti::TransferFunction wh = lti::TransferFunction::constant(0.0);
+    // Mixed sensitivity places closed-loop poles at the weight's lightly damped poles (as it
+    // does at the internal model's, NOTES §7), so each harmonic term decays at least 1.25×
+    // faster than the slowest mode allowed. Where that needs ζh > 0.5 the term is no longer
+    // selective (low references: the harmonics sit where W1 already keeps S small) and is left
+    // out rather than turned into a broadband weight.
+    const double min_decay_rad_s = 1.25 / settings.max_time_constant_s;
+    bool any = false;
     for (const int k : {2, 3}) {
       const double wk = k * omega0;
+      const double decay = std::max(settings.harmonic_zeta * wk, min_decay_rad_s);
+      if (decay > 0.5 * wk) continue;
       const double gk = settings.harmonic_gain * std::abs(w1.frequency_response(wk));
-      const double c = 2.0 * settings.harmonic_zeta * wk;
+      const double c = 2.0 * decay;
       wh = wh + lti::TransferFunction::continuous_descending({gk * c, 0.0}, {1.0, c, wk * wk});
+      any = true;
     }
-    s.harmonic_weight = wh;
+    if (any) s.harmonic_weight = wh;
   }
   s.input_disturbance_weight = settings.rho;
   s.control_regularization = settings.epsilon;

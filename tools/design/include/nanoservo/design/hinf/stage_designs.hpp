@@ -49,7 +49,9 @@ struct StageDesignSettings {
   int max_rho_doublings = 5;
   // > 0: the channel W_h S with W_h = Σ_{k=2,3} g_k 2ζh kω0 s/(s² + 2ζh kω0 s + (kω0)²),
   // g_k = harmonic_gain·|W1(jkω0)|: asks the synthesis for |S(kω0)| ≤ γ/(harmonic_gain·|W1|) at
-  // the hysteresis harmonics (NOTES §8). Off by default (the paper designs do not use it).
+  // the hysteresis harmonics (NOTES §8). Each term decays at ≥ max(ζh kω0, 1.25/τmax) and is
+  // dropped where that exceeds 0.5 kω0 (stage_designs.cpp). Off by default; paper-50hz.toml
+  // sets 1.
   double harmonic_gain = 0.0;
   double harmonic_zeta = 0.1;
 };
