@@ -215,8 +215,8 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
 
 // Fig. 19 with the robust-mode stabilizer (paper_50hz_robust, certified stable over 0-200 g):
 // robust AW holds Table II's bounds at no load, half and full load, in both formats. The
-// paper-mode design loses the linear loop itself near 85 g, so only this design can carry the
-// paper's 200 g claim.
+// paper-mode design loses the linear loop itself above about 110 g (design.json
+// robustness.max_stable_load_kg), so only this design can carry the paper's 200 g claim.
 TEST(TrackingTargets, Fig19RobustDesignHoldsTableTwoBoundsUpTo200g) {
   for (const std::string load : {"0g", "100g", "200g"}) {
     SCOPED_TRACE(load);
@@ -232,8 +232,8 @@ TEST(TrackingTargets, Fig19RobustDesignHoldsTableTwoBoundsUpTo200g) {
 // Issue 5's Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in
 // table2-saturation, and the perturbed stages of Figs. 14 and 19 where the loop still holds
 // its bounds (the nominal cases of both sweeps are table2-saturation itself). Cases where the
-// linear loop is unstable (r0.90, loads of 100 g and more: design.json max_stable_load_g is
-// about 85 g) stop on a fault in both formats and have no figure to compare.
+// linear loop is unstable (r0.90, loads of 125 g and more: design.json max_stable_load_kg is
+// 0.110) stop on a fault in both formats and have no figure to compare.
 void expect_both_hold_and_match(const Outcome& o) {
   for (const Metrics* m : {&o.f32, &o.q31}) {
     EXPECT_FALSE(m->diverged) << m->divergence;
