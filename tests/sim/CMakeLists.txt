@@ -15,12 +15,11 @@ target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flag
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons
 # are in the issue notes: table1-5hz Q31 e_m 27.4 nm vs f32 24.3 nm (a max statistic set at
 # the reference minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise
-# seeds 1-8 f32 gives 24-40 nm and Q31 24-37 nm, mean Q31/f32 0.96, sim/README.md), table1-50hz
-# L2 166 nm > 160 nm, and without antiwindup the table2 loop settles into a bounded orbit
+# seeds 1-8 f32 gives 24-40 nm and Q31 24-37 nm, mean Q31/f32 0.96, sim/README.md), and without
+# antiwindup the table2 loop settles into a bounded orbit
 # instead of diverging (Fig. 17 not reproduced). The 5 Hz Q31 accumulator-saturation fault at
 # t = 10 ms is fixed (realize).
 set(sim_known_shortfalls
-  TrackingTargets.TableOneAt50HzRobust
   TrackingTargets.TableOneAt5HzQ31MatchesF32
   TrackingTargets.TableTwoWithoutAntiwindupDiverges)
 list(JOIN sim_known_shortfalls ":" sim_known_shortfall_filter)
