@@ -86,6 +86,11 @@ TEST_P(DesignGrid, ShipsAVerifiedDesignOrRefusesWithAReason) {
     const std::string message = refused.what();
     std::printf("[grid] r=%.1f f=%g Hz fs=%g: REFUSED %s\n", c.resonance_scale, c.reference_hz,
                 c.rate_hz, message.c_str());
+    // The 50 and 200 Hz cases were refused only for Q31 realization of K (a near-DC section at
+    // a normalized gain of 4 or more after its pole pair was split); realize appends a gain
+    // section for that now, so they must ship.
+    EXPECT_NE(c.reference_hz, 50.0) << "must ship: " << message;
+    EXPECT_NE(c.reference_hz, 200.0) << "must ship: " << message;
     EXPECT_EQ(message.rfind("grid.toml: ", 0), 0u) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_GT(message.size(), 30u) << "a reason, not just a word: " << message;

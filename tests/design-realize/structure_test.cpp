@@ -108,5 +108,53 @@ TEST(RealizeStructure, InternalModelAsBiquadWouldMissTheTarget) {
   EXPECT_GT(std::abs(realized - 50.0), 1e-3);
 }
 
+// One pole at z = 1 − 2e-7 (K's integrator-like pole at 50 kHz after a near-DC pair was split)
+// with a complex zero pair near 52 Hz, as the design grid's H∞ K at 50 Hz / 50 kHz has it.
+SectionPlan near_dc_pole_with_zero_pair(double gain) {
+  SectionPlan s;
+  s.poles = {Complex(1.0 - 2e-7, 0.0)};
+  s.zeros = {Complex(0.9984568, 0.0064792), Complex(0.9984568, -0.0064792)};
+  s.gain = gain;
+  return s;
+}
+
+TEST(RealizeStructure, DirectFormFailureFallsBackToADeltaSection) {
+  const SectionPlan s = near_dc_pole_with_zero_pair(1.0);
+  // Direct form Q31: b1 ≈ −2 needs postShift 1, so a1 ≈ −1 has an absolute step of 2^-30 and
+  // 1 − p = 2e-7 keeps at best (2^-31 / 2e-7) ≈ 2e-3 relative: worse than the 1e-4 bound unless
+  // the rounding happens to land close.
+  const SectionChoice biquad = evaluate_structure(s, SectionKind::kBiquad, Format::kQ31, {});
+  ASSERT_FALSE(biquad.meets) << biquad.pole_error;
+  EXPECT_GT(biquad.pole_error, StructureTolerance{}.pole);
+  EXPECT_LE(biquad.pole_error, 0x1p-31 / 2e-7 * 1.01);
+  // The δ2 section stores c0 = ε and c1 = 1 + ε with their own exponents: the small root
+  // −c0/c1 carries at most the two coefficients' relative rounding, 2 · 2^-31.
+  const SectionChoice chosen = choose_structure(s, Format::kQ31, {});
+  EXPECT_TRUE(chosen.meets) << chosen.failure;
+  EXPECT_EQ(chosen.kind, SectionKind::kDelta2);
+  EXPECT_LE(chosen.pole_error, 2.0 * kQ31Unit * 1.01);
+  EXPECT_LE(chosen.zero_error, StructureTolerance{}.zero);
+}
+
+TEST(RealizeStructure, SectionNoStructureHoldsIsRefusedWithTheReason) {
+  // Normalized gain 4: d2 = 4 is outside the δ formats (|c| < 4), and the biquad needs
+  // postShift 3 (b0 = 4), leaving 1 − p only 2^-29 / 2e-7 ≈ 1 % (> 1e-4).
+  const SectionPlan s = near_dc_pole_with_zero_pair(4.0);
+  const SectionChoice c = choose_structure(s, Format::kQ31, {});
+  EXPECT_FALSE(c.meets);
+  EXPECT_EQ(c.q31.kind, SectionKind::kBiquad);  // the most accurate candidate is kept
+  EXPECT_EQ(c.q31.exponent[0], 3);
+  EXPECT_GT(c.pole_error, StructureTolerance{}.pole);
+  EXPECT_NE(c.failure.find("no structure holds the section"), std::string::npos) << c.failure;
+  EXPECT_NE(c.failure.find("|1-p| 2e-07"), std::string::npos) << c.failure;
+  EXPECT_NE(c.failure.find("gain 4"), std::string::npos) << c.failure;
+  EXPECT_NE(c.failure.find("biquad in q31: realized pole error"), std::string::npos) << c.failure;
+  EXPECT_NE(c.failure.find("delta2 in q31: coefficient out of the format's range"),
+            std::string::npos)
+      << c.failure;
+  // float32 has no range limit: the same section is a δ2 section there.
+  EXPECT_TRUE(choose_structure(s, Format::kF32, {}).meets);
+}
+
 }  // namespace
 }  // namespace nanoservo::design::realize

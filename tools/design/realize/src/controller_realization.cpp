@@ -89,6 +89,16 @@ SectionPlan normalized(const SectionPlan& s, double fs_in, double fs_out) {
   return t;
 }
 
+constexpr double kGainNudge = 1.0 - 0x1p-10;
+
+// A pole- and zero-free section of unit physical gain at the end of the block: its normalized
+// gain is the power of two between the node in front of it and the block output.
+void append_gain_section(BlockPlan& plan) {
+  SectionPlan gain;
+  gain.gain = 1.0;
+  plan.sections.push_back(gain);
+}
+
 // Whether some candidate structure of the section quantizes into the Q31 format's range.
 bool q31_gain_fits(const SectionPlan& s) {
   for (SectionKind kind : candidate_structures(s)) {
@@ -390,6 +400,7 @@ ControllerRealization realize_controller(const RealizationInput& input,
   const std::array<detail::ReferenceRun, 2> starts = {
       detail::reference_run(input, detail::RampShape::kRaisedCosine),
       detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
+  std::array<bool, 5> nudged{};  // a block's last section gain moved below its power of two
   for (int attempt = 0;; ++attempt) {
     // Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
     // reference part of the node bounds (b).
@@ -525,9 +536,38 @@ ControllerRealization realize_controller(const RealizationInput& input,
               split = true;
               break;
             }
+            // Non-first sections have unit physical gain, so the last one's normalized gain is
+            // a power of two, and 2^k needs exponent k + 1 (a mantissa holds at most 2^31 − 1):
+            // gain 4 is just outside the δ range |c| < 4 and costs a biquad one bit of its
+            // poles. Moving a factor 1 − 2^-10 into the section in front (whose output node
+            // still holds its bound / (1 − 2^-10)) takes the gain below the power of two.
+            const bool meets_now =
+                choose_structure(raised(1.0), Format::kQ31, options.tolerance).meets;
+            if (!meets_now && i >= 1 && !nudged[b] && attempt < 16) {
+              SectionPlan t = raised(1.0);
+              t.gain *= kGainNudge;
+              if (choose_structure(t, Format::kQ31, options.tolerance).meets) {
+                plans[b].sections[i].gain *= kGainNudge;
+                plans[b].sections[i - 1].gain /= kGainNudge;
+                nudged[b] = true;
+                split = true;
+                break;
+              }
+            }
             if (!q31_gain_fits(raised(1.0)) && b != 1 && 0.5 * input_bound >= floor_bound) {
               input_bound *= 0.5;
               fits = false;
+              break;
+            }
+            // The block output's full scale is fixed (ControllerScaling), so the last section
+            // takes whatever gain its input node leaves it. When that gain costs its poles the
+            // root tolerance (a δ coefficient reaches 4, or a biquad's postShift eats the bits of
+            // a1, a2 near z = 1), a pure power-of-two gain section is appended: the section in
+            // front becomes an inner one whose output node is coarsened until it meets the
+            // tolerance, and the gain section, without poles or zeros, is exact in both formats.
+            if (!plan.poles.empty() && count < kMaxSections && attempt < 16 && !meets_now) {
+              append_gain_section(plans[b]);
+              split = true;
               break;
             }
             if (!q31_gain_fits(raised(1.0))) {
@@ -535,8 +575,8 @@ ControllerRealization realize_controller(const RealizationInput& input,
                   std::string("block ") + kBlockNames[b] +
                   ": its last section's gain does not fit "
                   "the Q31 formats with every node at its bound (output full scale " +
-                  fmt(out_fs[b]) + ", input node full scale " + fmt(node_fs[i]) +
-                  ", input bound " + fmt(input_bound) + ")");
+                  fmt(out_fs[b]) + ", input node full scale " + fmt(node_fs[i]) + ", input bound " +
+                  fmt(input_bound) + ")");
             }
             break;
           }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace nanoservo::design::realize {
 namespace {
@@ -115,19 +116,37 @@ std::vector<SectionKind> candidate_structures(const SectionPlan& s) {
   return out;
 }
 
+std::string describe_poles(const SectionPlan& section) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "poles";
+  for (Complex p : section.poles) {
+    if (p.imag() < 0.0) continue;  // the conjugate says nothing new
+    s << " {|p| " << std::abs(p) << ", arg " << std::arg(p) << " rad, |1-p| " << std::abs(1.0 - p)
+      << "}";
+  }
+  if (section.poles.empty()) s << " none";
+  s << ", gain " << section.gain;
+  return s.str();
+}
+
 SectionChoice choose_structure(const SectionPlan& section, Format format,
                                const StructureTolerance& tolerance) {
   SectionChoice best;
   bool have = false;
+  std::string tried;
   for (SectionKind kind : candidate_structures(section)) {
     SectionChoice c = evaluate_structure(section, kind, format, tolerance);
     if (c.meets) return c;
+    tried += (tried.empty() ? "" : "; ") + c.failure;
     if (!have ||
         std::max(c.pole_error, c.zero_error) < std::max(best.pole_error, best.zero_error)) {
       best = c;
       have = true;
     }
   }
+  // The refusal names every structure tried and what it had to hold.
+  best.failure = "no structure holds the section (" + describe_poles(section) + "): " + tried;
   return best;
 }
 

@@ -51,7 +51,10 @@ SectionChoice evaluate_structure(const SectionPlan& section, SectionKind kind, F
 
 std::vector<SectionKind> candidate_structures(const SectionPlan& section);
 
-// The rule above.
+// Radius, angle and distance to z = 1 of the section's poles, and its gain (refusal reasons).
+std::string describe_poles(const SectionPlan& section);
+
+// The rule above. When nothing meets the tolerance, `failure` lists every structure tried.
 SectionChoice choose_structure(const SectionPlan& section, Format format,
                                const StructureTolerance& tolerance);
 
