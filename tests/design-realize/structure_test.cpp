@@ -156,5 +156,55 @@ TEST(RealizeStructure, SectionNoStructureHoldsIsRefusedWithTheReason) {
   EXPECT_TRUE(choose_structure(s, Format::kF32, {}).meets);
 }
 
+// A full block (robust mode with the harmonic weight: K of order 16, eight sections) whose
+// double pole at 1 − 5e-7 cannot be split: float32 keeps a double root to only √(2^-24) ≈
+// 2.4e-4 of its distance to 1 in any second-order section. pair_apart gives each near-DC pole
+// the block's far real pole as partner; then both sections hold their roots in both formats.
+TEST(RealizeStructure, DoubleNearDcPoleIsPairedApartWhenNoSectionIsFree) {
+  SectionPlan front;
+  front.poles = {Complex(-0.4552, 0.0), Complex(-0.3826, 0.0)};
+  front.zeros = {Complex(-1.0, 0.0), Complex(0.96489, 0.0)};
+  front.gain = 1.5;  // normalized (node scaling keeps δ coefficients below 4)
+  SectionPlan near_dc;
+  near_dc.poles = {Complex(1.0 - 5.003e-7, 0.0), Complex(1.0 - 5.003e-7, 0.0)};
+  near_dc.zeros = {Complex(0.99622, 0.0161), Complex(0.99622, -0.0161)};
+  BlockPlan plan;
+  plan.sections = {front, near_dc};
+  const SectionChoice together = choose_structure(near_dc, Format::kF32, {});
+  EXPECT_FALSE(together.meets);
+  EXPECT_GT(together.pole_error, StructureTolerance{}.pole);
+  EXPECT_LT(together.pole_error, 4.0 * std::sqrt(kF32Unit));
+
+  ASSERT_TRUE(pair_apart(plan, 1));
+  ASSERT_EQ(plan.sections.size(), 2u);
+  double gain = 1.0;
+  for (const SectionPlan& s : plan.sections) {
+    ASSERT_EQ(s.poles.size(), 2u);
+    // One pole within 1e-6 of z = 1 and one farther than 1 from it, in every section.
+    const double d0 = std::abs(1.0 - s.poles[0]);
+    const double d1 = std::abs(1.0 - s.poles[1]);
+    EXPECT_LT(std::min(d0, d1), 1e-6);
+    EXPECT_GT(std::max(d0, d1), 1.0);
+    gain *= s.gain;
+    for (Format f : {Format::kF32, Format::kQ31}) {
+      const SectionChoice c = choose_structure(s, f, {});
+      EXPECT_TRUE(c.meets) << format_name(f) << ": " << c.failure;
+    }
+  }
+  EXPECT_EQ(plan.sections.front().gain, 1.5);  // the block gain stays in front
+  EXPECT_EQ(gain, 1.5);
+  // Same block: the product of the sections is unchanged (only the grouping moved).
+  BlockPlan before;
+  before.sections = {front, near_dc};
+  for (double w : {1e-7, 1e-4, 0.01, 0.3, 3.0}) {
+    EXPECT_NEAR(std::abs(evaluate(plan, w) / evaluate(before, w) - 1.0), 0.0, 1e-12) << w;
+  }
+  // No real partner: the plan is left alone.
+  BlockPlan alone;
+  alone.sections = {near_dc};
+  EXPECT_FALSE(pair_apart(alone, 0));
+  EXPECT_EQ(alone.sections[0].poles, near_dc.poles);
+}
+
 }  // namespace
 }  // namespace nanoservo::design::realize

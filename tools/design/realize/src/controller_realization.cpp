@@ -400,7 +400,8 @@ ControllerRealization realize_controller(const RealizationInput& input,
   const std::array<detail::ReferenceRun, 2> starts = {
       detail::reference_run(input, detail::RampShape::kRaisedCosine),
       detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
-  std::array<bool, 5> nudged{};  // a block's last section gain moved below its power of two
+  std::array<bool, 5> nudged{};        // a block's last section gain moved below its power of two
+  std::array<bool, 5> paired_apart{};  // a full block's unholdable real pair re-paired
   for (int attempt = 0;; ++attempt) {
     // Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
     // reference part of the node bounds (b).
@@ -613,6 +614,14 @@ ControllerRealization realize_controller(const RealizationInput& input,
         if (fails && s.plan.poles.size() == 2 && s.plan.poles[0].imag() == 0.0 &&
             total < kMaxSections && attempt < 16) {
           split_section(plans[b], i);
+          split = true;
+          break;
+        }
+        // No section left to split into: pair each of the two poles with a distant real pole.
+        if (fails && total == kMaxSections && !paired_apart[b] && attempt < 16 &&
+            pair_apart(plans[b], i)) {
+          paired_apart[b] = true;
+          nudged[b] = false;  // the gains were reset to the front section
           split = true;
           break;
         }

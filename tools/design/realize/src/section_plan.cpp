@@ -282,6 +282,42 @@ void split_section(BlockPlan& plan, std::size_t index) {
   plan.sections.insert(plan.sections.begin() + static_cast<std::ptrdiff_t>(index), first);
 }
 
+bool pair_apart(BlockPlan& plan, std::size_t index) {
+  SectionPlan& near = plan.sections.at(index);
+  if (near.poles.size() != 2 || near.poles[0].imag() != 0.0 || near.poles[1].imag() != 0.0) {
+    return false;
+  }
+  // The real pole farthest from the circle, in another section.
+  std::size_t partner = plan.sections.size();
+  std::size_t slot = 0;
+  double farthest = pole_distance(near.poles[0]);
+  for (std::size_t j = 0; j < plan.sections.size(); ++j) {
+    if (j == index) continue;
+    const std::vector<Complex>& poles = plan.sections[j].poles;
+    for (std::size_t k = 0; k < poles.size(); ++k) {
+      if (poles[k].imag() == 0.0 && pole_distance(poles[k]) > farthest) {
+        farthest = pole_distance(poles[k]);
+        partner = j;
+        slot = k;
+      }
+    }
+  }
+  if (partner == plan.sections.size()) return false;
+  // The pole nearer the circle moves; zeros and delays stay with their sections.
+  const std::size_t moving = pole_distance(near.poles[0]) < pole_distance(near.poles[1]) ? 0 : 1;
+  std::swap(near.poles[moving], plan.sections[partner].poles[slot]);
+  // Order again (rule 4) and keep the block gain in the front section, as plan_sections does.
+  double gain = 1.0;
+  for (const SectionPlan& t : plan.sections) gain *= t.gain;
+  std::stable_sort(plan.sections.begin(), plan.sections.end(),
+                   [](const SectionPlan& a, const SectionPlan& b) {
+                     return unit_circle_distance(a) > unit_circle_distance(b);
+                   });
+  for (SectionPlan& t : plan.sections) t.gain = 1.0;
+  plan.sections.front().gain = gain;
+  return true;
+}
+
 double unit_circle_distance(const SectionPlan& section) {
   double d = 1.0;
   for (Complex p : section.poles) d = std::min(d, pole_distance(p));

@@ -70,6 +70,14 @@ BlockPlan plan_sections(const CleanZpk& zpk, int max_sections);
 // nearest zero/delay slot; used when no structure holds the pair (structure.hpp).
 void split_section(BlockPlan& plan, std::size_t index);
 
+// For a full block (no section left to split into): section `index` holds two real poles that
+// no structure holds together (a double pole near z = 1 keeps only √u of its relative precision
+// in any second-order form, 2.4e-4 in float32); its pole nearer the circle trades places with
+// the block's real pole farthest from the circle, so each section has two well-separated
+// roots. The sections are ordered again and the block gain goes to the front section. Returns
+// false (plan unchanged) when there is no such partner.
+bool pair_apart(BlockPlan& plan, std::size_t index);
+
 // H(e^{jω}) of the plan, or of one section, evaluated from the roots (ω in rad/sample).
 Complex evaluate(const SectionPlan& section, double omega);
 Complex evaluate(const BlockPlan& plan, double omega);
