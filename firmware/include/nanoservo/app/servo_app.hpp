@@ -17,7 +17,8 @@
 //      advances only while tracking. Without it the step is the plain step(r, y);
 //   5. output: supervisor.dac_code (tracking: the controller's code; otherwise the bounded ramp
 //      to the safe code), dac.write, and dac.latch when LatchTiming::kEndOfStep; fault LED;
-//   6. telemetry: record → SPSC ring (decimated, overflow counted); tick.end_step().
+//   6. telemetry: record → SPSC ring (decimated: assembled only when kept; overflow
+//      counted); tick.end_step().
 // A fault detected in stage 2 or 4 never lets that sample's controller code reach the DAC.
 //
 // Between samples (main loop, never concurrently with on_tick): configure(), load_coefficients()
@@ -271,23 +272,24 @@ class ServoApp {
     board_.fault_led().set(supervisor_.state() == supervisor::State::kFault);
     const std::uint32_t t5 = cycles.now();
 
-    // 6. telemetry (the record carries this tick's stage cycles up to the output stage)
-    telemetry::Record record;
-    record.sample_index = sample_index_;
-    record.dac_code = last_code_;
-    record.step_cycles = t5 - t0;
-    record.state = static_cast<std::uint8_t>(supervisor_.state());
-    record.fault = static_cast<std::uint8_t>(supervisor_.latched_fault());
-    telemetry::capture_signals(controller_.signals(), record);
-    record.channels[0] = telemetry::raw_bits(r);
-    record.channels[1] = telemetry::raw_bits(y);
-    record.channels[10] = t1 - t0;
-    record.channels[11] = t2 - t1;
-    record.channels[12] = t3 - t2;
-    record.channels[13] = t4 - t3;
-    record.channels[14] = t5 - t4;
-    record.channels[15] = static_cast<std::uint32_t>(sample.count);
-    telemetry_.offer(record);
+    // 6. telemetry (the record carries this tick's stage cycles up to the output stage). It is
+    // assembled only on the samples the decimation keeps.
+    telemetry_.offer_filled([&](telemetry::Record& record) {
+      record.sample_index = sample_index_;
+      record.dac_code = last_code_;
+      record.step_cycles = t5 - t0;
+      record.state = static_cast<std::uint8_t>(supervisor_.state());
+      record.fault = static_cast<std::uint8_t>(supervisor_.latched_fault());
+      telemetry::capture_signals(controller_.signals(), record);
+      record.channels[0] = telemetry::raw_bits(r);
+      record.channels[1] = telemetry::raw_bits(y);
+      record.channels[10] = t1 - t0;
+      record.channels[11] = t2 - t1;
+      record.channels[12] = t3 - t2;
+      record.channels[13] = t4 - t3;
+      record.channels[14] = t5 - t4;
+      record.channels[15] = static_cast<std::uint32_t>(sample.count);
+    });
     const std::uint32_t t6 = cycles.now();
 
     last_cycles_ = {t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5, t6 - t0};

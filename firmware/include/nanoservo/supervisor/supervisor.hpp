@@ -124,8 +124,9 @@ class Supervisor {
     return true;
   }
 
-  // Per sample, first: sensor and timing checks; says whether the controller runs.
-  TickPlan begin_sample(const SensorObservation& s) {
+  // Per sample, first: sensor and timing checks; says whether the controller runs. Inlined
+  // into the ISR (its one caller), where a call costs a third of the checks.
+  [[gnu::always_inline]] TickPlan begin_sample(const SensorObservation& s) {
     TickPlan plan;
     if (!have_baseline_) {  // first sample since boot: nothing to compare against yet
       last_overrun_count_ = s.overrun_count;

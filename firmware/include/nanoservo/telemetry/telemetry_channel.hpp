@@ -38,17 +38,18 @@ class TelemetryChannel {
 
   // Producer (ISR). Constant time: one compare, and a copy when a record is due.
   void offer(const Record& record) {
-    if (!config_.enabled) return;
-    if (countdown_ != 0) {
-      --countdown_;
-      return;
-    }
-    countdown_ = config_.decimation - 1U;
-    if (!ring_.push(record)) {
-      overflow_.store(overflow_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
-    } else {
-      pushed_.store(pushed_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
-    }
+    if (take_due()) push(record);
+  }
+
+  // Producer (ISR): offer(record) for a record that fill(Record&) writes, called only on a
+  // sample whose record is due (one in `decimation`), so the others do not assemble a record
+  // that would be dropped.
+  template <class Fill>
+  void offer_filled(Fill&& fill) {
+    if (!take_due()) return;
+    Record record;
+    fill(record);
+    push(record);
   }
 
   // Consumer: frames one record into `out`; 0 if the ring is empty or `out` is too small.
@@ -89,6 +90,25 @@ class TelemetryChannel {
   const TelemetryConfig& config() const { return config_; }
 
  private:
+  // Advances the decimation countdown; true when this sample's record is due.
+  bool take_due() {
+    if (!config_.enabled) return false;
+    if (countdown_ != 0) {
+      --countdown_;
+      return false;
+    }
+    countdown_ = config_.decimation - 1U;
+    return true;
+  }
+
+  void push(const Record& record) {
+    if (!ring_.push(record)) {
+      overflow_.store(overflow_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
+    } else {
+      pushed_.store(pushed_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
+    }
+  }
+
   SpscRing<Record, Capacity> ring_{};
   TelemetryConfig config_{};
   NumericTag numeric_;
