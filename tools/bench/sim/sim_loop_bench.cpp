@@ -84,6 +84,30 @@ BENCHMARK_TEMPLATE(BM_ClosedLoop, Q31)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, F32)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, Q31)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 
+// Two independent closed loops (robust AW, fixed layout), one sample of each per iteration. A
+// time per iteration near BM_ClosedLoopFixedLayout's would mean that one loop is bound by its
+// serial dependency chain (controller, plant, encoder, controller, ...) and leaves the core
+// idle; near twice it means that the loop is bound by the instructions it executes, so that
+// callgrind's Ir per sample is the figure to reduce (sim/README.md, Throughput).
+template <class Format>
+void BM_ClosedLoopPairFixedLayout(benchmark::State& state) {
+  const ControllerSet set = bench::bench_controller();
+  bench::ClosedLoop<FixedLayoutApp<Format>> a;
+  bench::ClosedLoop<FixedLayoutApp<Format>> b;
+  if (!a.start(set, AntiwindupMode::kRobust) || !b.start(set, AntiwindupMode::kRobust)) {
+    state.SkipWithError("set-up");
+    return;
+  }
+  for (auto _ : state) {
+    a.step();
+    b.step();
+  }
+  state.SetItemsProcessed(2 * state.iterations());
+  state.counters["tracking_at_end"] = a.tracking() && b.tracking() ? 1.0 : 0.0;
+}
+BENCHMARK_TEMPLATE(BM_ClosedLoopPairFixedLayout, F32);
+BENCHMARK_TEMPLATE(BM_ClosedLoopPairFixedLayout, Q31);
+
 // The runner as `nanoservo sim` runs it (metrics on, trace off): table1-50hz, 2 s simulated.
 void BM_RunScenario(benchmark::State& state) {
   const ControllerSet set = bench::bench_controller();

@@ -111,8 +111,9 @@ class BoucWen {
     return p_.b * direction + p_.gamma * sign_of_h;
   }
 
-  // (BW-1): h after dv from h0, within one quadrant.
-  [[nodiscard]] constexpr double along(double h0, double k, double dv) const {
+  // (BW-1): h after dv from h0, within one quadrant. Inlined: the one-sample step (DS-1) calls
+  // it once per sample, where a call costs about a quarter of its arithmetic.
+  [[nodiscard, gnu::always_inline]] constexpr double along(double h0, double k, double dv) const {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);
   }
 

@@ -145,8 +145,10 @@ class DiscreteStage {
         hysteresis_(hysteresis, initial.h),
         hysteresis_on_(hysteresis.enabled) {}
 
-  // Advances one sample period with the drive voltage v held (ZOH).
-  constexpr void step(double v) {
+  // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
+  // plant's sample, with the rare sub-step path kept out of line, so the (DS-1) path is one
+  // straight sequence in the simulation loop.
+  [[gnu::always_inline]] constexpr void step(double v) {
     const double vp0 = state_.x[0];
     const double h0 = state_.h;
     const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
@@ -171,7 +173,7 @@ class DiscreteStage {
   }
 
   // The sub-step recursion term by term (header comment), for any increment.
-  constexpr void sub_steps(double v) {
+  [[gnu::noinline]] constexpr void sub_steps(double v) {
     hysteresis_.reset(state_.h);
     for (std::int32_t i = 0; i < m_.sub_steps; ++i) {
       const double vp_start = state_.x[0];
