@@ -33,8 +33,11 @@ endif()
 
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(nlohmann_json 3.10 REQUIRED)
-  target_sources(nanoservo_sim_runner PRIVATE src/runner/outputs.cpp src/runner/report.cpp)
-  target_link_libraries(nanoservo_sim_runner PUBLIC nlohmann_json::nlohmann_json nanoservo_plot)
+  target_sources(nanoservo_sim_runner PRIVATE src/runner/outputs.cpp src/runner/report.cpp
+                 src/runner/report_linear_loop.cpp src/runner/report_sweeps.cpp)
+  # The report's linear robustness column: realize's δ-form sections and loop, model's ZOH.
+  target_link_libraries(nanoservo_sim_runner PUBLIC nlohmann_json::nlohmann_json nanoservo_plot
+                        PRIVATE nanoservo_design)
 
   # `nanoservo sim`
   add_library(nanoservo_sim_command STATIC src/cli/sim_command.cpp)

@@ -7,7 +7,9 @@ if(NOT status EQUAL 0)
   message(FATAL_ERROR "nanoservo sim --all exited ${status}: ${errors}")
 endif()
 file(READ ${OUT}/report.md report)
-foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14")
+foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
+                 "## Fig. 14 with the robust-mode design" "## Fig. 19 with the robust-mode design"
+                 "| linear loop f32 / q31 |" "## The paper's claim" "**Verdict.**")
   string(FIND "${report}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "report.md lacks '${expected}'")

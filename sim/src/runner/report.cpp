@@ -11,42 +11,18 @@
 #include "nanoservo/sim/loop_width.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 #include "outputs.hpp"
+#include "report_runs.hpp"
+#include "report_sweeps.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::sim {
 namespace {
 
-std::string fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
-
-struct Key {
-  std::string scenario, label, aw, numeric, stage;
-  bool operator<(const Key& o) const {
-    return std::tie(scenario, label, aw, numeric, stage) <
-           std::tie(o.scenario, o.label, o.aw, o.numeric, o.stage);
-  }
-};
-
-struct Entry {
-  RunResult result;                  // without trace
-  std::vector<std::string> figures;  // relative to the report
-  std::vector<TargetCheck> checks;
-};
-
-std::string cell(const std::map<Key, Entry>& runs, const Key& key, const std::string& index) {
-  const auto it = runs.find(key);
-  if (it == runs.end()) return "–";
-  const Metrics& m = it->second.result.metrics;
-  if (m.diverged) return "diverged";
-  if (!m.fault.empty()) return "fault";
-  if (index == "e_m") return fixed(m.e_m_nm, 1) + " nm";
-  if (index == "l2") return fixed(m.l2_nm, 1) + " nm";
-  return fixed(m.sat_u_m_v, 3) + " V";
-}
+using report::cell;
+using report::Entry;
+using report::fixed;
+using report::Key;
 
 std::string verdicts(const std::map<Key, Entry>& runs, const Key& key) {
   const auto it = runs.find(key);
@@ -91,6 +67,15 @@ std::string ordering_paragraph(const std::map<Key, Entry>& runs, const std::stri
       "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
       "differs from the model (NOTES §8). In Table II that difference is the Bouc-Wen "
       "hysteresis alone; the parameter and load sweeps below widen it.";
+  return out;
+}
+
+// "fig12-50hz: paper_50hz, ..." for the report's header.
+std::string controllers_by_scenario() {
+  std::string out;
+  for (const std::string& name : builtin_scenario_names()) {
+    out += (out.empty() ? "" : "; ") + name + ": " + load_scenario(name).controller;
+  }
   return out;
 }
 
@@ -189,8 +174,10 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   md << "# nanoservo simulation report\n\n"
      << "Written by `nanoservo sim --all`. Every number below comes from the runs in this folder "
         "(each run's `metrics.json`; all of them in `all.json`). Controller: "
-     << (options.controller_dir ? options.controller_dir->string() + "/controller.bin"
-                                : std::string("the generated paper_50hz / paper_5hz headers"))
+     << (options.controller_dir
+             ? options.controller_dir->string() + "/controller.bin in every scenario"
+             : "each scenario's own, from the generated headers (" + controllers_by_scenario() +
+                   ")")
      << ". 20 kHz, 20-bit DAC over 0–10 V, 1.2 nm encoder with 0.3 nm RMS noise (Fig. 12: an ideal "
         "1 pm sensor, no noise), "
         "one-sample computation delay, window t0 = 1 s, T_f = 1 s. The tracking error is the true "
@@ -309,47 +296,26 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
 
   md << "\n" << ordering_paragraph(runs, t2) << "\n";
 
-  auto sweep_section = [&](const std::string& name, const std::string& heading) {
+  // Figs. 14 and 19 with the paper-weight design and with the robust design, each with the
+  // linear certificate of its controller, then the conclusion on the paper's claim.
+  const auto sweep = [&](const std::string& name, const std::string& heading) {
     const Scenario s = load_scenario(name);
-    md << "\n## " << heading
-       << "\n\n| case | aw | f32 e_m | f32 L2 | f32 sat[u]_m | q31 e_m | q31 L2 | q31 sat[u]_m | "
-          "holds robust bounds (f32) |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const CaseSpec& c : s.cases) {
-      for (const std::string& aw : s.aw_modes) {
-        const Key f{name, c.label, aw, "f32", "paper"};
-        const Key q{name, c.label, aw, "q31", "paper"};
-        bool holds = false;
-        if (const auto it = runs.find(f); it != runs.end()) {
-          const Metrics& m = it->second.result.metrics;
-          holds = !m.diverged && m.fault.empty() && m.e_m_nm <= 1600.0 && m.l2_nm <= 400.0 &&
-                  m.sat_u_m_v <= 0.08;
-        }
-        md << "| " << c.label << " | " << aw << " | " << cell(runs, f, "e_m") << " | "
-           << cell(runs, f, "l2") << " | " << cell(runs, f, "sat") << " | " << cell(runs, q, "e_m")
-           << " | " << cell(runs, q, "l2") << " | " << cell(runs, q, "sat") << " | "
-           << (holds ? "yes" : "no") << " |\n";
-      }
-    }
-    md << "\nLargest case (in file order) up to which each mode holds e_m ≤ 1.6 µm, L2 ≤ 400 nm, "
-          "sat[u]_m ≤ 0.08 V without diverging (f32):";
-    for (const std::string& aw : s.aw_modes) {
-      std::string last = "none of them";
-      for (const CaseSpec& c : s.cases) {
-        const auto it = runs.find({name, c.label, aw, "f32", "paper"});
-        if (it == runs.end()) break;
-        const Metrics& m = it->second.result.metrics;
-        if (m.diverged || !m.fault.empty() || m.e_m_nm > 1600.0 || m.l2_nm > 400.0 ||
-            m.sat_u_m_v > 0.08)
-          break;
-        last = c.label;
-      }
-      md << " " << aw << ": " << last << ";";
-    }
-    md << "\n";
+    const ControllerSet controller = controller_for(s, options, cache);
+    const report::SweepSummary summary = report::summarize_sweep(
+        s, controller, options.controller_dir ? controller.origin : s.controller, runs);
+    md << report::sweep_markdown(s, summary, runs, heading);
+    return summary;
   };
-  sweep_section("fig14-parameters",
-                "Fig. 14: model-parameter variations (table2-saturation conditions)");
-  sweep_section("fig19-load", "Fig. 19: load mass 0–200 g (table2-saturation conditions)");
+  const report::SweepSummary paper_parameters = sweep(
+      "fig14-parameters", "Fig. 14: model-parameter variations (table2-saturation conditions)");
+  const report::SweepSummary robust_parameters =
+      sweep("fig14-parameters-robust-design",
+            "Fig. 14 with the robust-mode design: model-parameter variations");
+  const report::SweepSummary paper_load =
+      sweep("fig19-load", "Fig. 19: load mass 0–200 g (table2-saturation conditions)");
+  const report::SweepSummary robust_load =
+      sweep("fig19-load-robust-design", "Fig. 19 with the robust-mode design: load mass 0–200 g");
+  md << report::paper_claim_markdown(paper_load, robust_load, paper_parameters, robust_parameters);
 
   // The load sweep as a figure.
   {

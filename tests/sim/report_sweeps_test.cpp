@@ -1,0 +1,195 @@
+// The report's Fig. 14 / Fig. 19 sections (issue 5): the linear robustness certificate computed
+// from the shipped controllers' realized coefficients must agree with the design tool's grid
+// (design.json robustness figures), every case it calls unstable must fail in the simulation,
+// and the sections must carry it next to the simulated indices.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "controller_source.hpp"
+#include "report_linear_loop.hpp"
+#include "report_sweeps.hpp"
+#include "run.hpp"
+#include "scenario.hpp"
+
+namespace nanoservo::sim {
+namespace {
+
+std::optional<ControllerSet> controller_or_skip(const std::string& name) {
+  try {
+    return builtin_controller(name);
+  } catch (const ScenarioError&) {
+    return std::nullopt;
+  }
+}
+
+#define CONTROLLER_OR_SKIP(var, name)                                          \
+  const std::optional<ControllerSet> var##_opt = controller_or_skip(name);     \
+  if (!var##_opt) GTEST_SKIP() << "no generated " << name << " in this build"; \
+  const ControllerSet& var = *var##_opt
+
+// `nanoservo design tools/designs/paper-50hz.toml` writes robustness.max_stable_load_g = 110 on
+// its 5 g load grid (stable at 110 g, unstable at 115 g) and resonance_scale_range [0.90, 1.2]
+// on its 0.01 grid (unstable at 0.89), for the designed (unquantized) K. The realized K differs
+// from it by the realization's verified pole/zero tolerances only, so the limits on the finer
+// grids here must fall into the same grid cells: load limit in [110, 115) g, lower scale limit
+// in (0.89, 0.90].
+TEST(LinearCertificate, PaperDesignLimitsAgreeWithTheDesignToolGrid) {
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  const Scenario s = load_scenario("fig19-load");
+  for (const std::string numeric : {"f32", "q31"}) {
+    SCOPED_TRACE(numeric);
+    const LinearStabilityRange r = linear_stability_range(paper, linear_loop_setup(s, numeric));
+    std::printf("paper_50hz %s: stable to %.0f g, scales %.3f-%.3f\n", numeric.c_str(),
+                r.max_stable_load_g, r.stable_scale_min, r.stable_scale_max);
+    EXPECT_GE(r.max_stable_load_g, 110.0);
+    EXPECT_LT(r.max_stable_load_g, 115.0);
+    EXPECT_GT(r.stable_scale_min, 0.89);
+    EXPECT_LE(r.stable_scale_min, 0.90 + 1e-9);
+    EXPECT_GE(r.stable_scale_max, 1.2);  // the design grid's upper end is stable
+  }
+}
+
+TEST(LinearCertificate, PaperDesignIsUnstableAt150gAndRobustDesignStableAt200g) {
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  CONTROLLER_OR_SKIP(robust, "paper_50hz_robust");
+  const Scenario s = load_scenario("fig19-load");
+  for (const std::string numeric : {"f32", "q31"}) {
+    SCOPED_TRACE(numeric);
+    const LinearLoopSetup setup = linear_loop_setup(s, numeric);
+    const LinearLoopCheck nominal = check_linear_loop(paper, kIdentifiedPhysics, setup);
+    const LinearLoopCheck loaded =
+        check_linear_loop(paper, with_load(kIdentifiedPhysics, 0.150), setup);
+    const LinearLoopCheck robust_loaded =
+        check_linear_loop(robust, with_load(kIdentifiedPhysics, 0.200), setup);
+    std::printf(
+        "%s: paper 0 g %.2f rad/s |z| %.7f; paper 150 g %.2f rad/s |z| %.7f; robust 200 g "
+        "%.2f rad/s |z| %.7f\n",
+        numeric.c_str(), nominal.max_real_rad_s, nominal.max_pole_radius, loaded.max_real_rad_s,
+        loaded.max_pole_radius, robust_loaded.max_real_rad_s, robust_loaded.max_pole_radius);
+    EXPECT_TRUE(nominal.stable);
+    EXPECT_LT(nominal.max_real_rad_s, 0.0);
+    EXPECT_FALSE(loaded.stable);
+    EXPECT_GT(loaded.max_real_rad_s, 0.0);
+    EXPECT_TRUE(robust_loaded.stable);
+    // Radius and continuous-equivalent real part are the same fact: ln|z|·fs.
+    EXPECT_NEAR(std::log(loaded.max_pole_radius) * s.sample_rate_hz, loaded.max_real_rad_s,
+                1e-9 * std::abs(loaded.max_real_rad_s) + 1e-9);
+    const LinearStabilityRange r = linear_stability_range(robust, setup);
+    EXPECT_GE(r.max_stable_load_g, 200.0);  // design.json: certified over 0-200 g
+    EXPECT_LE(r.stable_scale_min, 0.8 + 1e-9);
+    EXPECT_GE(r.stable_scale_max, 1.2 - 1e-9);
+  }
+}
+
+// No antiwindup scheme acts on a loop with ũ = 0: with the paper-weight design, every perturbed
+// case the linear loop calls unstable must fail (diverge or fault) in the simulation in both
+// antiwindup modes, and there must be such cases (125-200 g and the r0.90 variations).
+// The Q31 coefficients realize the same loop: the slowest closed-loop mode of every sweep case
+// agrees with the float32 realization's to 1 % (realize verifies poles to far tighter relative
+// tolerances; 1 % still separates a stable from an unstable verdict away from the boundary).
+TEST(LinearCertificate, Q31AndF32RealizationsGiveTheSameLoop) {
+  for (const std::string name : {"fig19-load", "fig14-parameters", "fig19-load-robust-design",
+                                 "fig14-parameters-robust-design"}) {
+    const Scenario s = load_scenario(name);
+    CONTROLLER_OR_SKIP(controller, s.controller);
+    for (const CaseSpec& c : s.cases) {
+      const LinearLoopCheck f =
+          check_linear_loop(controller, case_physics(c), linear_loop_setup(s, "f32"));
+      const LinearLoopCheck q =
+          check_linear_loop(controller, case_physics(c), linear_loop_setup(s, "q31"));
+      EXPECT_EQ(f.stable, q.stable) << name << " " << c.label;
+      EXPECT_NEAR(q.max_real_rad_s, f.max_real_rad_s, 0.01 * std::abs(f.max_real_rad_s))
+          << name << " " << c.label;
+    }
+  }
+}
+
+TEST(LinearCertificate, PaperDesignLinearlyUnstableCasesFailInTheSimulation) {
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  int unstable_cases = 0;
+  for (const std::string name : {"fig19-load", "fig14-parameters"}) {
+    const Scenario s = load_scenario(name);
+    const LinearLoopSetup setup = linear_loop_setup(s, "f32");
+    for (const CaseSpec& c : s.cases) {
+      const LinearLoopCheck linear = check_linear_loop(paper, case_physics(c), setup);
+      if (c.load_g >= 125.0) {
+        EXPECT_FALSE(linear.stable) << name << " " << c.label;
+      }
+      if (linear.stable) continue;
+      ++unstable_cases;
+      for (const std::string aw : {"robust", "wp"}) {
+        RunRequest request;
+        request.aw = aw;
+        request.keep_trace = false;
+        const Metrics m = run_case(s, c, request, paper).metrics;
+        EXPECT_TRUE(report::failed(m))
+            << name << " " << c.label << " " << aw << ": linear loop unstable (max Re "
+            << linear.max_real_rad_s << " rad/s) but the run neither diverged nor faulted, e_m "
+            << m.e_m_nm << " nm";
+      }
+    }
+  }
+  EXPECT_GE(unstable_cases, 4);  // 125, 150, 175, 200 g at least
+}
+
+// The table row of `label` and antiwindup mode `aw`, or "".
+std::string row_of(const std::string& markdown, const std::string& label, const std::string& aw) {
+  std::size_t at = 0;
+  while ((at = markdown.find("\n| " + label + " | ", at)) != std::string::npos) {
+    const std::string row = markdown.substr(at + 1, markdown.find('\n', at + 1) - at - 1);
+    if (row.find(" Hz | " + aw + " | ") != std::string::npos) return row;
+    ++at;
+  }
+  return "";
+}
+
+// The sections exist and carry the certificate next to the simulated indices.
+TEST(ReportSweeps, LoadSectionsShowTheLinearCertificateBesideTheRuns) {
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  CONTROLLER_OR_SKIP(robust, "paper_50hz_robust");
+  const auto section = [](const std::string& name, const ControllerSet& controller,
+                          const std::string& label, report::SweepSummary& summary) {
+    const Scenario s = load_scenario(name);
+    report::RunTable runs;
+    for (const CaseSpec& c : s.cases) {
+      if (c.label != label) continue;
+      RunRequest request;
+      request.aw = "robust";
+      request.keep_trace = false;
+      runs[{name, label, "robust", "f32", "paper"}].result = run_case(s, c, request, controller);
+    }
+    summary = report::summarize_sweep(s, controller, controller.origin, runs);
+    return report::sweep_markdown(s, summary, runs, name + " section");
+  };
+  report::SweepSummary paper_summary, robust_summary;
+  const std::string paper_md = section("fig19-load", paper, "150g", paper_summary);
+  const std::string robust_md = section("fig19-load-robust-design", robust, "200g", robust_summary);
+  EXPECT_NE(paper_md.find("## fig19-load section"), std::string::npos);
+  EXPECT_NE(paper_md.find("controller " + paper.origin), std::string::npos);
+  EXPECT_NE(robust_md.find("controller " + robust.origin), std::string::npos);
+  const std::string paper_row = row_of(paper_md, "150g", "robust");
+  const std::string robust_row = row_of(robust_md, "200g", "robust");
+  std::printf("%s\n%s\n", paper_row.c_str(), robust_row.c_str());
+  // Paper design, 150 g, robust AW: the run fails and the linear loop is unstable.
+  EXPECT_NE(paper_row.find("**unstable** / **unstable**"), std::string::npos) << paper_row;
+  EXPECT_TRUE(paper_row.find("| fault |") != std::string::npos ||
+              paper_row.find("| diverged |") != std::string::npos)
+      << paper_row;
+  // Robust design, 200 g: stable in both formats, and the run holds the bounds.
+  EXPECT_NE(robust_row.find("| stable / stable |"), std::string::npos) << robust_row;
+  EXPECT_NE(robust_row.find("| yes |"), std::string::npos) << robust_row;
+  EXPECT_EQ(paper_summary.linearly_unstable_runs, 1);
+  EXPECT_EQ(paper_summary.linearly_unstable_runs_failed, 1);
+  EXPECT_EQ(robust_summary.linearly_unstable_runs, 0);
+  const std::string claim =
+      report::paper_claim_markdown(paper_summary, robust_summary, paper_summary, robust_summary);
+  EXPECT_NE(claim.find("## The paper's claim"), std::string::npos);
+  EXPECT_NE(claim.find("**Verdict.**"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nanoservo::sim
