@@ -231,9 +231,10 @@ TEST(TrackingTargets, Fig19RobustDesignHoldsTableTwoBoundsUpTo200g) {
 
 // Issue 5's Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in
 // table2-saturation, and the perturbed stages of Figs. 14 and 19 where the loop still holds
-// its bounds (the nominal cases of both sweeps are table2-saturation itself). Cases where the
-// linear loop is unstable (r0.90, loads of 125 g and more: design.json max_stable_load_kg is
-// 0.110) stop on a fault in both formats and have no figure to compare.
+// its bounds (the nominal cases of both sweeps are table2-saturation itself). Loads of 125 g and
+// more make the linear loop unstable (design.json max_stable_load_g 110; the report's
+// certificate: 113 g) and stop on a fault or diverge; r0.90 is barely stable (slowest mode
+// −4.7 rad/s) and misses L2. Neither has a figure worth comparing.
 void expect_both_hold_and_match(const Outcome& o) {
   for (const Metrics* m : {&o.f32, &o.q31}) {
     EXPECT_FALSE(m->diverged) << m->divergence;
