@@ -144,7 +144,9 @@ void add_sim_command(CLI::App& app) {
   sim->add_flag("--interference", options->interference,
                 "switch on the scenario's periodic interference (Figs. 13, 17, 18)");
   sim->add_flag("--no-plots", options->no_plots, "skip the figures");
-  sim->add_flag("--no-trace", options->no_trace, "skip trace.csv");
+  sim->add_flag("--no-trace", options->no_trace,
+                "skip trace.csv (the figures still record the trace in memory: with --no-plots "
+                "too, nothing is recorded, which is the loop's full speed)");
   sim->add_option("--out", options->out, "output directory");
   sim->callback([options] { run(*options); });
 }
