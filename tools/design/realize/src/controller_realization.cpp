@@ -20,6 +20,8 @@ constexpr std::array<const char*, 5> kInputs = {"e", "u_lin - u_d", "u_tilde", "
 constexpr std::array<const char*, 5> kOutputs = {"u_lin", "u", "u_d (next sample)",
                                                  "y_d (next sample)", "y_d (next sample, W-P)"};
 constexpr double kMicro = 1e6;  // m -> µm
+// Re-plans of the sections (splits, gain moves, re-pairings) before realize stops trying.
+constexpr int kMaxReplanAttempts = 16;
 
 double pow2_ceil(double v) {
   if (!(v > 0.0)) return 1.0;
@@ -400,8 +402,10 @@ ControllerRealization realize_controller(const RealizationInput& input,
   const std::array<detail::ReferenceRun, 2> starts = {
       detail::reference_run(input, detail::RampShape::kRaisedCosine),
       detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
-  std::array<bool, 5> nudged{};        // a block's last section gain moved below its power of two
-  std::array<bool, 5> paired_apart{};  // a full block's unholdable real pair re-paired
+  // Per block: its last section's gain was moved below its power of two; its unholdable real
+  // pair was re-paired (a full block).
+  std::array<bool, kBlockNames.size()> nudged{};
+  std::array<bool, kBlockNames.size()> paired_apart{};
   for (int attempt = 0;; ++attempt) {
     // Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
     // reference part of the node bounds (b).
@@ -532,7 +536,8 @@ ControllerRealization realize_controller(const RealizationInput& input,
           if (last) {
             const SectionPlan& plan = sections[i].plan;
             if (!q31_gain_fits(raised(1.0)) && plan.poles.size() == 2 &&
-                plan.poles[0].imag() == 0.0 && count < kMaxSections && attempt < 16) {
+                plan.poles[0].imag() == 0.0 && count < kMaxSections &&
+                attempt < kMaxReplanAttempts) {
               split_section(plans[b], i);
               split = true;
               break;
@@ -544,7 +549,7 @@ ControllerRealization realize_controller(const RealizationInput& input,
             // still holds its bound / (1 − 2^-10)) takes the gain below the power of two.
             const bool meets_now =
                 choose_structure(raised(1.0), Format::kQ31, options.tolerance).meets;
-            if (!meets_now && i >= 1 && !nudged[b] && attempt < 16) {
+            if (!meets_now && i >= 1 && !nudged[b] && attempt < kMaxReplanAttempts) {
               SectionPlan t = raised(1.0);
               t.gain *= kGainNudge;
               if (choose_structure(t, Format::kQ31, options.tolerance).meets) {
@@ -566,7 +571,8 @@ ControllerRealization realize_controller(const RealizationInput& input,
             // a1, a2 near z = 1), a pure power-of-two gain section is appended: the section in
             // front becomes an inner one whose output node is coarsened until it meets the
             // tolerance, and the gain section, without poles or zeros, is exact in both formats.
-            if (!plan.poles.empty() && count < kMaxSections && attempt < 16 && !meets_now) {
+            if (!plan.poles.empty() && count < kMaxSections && attempt < kMaxReplanAttempts &&
+                !meets_now) {
               append_gain_section(plans[b]);
               split = true;
               break;
@@ -612,13 +618,13 @@ ControllerRealization realize_controller(const RealizationInput& input,
         s.q31 = choose_structure(q, Format::kQ31, options.tolerance);
         const bool fails = !s.f32.meets || !s.q31.meets;
         if (fails && s.plan.poles.size() == 2 && s.plan.poles[0].imag() == 0.0 &&
-            total < kMaxSections && attempt < 16) {
+            total < kMaxSections && attempt < kMaxReplanAttempts) {
           split_section(plans[b], i);
           split = true;
           break;
         }
         // No section left to split into: pair each of the two poles with a distant real pole.
-        if (fails && total == kMaxSections && !paired_apart[b] && attempt < 16 &&
+        if (fails && total == kMaxSections && !paired_apart[b] && attempt < kMaxReplanAttempts &&
             pair_apart(plans[b], i)) {
           paired_apart[b] = true;
           nudged[b] = false;  // the gains were reset to the front section

@@ -9,6 +9,14 @@
 namespace nanoservo::design::realize {
 namespace {
 
+// Rule 4 of plan_sections: pole-free sections first, then decreasing distance to the circle.
+void order_by_circle_distance(std::vector<SectionPlan>& sections) {
+  std::stable_sort(sections.begin(), sections.end(),
+                   [](const SectionPlan& a, const SectionPlan& b) {
+                     return unit_circle_distance(a) > unit_circle_distance(b);
+                   });
+}
+
 constexpr double kRealTolerance = 1e-12;
 constexpr double kConjugateTolerance = 1e-9;
 
@@ -210,10 +218,7 @@ BlockPlan plan_sections(const CleanZpk& zpk, int max_sections) {
   }
   sections.insert(sections.begin(), fir.begin(), fir.end());
   // 4. Order: pole-free first, then decreasing distance to the unit circle.
-  std::stable_sort(sections.begin(), sections.end(),
-                   [](const SectionPlan& a, const SectionPlan& b) {
-                     return unit_circle_distance(a) > unit_circle_distance(b);
-                   });
+  order_by_circle_distance(sections);
   // Delays fill free numerator slots from the front.
   int delays = zpk.delay;
   for (SectionPlan& s : sections) {
@@ -309,10 +314,7 @@ bool pair_apart(BlockPlan& plan, std::size_t index) {
   // Order again (rule 4) and keep the block gain in the front section, as plan_sections does.
   double gain = 1.0;
   for (const SectionPlan& t : plan.sections) gain *= t.gain;
-  std::stable_sort(plan.sections.begin(), plan.sections.end(),
-                   [](const SectionPlan& a, const SectionPlan& b) {
-                     return unit_circle_distance(a) > unit_circle_distance(b);
-                   });
+  order_by_circle_distance(plan.sections);
   for (SectionPlan& t : plan.sections) t.gain = 1.0;
   plan.sections.front().gain = gain;
   return true;
