@@ -85,9 +85,6 @@ TEST(LinearCertificate, PaperDesignIsUnstableAt150gAndRobustDesignStableAt200g) 
   }
 }
 
-// No antiwindup scheme acts on a loop with ũ = 0: with the paper-weight design, every perturbed
-// case the linear loop calls unstable must fail (diverge or fault) in the simulation in both
-// antiwindup modes, and there must be such cases (125-200 g and the r0.90 variations).
 // The Q31 coefficients realize the same loop: the slowest closed-loop mode of every sweep case
 // agrees with the float32 realization's to 1 % (realize verifies poles to far tighter relative
 // tolerances; 1 % still separates a stable from an unstable verdict away from the boundary).
@@ -108,6 +105,10 @@ TEST(LinearCertificate, Q31AndF32RealizationsGiveTheSameLoop) {
   }
 }
 
+// No antiwindup scheme acts on a loop with ũ = 0: with the paper-weight design, every perturbed
+// case the linear loop calls unstable must fail (diverge or fault) in the simulation in both
+// antiwindup modes, and there must be such cases (the loads of 125 g and more; r0.90 is still
+// barely stable).
 TEST(LinearCertificate, PaperDesignLinearlyUnstableCasesFailInTheSimulation) {
   CONTROLLER_OR_SKIP(paper, "paper_50hz");
   int unstable_cases = 0;

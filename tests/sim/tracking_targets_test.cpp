@@ -107,7 +107,7 @@ TEST(TrackingTargets, Fig12At5HzWithoutHysteresis) {
 // Fig. 12 with the paper's 1.2 nm encoder in place of the scenarios' ideal sensor.
 Scenario with_encoder(const std::string& name) {
   Scenario s = load_scenario(name);
-  s.sensor.resolution_nm = 1.2;
+  s.sensor.resolution_nm = SensorSpec{}.resolution_nm;
   return s;
 }
 

@@ -282,8 +282,10 @@ std::string paper_claim_markdown(const SweepSummary& paper_load, const SweepSumm
        << range_sentence(paper_load) << ", and no antiwindup scheme can hold a load beyond that";
     if (all_unstable_fail) md << "; every run on a linearly unstable load diverges or faults";
     if (pr->first_failed >= 0 && pw->first_failed >= 0) {
-      md << ", and both modes first fail at the same place (robust AW at "
-         << load_at(paper_load, pr->first_failed) << ", W-P at "
+      md << (pr->first_failed == pw->first_failed
+                 ? ", and both modes first fail at the same load ("
+                 : ", and the modes first fail at different loads (")
+         << "robust AW at " << load_at(paper_load, pr->first_failed) << ", W-P at "
          << load_at(paper_load, pw->first_failed) << ")";
     }
     md << ".";

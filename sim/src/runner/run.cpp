@@ -108,8 +108,7 @@ LoopSignals<double> physical(const LoopSignals<typename Format::Sample>& s,
 // scenario with another resolution keeps their physical values (travel -5 ... 120 um, a jump
 // of 2.4 um per sample).
 supervisor::SupervisorConfig supervisor_for_resolution(double resolution_nm) {
-  constexpr double kDefaultResolutionNm = 1.2;
-  const double scale = kDefaultResolutionNm / resolution_nm;
+  const double scale = supervisor::SupervisorConfig::kDefaultCountNm / resolution_nm;
   supervisor::SupervisorConfig c;
   c.travel_min_counts =
       static_cast<std::int32_t>(std::llround(static_cast<double>(c.travel_min_counts) * scale));
@@ -283,7 +282,8 @@ void run_format(const Scenario& scenario, const RunRequest& request, const Contr
     } else {
       return set.coefficients.f32;
     }
-  }();
+  }
+  ();
   result.fixed_layout = runs_fixed_layout(kFixedLayout<Format>, coefficients);
   if (result.fixed_layout) {
     run_loop<Format, FixedLayoutApp<Format>>(scenario, request, set, plant_setup, zero_offset_m,

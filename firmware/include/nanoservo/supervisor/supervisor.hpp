@@ -48,6 +48,8 @@ constexpr const char* to_string(State state) {
 }
 
 struct SupervisorConfig {
+  // The encoder count the default limits below are written for (the paper's 1.2 nm encoder).
+  static constexpr double kDefaultCountNm = 1.2;
   std::uint32_t max_encoder_step_counts = 2000;  // 2.4 µm per sample at 1.2 nm: 48 mm/s
   std::int32_t travel_min_counts = -4167;        // −5 µm at 1.2 nm/count
   std::int32_t travel_max_counts = 100000;       // 120 µm
