@@ -191,6 +191,64 @@ TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32) {
   expect_q31_close(o);
 }
 
+// The resolution of one table1-5hz e_m: float32 against itself with the reference amplitude
+// lowered by 10, 20 and 30 pm (a few float32 ulps at 50 µm; 100 times below the encoder count,
+// so physically the same run; the stroke check forbids raising it). A change that small moves
+// the 1.2 nm encoder's count edges, hence which reference minimum clips worst. Asserted: the
+// largest e_m of the four runs exceeds the smallest by more than issue 5's 10 %, so a single
+// run cannot decide the Q31-vs-f32 rule either way; L2 stays within the rule's 1 nm.
+TEST(TrackingTargets, TableOneAt5HzEmMovesMoreThanTenPercentUnderPicometreReferenceChanges) {
+  double e_min = 1e300;
+  double e_max = 0.0;
+  double l2_min = 1e300;
+  double l2_max = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    Scenario s = load_scenario("table1-5hz");
+    s.reference.amplitude_um -= k * 1e-5;
+    RUN_OR_SKIP(o, s, "robust");
+    e_min = std::min(e_min, o.f32.e_m_nm);
+    e_max = std::max(e_max, o.f32.e_m_nm);
+    l2_min = std::min(l2_min, o.f32.l2_nm);
+    l2_max = std::max(l2_max, o.f32.l2_nm);
+  }
+  std::printf("f32 e_m %.1f-%.1f nm, L2 %.2f-%.2f nm over amplitude - 0, 10, 20, 30 pm\n", e_min,
+              e_max, l2_min, l2_max);
+  EXPECT_GT(e_max, 1.1 * e_min);
+  EXPECT_LE(l2_max - l2_min, 1.0);
+}
+
+// Issue 5's rule applied to the statistic a single run samples: table1-5hz over 64 noise seeds
+// (the same seed in both formats). With per-run e_m spreading about 17 % (standard deviation
+// over seeds), the medians of 64 runs carry a standard error of about 1.25 * 17 % / 8 = 2.7 %
+// each, so their difference resolves the 10 % rule at about 2.7 sigma; the means likewise.
+// This test was written after seeds 1-32 had been measured (median Q31/f32 1.018, mean 0.996);
+// the single-seed test above stays a known shortfall.
+TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32OverNoiseSeeds) {
+  constexpr int kSeeds = 64;
+  std::vector<double> f32;
+  std::vector<double> q31;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    Scenario s = load_scenario("table1-5hz");
+    s.sensor.seed = static_cast<std::uint64_t>(seed);
+    RUN_OR_SKIP(o, s, "robust");
+    f32.push_back(o.f32.e_m_nm);
+    q31.push_back(o.q31.e_m_nm);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  std::printf("e_m over %d seeds: median f32 %.2f nm, Q31 %.2f nm; mean f32 %.2f, Q31 %.2f nm\n",
+              kSeeds, median(f32), median(q31), mean(f32), mean(q31));
+  EXPECT_LE(std::abs(median(q31) - median(f32)), 0.1 * median(f32));
+  EXPECT_LE(std::abs(mean(q31) - mean(f32)), 0.1 * mean(f32));
+}
+
 TEST(TrackingTargets, TableTwoWithoutAntiwindupDiverges) {
   RUN_OR_SKIP(o, "table2-saturation", "none");
   EXPECT_TRUE(o.f32.diverged);
