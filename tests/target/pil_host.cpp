@@ -7,6 +7,10 @@
 // Controller: the generated paper design when firmware/generated has it; until then the sim
 // tests' fixture integral controller (tests/sim/fixture_controller.hpp), named in the output.
 //
+// Float environment: each side runs in its core's (hal/float_environment.hpp). The host board
+// flushes subnormal floats as the Cortex-M4F does (FPSCR.FZ, set by the start-up code) and keeps
+// gradual underflow for the Cortex-M3, whose float32 is libgcc soft-float without a flush mode.
+//
 // The scenario's [interference] (when enabled, or forced on by a trailing `interference`
 // argument, like `nanoservo sim --interference`) runs as the firmware's test-signal injection
 // on both sides.
@@ -24,6 +28,7 @@
 #include "controller_source.hpp"
 #include "fixture_controller.hpp"
 #include "nanoservo/blob/coefficient_blob.hpp"
+#include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 #include "pil_loop.hpp"
@@ -53,6 +58,11 @@ std::string run_qemu(const std::string& qemu, const std::string& machine, const 
   while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
   status = pclose(pipe);
   return output;
+}
+
+// mps2-an385 is the Cortex-M3 (no FPU), mps2-an386 the Cortex-M4F.
+hal::Underflow underflow_of(const std::string& machine) {
+  return machine == "mps2-an385" ? hal::Underflow::kGradual : hal::Underflow::kFlushToZero;
 }
 
 std::uint32_t mode_of(const std::string& aw) {
@@ -172,7 +182,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "PIL input does not decode on the host\n");
     return 2;
   }
-  auto board = std::make_unique<sim::SimBoard>(decoded->plant, false);
+  auto board = std::make_unique<sim::SimBoard>(decoded->plant, false, underflow_of(argv[5]));
   pil::PilResult host_result;
   if (numeric == "q31") {
     auto app = std::make_unique<pil::PilApp<Q31>>(*board);

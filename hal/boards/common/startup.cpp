@@ -1,9 +1,10 @@
-// Reset handler shared by all Cortex-M3/M4 boards: FPU enable, .data copy, .bss clear, static
-// constructors, main(). The linker script (sections.ld) provides the symbols.
+// Reset handler shared by all Cortex-M3/M4 boards: FPU enable with flush-to-zero, .data copy,
+// .bss clear, static constructors, main(). The linker script (sections.ld) provides the symbols.
 #include <cstdint>
 
 #include "board_hooks.hpp"
 #include "nanoservo/hal/cortex_m/core_registers.hpp"
+#include "nanoservo/hal/float_environment.hpp"
 
 extern "C" {
 extern std::uint32_t _sidata[];  // .data load address in flash
@@ -26,9 +27,17 @@ void enable_fpu() {
 #if defined(__ARM_FP)
   // The FPU must be on before the first floating-point instruction, including any the
   // compiler places in the copy loops below.
-  auto* cpacr = reinterpret_cast<volatile std::uint32_t*>(nanoservo::hal::cortex_m::kScbCpacr);
-  *cpacr = *cpacr | nanoservo::hal::cortex_m::kCpacrFpuFullAccess;
+  using namespace nanoservo::hal;
+  auto* cpacr = reinterpret_cast<volatile std::uint32_t*>(cortex_m::kScbCpacr);
+  *cpacr = *cpacr | cortex_m::kCpacrFpuFullAccess;
   __asm__ volatile("dsb\n\tisb" ::: "memory");
+  // Flush-to-zero (hal/float_environment.hpp) for this thread-mode context and, through
+  // FPDSCR, for every FP context an exception handler creates: the 20 kHz ISR's FPSCR is loaded
+  // from FPDSCR when its first FP instruction runs (automatic state preservation,
+  // FPCCR.ASPEN = 1 at reset), not inherited from the interrupted code.
+  auto* fpdscr = reinterpret_cast<volatile std::uint32_t*>(kFpdscr);
+  *fpdscr = *fpdscr | kFlushBits;
+  write_float_control(read_float_control() | kFlushBits);
 #endif
 }
 

@@ -12,6 +12,15 @@
 // t = (n+1)T; the plant's period n is driven by the code latched during tick n-1.
 // Without it the code acts at once (an infinitely fast controller).
 //
+// Float environment: while the board exists, the thread that constructed it runs with the
+// target's float semantics (hal/float_environment.hpp): flush-to-zero by default, as the MCU
+// start-up code sets it on the FPU cores, so the θ states never turn subnormal on the host either
+// (numeric/README.md) and the step's time does not depend on the data. Construct the board on the
+// thread that steps it. A board for a soft-float core's run (Cortex-M3, the processor-in-the-loop
+// host) passes kGradual. The previous mode comes back when the board is destroyed; boards on one
+// thread nest. On the MCU (processor-in-the-loop image) the board leaves the environment to the
+// start-up code.
+//
 // Header-only, heap-free, libm-free (the MCU build of the processor-in-the-loop runs the same
 // plant behind its own real peripherals).
 #include <cstddef>
@@ -19,6 +28,7 @@
 #include <span>
 
 #include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
 
 namespace nanoservo::sim {
@@ -110,8 +120,9 @@ class SimPin {
 
 class SimBoard {
  public:
-  SimBoard(const PlantSetup& plant, bool computation_delay)
-      : plant_(plant), computation_delay_(computation_delay) {}
+  SimBoard(const PlantSetup& plant, bool computation_delay,
+           hal::Underflow underflow = hal::kFirmwareUnderflow)
+      : float_environment_(underflow), plant_(plant), computation_delay_(computation_delay) {}
 
   SimDac& dac() { return dac_; }
   SimEncoder& encoder() { return encoder_; }
@@ -140,6 +151,7 @@ class SimBoard {
   [[nodiscard]] bool computation_delay() const { return computation_delay_; }
 
  private:
+  hal::BoardFloatEnvironment float_environment_;  // first: set before and kept after the rest
   SimulatedPlant plant_;
   SimDac dac_{};
   SimEncoder encoder_{};
