@@ -236,7 +236,11 @@ TEST_F(FloatEnvironment, WestonPostlethwaiteFilterDecaysToExactlyZero) {
 
 INSTANTIATE_TEST_SUITE_P(ThetaModes, ClosedLoopFloatEnvironment,
                          ::testing::Values(AntiwindupMode::kWestonPostlethwaite,
-                                           AntiwindupMode::kRobust));
+                                           AntiwindupMode::kRobust),
+                         [](const ::testing::TestParamInfo<AntiwindupMode>& mode) {
+                           return mode.param == AntiwindupMode::kRobust ? "Robust"
+                                                                        : "WestonPostlethwaite";
+                         });
 
 }  // namespace
 }  // namespace nanoservo
