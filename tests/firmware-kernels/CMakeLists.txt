@@ -1,7 +1,7 @@
 # tests/firmware-kernels: numeric kernels and the Fig. 3 tracking controller (ctest prefix firmware.)
 add_executable(firmware_kernels_test quantize_test.cpp kernel_accuracy_test.cpp
   internal_model_frequency_test.cpp closed_loop_test.cpp q31_saturation_test.cpp
-  fixed_layout_test.cpp injection_test.cpp)
+  fixed_layout_test.cpp injection_test.cpp host_kernel_equivalence_test.cpp)
 target_include_directories(firmware_kernels_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/hal/boards/mps2/bench)
 target_link_libraries(firmware_kernels_test PRIVATE nanoservo_firmware GTest::gtest_main)

@@ -109,8 +109,17 @@ class Cascade<Q31> {
 
   // Each internal clamp (section output or δ state) adds one to `saturations`.
   std::int32_t step(std::int32_t x, std::uint32_t& saturations) {
-    for (std::size_t i = 0; i < count_; ++i) x = step_section(sections_[i], x, saturations);
-    return x;
+    if constexpr (kHostWideWords) {
+      // Host form (section_q31.hpp): the sample stays int64 between sections.
+      std::int64_t w = x;
+      for (std::size_t i = 0; i < count_; ++i) {
+        w = step_section_chained(sections_[i], w, saturations);
+      }
+      return static_cast<std::int32_t>(w);
+    } else {
+      for (std::size_t i = 0; i < count_; ++i) x = step_section(sections_[i], x, saturations);
+      return x;
+    }
   }
 
   constexpr std::size_t section_count() const { return count_; }

@@ -69,8 +69,15 @@ class FixedCascade {
   template <std::size_t... I>
   [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t x, std::uint32_t& saturations,
                                                       std::index_sequence<I...>) {
-    ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
-    return x;
+    if constexpr (kHostWideWords) {
+      // Host form (section_q31.hpp): the sample stays int64 from section to section.
+      std::int64_t w = x;
+      ((w = step_chained<kLayout.kinds[I]>(sections_[I], w, saturations)), ...);
+      return static_cast<std::int32_t>(w);
+    } else {
+      ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+      return x;
+    }
   }
 
   template <SectionKind kKind>

@@ -35,7 +35,10 @@
 //     |y - y_exact| <= 2^-32 + 2^-58 * (2 ||h_1||_1,N + 2 ||h_2||_1,N + ||h_y||_1,N)
 //   with h_j the impulse response from state j to the output. For a pole at 1 - 5e-7 the
 //   internal term is about 2^-58 * 4 * 2e6 = 3e-11, below the output rounding.
+#include <array>
+#include <concepts>
 #include <cstdint>
+#include <type_traits>
 
 #include "nanoservo/control/coefficients.hpp"
 #include "nanoservo/numeric/quantize.hpp"
@@ -45,7 +48,8 @@ namespace nanoservo::numeric {
 
 enum class Q31Rounding : std::uint8_t { kNearest, kTruncate };
 
-struct PreparedSectionQ31 {
+// The MCU form (and the reference form of the host-form equivalence test).
+struct PreparedSectionQ31Portable {
   SectionKind kind = SectionKind::kBiquad;
   // kBiquad: {b0, b1, b2, a1, a2}; δ: {d2, d1, d0, c1, c0} (kDelta1 remapped, see above).
   std::array<std::int32_t, kSectionCoefficients> m{};
@@ -68,16 +72,63 @@ struct PreparedSectionQ31 {
   std::int32_t x2 = 0;
 };
 
-// Requires validate(s) == kOk.
-constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
-  PreparedSectionQ31 p;
+// ---- Host form (kHostWideWords, wide_arithmetic.hpp) -------------------------------------------
+// The same integers as the contract above, on 64-bit words: mantissas and input states are
+// stored as int64 (the same values), so a product reads its operand straight from memory instead
+// of through a sign-extending load, and the kernels take and return the Q31 sample as int64 (its
+// value always lies in [-2^31, 2^31), so the cascades pass it on without sign extension). The
+// rewrites below change instructions, never values: every output, state and saturation count
+// equals the portable form's for every input the contract allows
+// (tests/firmware-kernels/host_kernel_equivalence_test.cpp compares the two forms over every
+// postShift and δ exponent, with random and edge-value data that drives every clamp).
+//   - floor(floor(p / 2^a) / 2^b) = floor(p / 2^(a + b)) for integers p and a, b >= 0, so
+//     kBiquad's feedback floor(floor(a Y / 2^32) / 4) is one 128-bit shift by 34, and δ's
+//     floor(floor(c Yc / 2^29) / 2^(2 - e)) equals floor(floor(c Yc / 2^27) / 2^(4 - e)).
+//   - δ's off-path right shifts (d1 x, d0 x and the two c Yc terms, none of which reaches this
+//     sample's output) are floor_by_power multiplies by a precomputed power of two, which needs
+//     no shift count in CL. The d2 x shift on the input-output path stays a shift (one cycle).
+//   - kBiquad counts its clamp as outside(acc, clip_low, clip_span): acc - clip_low read as
+//     unsigned exceeds clip_high - clip_low exactly when the clamp changes acc.
+struct PreparedSectionQ31Wide {
+  SectionKind kind = SectionKind::kBiquad;
+  std::array<std::int64_t, kSectionCoefficients> m{};
+  std::array<std::uint8_t, kSectionCoefficients> shift{};
+  // δ: the off-path products' shifts as multipliers for floor_by_power (wide_arithmetic.hpp):
+  // [1], [2] = 2^(64 - shift) for d1 x, d0 x; [3], [4] = 2^(62 - shift) for floor(m Yc / 2^27).
+  std::array<std::int64_t, kSectionCoefficients> power{};
+  std::int64_t clip_low = 0;
+  std::int64_t clip_high = 0;
+  std::int64_t clip_span = 0;  // clip_high - clip_low
+  std::int64_t state_scale = 0;
+  std::int64_t output_half_lsb = 0;
+  std::uint8_t output_shift = 0;
+  std::int64_t w1 = 0;
+  std::int64_t w2 = 0;
+  std::int64_t x1 = 0;
+  std::int64_t x2 = 0;
+};
+
+using PreparedSectionQ31 =
+    std::conditional_t<kHostWideWords, PreparedSectionQ31Wide, PreparedSectionQ31Portable>;
+
+// Requires validate(s) == kOk. Prepared is PreparedSectionQ31Portable or PreparedSectionQ31Wide.
+template <class Prepared>
+constexpr Prepared prepare_as(const SectionQ31& s) {
+  Prepared p;
   p.kind = s.kind;
   if (s.kind == SectionKind::kBiquad) {
     const int post_shift = s.exponent[0];
-    p.m = s.mantissa;
+    if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
+      for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = s.mantissa[i];
+    } else {
+      p.m = s.mantissa;
+    }
     const std::int64_t clip = std::int64_t{1} << (60 - post_shift);
     p.clip_low = -clip;
     p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
+    if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
+      p.clip_span = p.clip_high - p.clip_low;
+    }
     p.state_scale = std::int64_t{1} << (post_shift + 3);
     p.output_half_lsb = std::int64_t{1} << (28 - post_shift);
     p.output_shift = static_cast<std::uint8_t>(29 - post_shift);
@@ -89,10 +140,24 @@ constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
     m = {s.mantissa[0], s.mantissa[1], 0, s.mantissa[2], 0};
     e = {s.exponent[0], s.exponent[1], 0, s.exponent[2], 0};
   }
-  p.m = m;
+  if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
+    for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = m[i];
+  } else {
+    p.m = m;
+  }
   for (std::size_t i = 0; i < 3; ++i) p.shift[i] = static_cast<std::uint8_t>(4 - e[i]);
   for (std::size_t i = 3; i < 5; ++i) p.shift[i] = static_cast<std::uint8_t>(2 - e[i]);
+  if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
+    // shift in [2, 60] for d (i < 3), [0, 58] for c: both exponents below lie in [4, 62].
+    for (std::size_t i = 1; i < 3; ++i) p.power[i] = std::int64_t{1} << (64 - p.shift[i]);
+    for (std::size_t i = 3; i < 5; ++i) p.power[i] = std::int64_t{1} << (62 - p.shift[i]);
+  }
   return p;
+}
+
+// Requires validate(s) == kOk.
+constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
+  return prepare_as<PreparedSectionQ31>(s);
 }
 
 template <Q31Rounding kRounding>
@@ -106,7 +171,7 @@ constexpr std::int64_t rounding_bias(unsigned shift) {
 // run-time Cascade calls step_biquad_q31 / step_delta_q31, which the compiler may keep out of
 // line (one copy each, which is smaller and, in its loop, no slower).
 template <Q31Rounding kRounding = Q31Rounding::kNearest>
-[[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31& s,
+[[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31Portable& s,
                                                                   std::int32_t x,
                                                                   std::uint32_t& saturations) {
   // Two exact 62-bit products sum without overflow, so the /4 is applied per pair. The terms
@@ -143,7 +208,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
 // its clamp never acts, and S1' = S1 + S2 + ... equals S1 + ... exactly. Dropping the S2 work
 // is bit-identical to the kDelta2 form the run-time cascade executes (same saturation count).
 template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
-[[gnu::always_inline]] inline std::int32_t step_delta_q31_inline(PreparedSectionQ31& s,
+[[gnu::always_inline]] inline std::int32_t step_delta_q31_inline(PreparedSectionQ31Portable& s,
                                                                  std::int32_t x,
                                                                  std::uint32_t& saturations) {
   constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
@@ -167,6 +232,117 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
   }
   saturations += clamps;
   return static_cast<std::int32_t>((yc + kBias) >> 27);
+}
+
+#if defined(__SIZEOF_INT128__)
+// Host form of kBiquad (see "Host form" above): the portable kernel's integers, x and the result
+// as int64 holding a Q31 value. The output is (clipped + bias) >> (29 - postShift) as in the
+// portable kernel's 64-bit-shift path.
+template <Q31Rounding kRounding = Q31Rounding::kNearest>
+[[gnu::always_inline]] inline std::int64_t step_biquad_q31_wide(PreparedSectionQ31Wide& s,
+                                                                std::int64_t x,
+                                                                std::uint32_t& saturations) {
+  const std::int64_t past =
+      ((s.m[2] * s.x2) >> 2) - mul_wide_floor<34>(s.m[3], s.w1) - mul_wide_floor<34>(s.m[4], s.w2);
+  const std::int64_t acc = ((s.m[0] * x + s.m[1] * s.x1) >> 2) + past;
+  // |acc| < 5 * 2^60 and |clip_low| <= 2^60, so acc - clip_low cannot overflow.
+  saturations += outside(acc, s.clip_low, s.clip_span);
+  const std::int64_t clipped = clamp64(acc, s.clip_low, s.clip_high);
+  s.x2 = s.x1;
+  s.x1 = x;
+  s.w2 = s.w1;
+  s.w1 = clipped * s.state_scale;
+  const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
+  return (clipped + bias) >> s.output_shift;
+}
+
+// Host form of kDelta1 / kDelta2: the portable kernel with 64-bit operands.
+template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
+[[gnu::always_inline]] inline std::int64_t step_delta_q31_wide(PreparedSectionQ31Wide& s,
+                                                               std::int64_t x,
+                                                               std::uint32_t& saturations) {
+  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
+  constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
+  constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
+  const std::int64_t y = ((s.m[0] * x) >> s.shift[0]) + s.w1;
+  const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
+  const std::int64_t s1_feed = s.w1 + floor_by_power(s.m[1] * x, s.power[1]) -
+                               floor_by_power(mul_wide_floor<27>(s.m[3], yc), s.power[3]);
+  std::uint32_t clamps = differs(yc, y);
+  if constexpr (kSecondState) {
+    const std::int64_t s1 = s1_feed + s.w2;
+    const std::int64_t s2 = s.w2 + floor_by_power(s.m[2] * x, s.power[2]) -
+                            floor_by_power(mul_wide_floor<27>(s.m[4], yc), s.power[4]);
+    s.w1 = clamp64(s1, -kStateClip, kStateClip);
+    s.w2 = clamp64(s2, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1) + differs(s.w2, s2);
+  } else {
+    s.w1 = clamp64(s1_feed, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1_feed);
+  }
+  saturations += clamps;
+  return (yc + kBias) >> 27;
+}
+
+// The host form behind the portable kernels' interface (int32 in and out).
+template <Q31Rounding kRounding = Q31Rounding::kNearest>
+[[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31Wide& s,
+                                                                  std::int32_t x,
+                                                                  std::uint32_t& saturations) {
+  return static_cast<std::int32_t>(step_biquad_q31_wide<kRounding>(s, x, saturations));
+}
+
+template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
+[[gnu::always_inline]] inline std::int32_t step_delta_q31_inline(PreparedSectionQ31Wide& s,
+                                                                 std::int32_t x,
+                                                                 std::uint32_t& saturations) {
+  return static_cast<std::int32_t>(step_delta_q31_wide<kRounding, kSecondState>(s, x, saturations));
+}
+
+// One section in the host form with the sample kept as int64 from section to section (the
+// cascades' host path): kKind fixed at compile time (FixedCascade; kDelta1 skips S2 as in the
+// portable FixedCascade) or the section's own kind (kind_at_run_time, Cascade).
+template <SectionKind kKind>
+[[gnu::always_inline]] inline std::int64_t step_chained(PreparedSectionQ31Wide& s, std::int64_t x,
+                                                        std::uint32_t& saturations) {
+  if constexpr (kKind == SectionKind::kBiquad) {
+    return step_biquad_q31_wide(s, x, saturations);
+  } else {
+    return step_delta_q31_wide<Q31Rounding::kNearest, kKind == SectionKind::kDelta2>(s, x,
+                                                                                     saturations);
+  }
+}
+
+inline std::int64_t step_section_chained(PreparedSectionQ31Wide& s, std::int64_t x,
+                                         std::uint32_t& saturations) {
+  return s.kind == SectionKind::kBiquad ? step_biquad_q31_wide(s, x, saturations)
+                                        : step_delta_q31_wide(s, x, saturations);
+}
+#endif
+
+// The portable form of the chained steps, so the cascades' host path names one call on every
+// target. The MCU cascades keep their int32 loop and never call these; they are templates so
+// that, unused, they do not exist for the compiler either (as plain inline functions they
+// changed GCC's inlining of the run-time Cascade on the MCU).
+template <SectionKind kKind, class Prepared>
+requires std::same_as<Prepared, PreparedSectionQ31Portable>
+[[gnu::always_inline]] inline std::int64_t step_chained(Prepared& s, std::int64_t x,
+                                                        std::uint32_t& saturations) {
+  const auto q = static_cast<std::int32_t>(x);
+  if constexpr (kKind == SectionKind::kBiquad) {
+    return step_biquad_q31_inline(s, q, saturations);
+  } else {
+    return step_delta_q31_inline<Q31Rounding::kNearest, kKind == SectionKind::kDelta2>(s, q,
+                                                                                       saturations);
+  }
+}
+
+template <class Prepared>
+requires std::same_as<Prepared, PreparedSectionQ31Portable>
+inline std::int64_t step_section_chained(Prepared& s, std::int64_t x, std::uint32_t& saturations) {
+  const auto q = static_cast<std::int32_t>(x);
+  return s.kind == SectionKind::kBiquad ? step_biquad_q31_inline(s, q, saturations)
+                                        : step_delta_q31_inline(s, q, saturations);
 }
 
 template <Q31Rounding kRounding = Q31Rounding::kNearest>

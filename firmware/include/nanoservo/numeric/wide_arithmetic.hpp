@@ -50,6 +50,36 @@ inline constexpr bool kHostConditionalSelect = false;
 // branch-free sequence of about eight on the MCU), so kernels may prefer it to a multiply.
 inline constexpr bool kNative64BitShift = kHostConditionalSelect;
 
+// Hosts with 64-bit registers, a 128-bit product and the two properties above run the Q31
+// kernels on 64-bit words (section_q31.hpp, "Host form"): mantissas, input states and the
+// samples passed between sections are held as int64, so no operand needs a sign-extending load,
+// and a feedback product's two floors become one 128-bit shift. The MCU keeps 32-bit words.
+#if defined(__SIZEOF_INT128__)
+inline constexpr bool kHostWideWords = kNative64BitShift;
+#else
+inline constexpr bool kHostWideWords = false;
+#endif
+
+#if defined(__SIZEOF_INT128__)
+// floor(m * w / 2^kShift) for kShift in [0, 63], exact: one widening multiply and one shift of
+// the 128-bit product. The caller guarantees that the result fits 64 bits (|m| < 2^31 and
+// |w| <= 2^63 give |m * w| < 2^94, so kShift >= 31 always suffices). floor(floor(p / 2^a) /
+// 2^b) = floor(p / 2^(a + b)) for integers, so one shift by a + b replaces two.
+template <int kShift>
+constexpr std::int64_t mul_wide_floor(std::int64_t m, std::int64_t w) {
+  static_assert(kShift >= 0 && kShift <= 63);
+  return static_cast<std::int64_t>((static_cast<WideProduct>(m) * w) >> kShift);
+}
+
+// floor(v / 2^k) for k in [2, 60] as the high word of the 128-bit product v * 2^(64 - k), with
+// power = 2^(64 - k) precomputed (at most 2^62, so it is a positive int64): v * 2^(64 - k) is
+// exact, and its high word is floor(v * 2^(64 - k) / 2^64). One widening multiply with a memory
+// operand instead of loading a run-time shift count into CL and shifting.
+constexpr std::int64_t floor_by_power(std::int64_t v, std::int64_t power) {
+  return static_cast<std::int64_t>((static_cast<WideProduct>(v) * power) >> 64);
+}
+#endif
+
 constexpr std::int64_t min64(std::int64_t a, std::int64_t b) {
   if constexpr (kHostConditionalSelect) return a < b ? a : b;
   const std::int64_t d = a - b;
@@ -71,6 +101,14 @@ constexpr std::uint32_t differs(std::int64_t a, std::int64_t b) {
   if constexpr (kHostConditionalSelect) return a != b ? 1U : 0U;
   const auto x = static_cast<std::uint64_t>(a ^ b);
   return static_cast<std::uint32_t>((x | (0U - x)) >> 63);
+}
+
+// 1 if v lies outside [low, low + span] (span >= 0), else 0: v - low read as unsigned exceeds
+// span exactly when v < low (it wraps to at least 2^63) or v > low + span. One subtract, one
+// compare and an add-with-carry on x86-64, where differs() after a clamp needs a set and a
+// zero-extension more. Needs |v - low| < 2^63.
+constexpr std::uint32_t outside(std::int64_t v, std::int64_t low, std::int64_t span) {
+  return static_cast<std::uint64_t>(v - low) > static_cast<std::uint64_t>(span) ? 1U : 0U;
 }
 
 // v * 2^k for k in [0, 63] with two's-complement wrap, which callers rule out by range.
