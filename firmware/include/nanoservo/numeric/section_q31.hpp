@@ -313,10 +313,15 @@ template <SectionKind kKind>
   }
 }
 
+// kDelta1 takes the kSecondState = false path here too (its S2 work is provably a no-op, see
+// step_delta_q31_inline), which saves more than the extra kind test costs.
 inline std::int64_t step_section_chained(PreparedSectionQ31Wide& s, std::int64_t x,
                                          std::uint32_t& saturations) {
-  return s.kind == SectionKind::kBiquad ? step_biquad_q31_wide(s, x, saturations)
-                                        : step_delta_q31_wide(s, x, saturations);
+  if (s.kind == SectionKind::kBiquad) return step_biquad_q31_wide(s, x, saturations);
+  if (s.kind == SectionKind::kDelta1) {
+    return step_delta_q31_wide<Q31Rounding::kNearest, false>(s, x, saturations);
+  }
+  return step_delta_q31_wide(s, x, saturations);
 }
 #endif
 
