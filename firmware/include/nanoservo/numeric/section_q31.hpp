@@ -235,6 +235,21 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 }
 
 #if defined(__SIZEOF_INT128__)
+// Makes the compiler complete the stores of the section's state words at this point: an empty
+// asm statement that reads and writes them in memory, so it emits no instruction and changes
+// no value. Without it GCC sinks the state stores of every section of an unrolled cascade to
+// the end of the block and, inside ServoApp's step, spills the pending values to the stack
+// (callgrind, q31-robust-fixed: 1445 against 1380 instructions per sample). The δ kernels
+// have no input states (kInputStates = false).
+template <bool kInputStates>
+[[gnu::always_inline]] inline void store_state_here(PreparedSectionQ31Wide& s) {
+  if constexpr (kInputStates) {
+    asm volatile("" : "+m"(s.w1), "+m"(s.w2), "+m"(s.x1), "+m"(s.x2));
+  } else {
+    asm volatile("" : "+m"(s.w1), "+m"(s.w2));
+  }
+}
+
 // Host form of kBiquad (see "Host form" above): the portable kernel's integers, x and the result
 // as int64 holding a Q31 value. The output is (clipped + bias) >> (29 - postShift) as in the
 // portable kernel's 64-bit-shift path.
@@ -252,6 +267,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   s.x1 = x;
   s.w2 = s.w1;
   s.w1 = clipped * s.state_scale;
+  store_state_here<true>(s);
   const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
   return (clipped + bias) >> s.output_shift;
 }
@@ -281,6 +297,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
     clamps += differs(s.w1, s1_feed);
   }
   saturations += clamps;
+  store_state_here<false>(s);
   return (yc + kBias) >> 27;
 }
 
@@ -314,9 +331,12 @@ template <SectionKind kKind>
 }
 
 // kDelta1 takes the kSecondState = false path here too (its S2 work is provably a no-op, see
-// step_delta_q31_inline), which saves more than the extra kind test costs.
-inline std::int64_t step_section_chained(PreparedSectionQ31Wide& s, std::int64_t x,
-                                         std::uint32_t& saturations) {
+// step_delta_q31_inline), which saves more than the extra kind test costs. Always inlined into
+// the cascade's loop: as a call (GCC's choice in ServoApp's step) the call, the saved registers
+// and the reloads cost more than the host form saves.
+[[gnu::always_inline]] inline std::int64_t step_section_chained(PreparedSectionQ31Wide& s,
+                                                                std::int64_t x,
+                                                                std::uint32_t& saturations) {
   if (s.kind == SectionKind::kBiquad) return step_biquad_q31_wide(s, x, saturations);
   if (s.kind == SectionKind::kDelta1) {
     return step_delta_q31_wide<Q31Rounding::kNearest, false>(s, x, saturations);
