@@ -169,7 +169,8 @@ constexpr std::int64_t rounding_bias(unsigned shift) {
 // them out of line at -O3 on x86-64, with 9 biquads and 4 δ sections per step) the call, the
 // spills and the reloads of the section's fields cost about as much as the arithmetic. The
 // run-time Cascade calls step_biquad_q31 / step_delta_q31, which the compiler may keep out of
-// line (one copy each, which is smaller and, in its loop, no slower).
+// line (one copy each, which is smaller and, in its loop, no slower). On hosts with the host
+// form both cascades use the *_wide kernels instead (step_chained, step_section_chained).
 template <Q31Rounding kRounding = Q31Rounding::kNearest>
 [[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31Portable& s,
                                                                   std::int32_t x,
