@@ -26,9 +26,11 @@
 //
 // Bumpless changes, only between samples:
 //  - set_mode() keeps the states of K and of the internal model (the linear tracking controller
-//    runs on undisturbed) and clears the θ states and u_d, y_d. After a stretch without
-//    saturation the θ outputs are exactly zero in every mode, so the DAC sequence is then
-//    identical to not switching at all.
+//    runs on undisturbed) and clears the θ states and u_d, y_d. While ũ has stayed 0 since
+//    the θ states were last cleared, the θ outputs are exactly zero in every mode, so a switch
+//    then leaves the DAC sequence identical to not switching at all (tests Bumpless.*). After
+//    a saturation the θ states decay but need not reach zero: float32 robust settles into a
+//    limit cycle near 1e-36 under flush-to-zero (numeric/README.md, "Float environment").
 //  - configure() while running clears all filter states and starts a transfer offset u_b at the
 //    last DAC command; u_b decays by (1 - 2^-7) per sample (τ = 128 samples, 6.4 ms at 20 kHz),
 //    so the command continues from where it was and the new controller takes over smoothly.
