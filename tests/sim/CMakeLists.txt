@@ -7,6 +7,7 @@ add_executable(sim_tests
   runner_test.cpp
   substep_test.cpp
   discrete_stage_test.cpp
+  plant_step_equivalence_test.cpp
   saturation_depth_test.cpp
   tracking_targets_test.cpp
   report_sweeps_test.cpp)

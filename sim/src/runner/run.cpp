@@ -79,17 +79,31 @@ std::vector<double> output_disturbance_table(const OutputDisturbanceSpec& d, dou
   return table;
 }
 
-// Signals of Fig. 3 in physical units (um, V) for the trace and the metrics.
+// Physical units per controller unit: 1 for F32 (um, V); for Q31 the full scales over 2^31.
+struct PhysicalScale {
+  double position = 1.0;
+  double error = 1.0;
+  double voltage = 1.0;
+};
+
+template <NumericFormat Format>
+PhysicalScale physical_scale(const ControllerScaling& scaling) {
+  PhysicalScale k;
+  if constexpr (std::same_as<Format, Q31>) {
+    constexpr double kOne = 2147483648.0;
+    k.position = static_cast<double>(scaling.position_full_scale_um) / kOne;
+    k.error = static_cast<double>(scaling.error_full_scale_um) / kOne;
+    k.voltage = static_cast<double>(scaling.voltage_full_scale_v) / kOne;
+  }
+  return k;
+}
+
+// Signals of Fig. 3 in physical units (um, V) for the trace.
 template <NumericFormat Format>
 LoopSignals<double> physical(const LoopSignals<typename Format::Sample>& s,
                              const ControllerScaling& scaling) {
-  double p = 1.0, e = 1.0, v = 1.0;
-  if constexpr (std::same_as<Format, Q31>) {
-    constexpr double kOne = 2147483648.0;
-    p = static_cast<double>(scaling.position_full_scale_um) / kOne;
-    e = static_cast<double>(scaling.error_full_scale_um) / kOne;
-    v = static_cast<double>(scaling.voltage_full_scale_v) / kOne;
-  }
+  const PhysicalScale k = physical_scale<Format>(scaling);
+  const double p = k.position, e = k.error, v = k.voltage;
   LoopSignals<double> out{};
   out.r = static_cast<double>(s.r) * p;
   out.y = static_cast<double>(s.y) * p;
@@ -196,12 +210,20 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   const double sigma2 = scenario.actuator.sigma2_v;
 
   Metrics& m = result.metrics;
+  // The window's indices accumulate in locals, so they stay in registers across the call of
+  // on_tick (a Metrics member would be stored and reloaded every sample), and are written back
+  // after the loop. Same operations in the same order as on the members.
+  double e_m_nm = 0.0;
+  double measured_e_m_nm = 0.0;
+  double sat_u_m_v = 0.0;
+  double u_min_v = 1e300;
+  double u_max_v = -1e300;
   double sum_e2 = 0.0;
   std::int64_t window_samples = 0;
   std::int64_t saturated = 0;
-  m.u_min_v = 1e300;
-  m.u_max_v = -1e300;
   if (request.keep_trace) result.trace.reserve(static_cast<std::size_t>(total));
+  // The metrics need only r, y and u of the controller's signals; the trace needs all of them.
+  const PhysicalScale scale = physical_scale<Format>(scaling);
 
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = thread_cpu_seconds();
@@ -212,22 +234,25 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
     servo.on_tick();
     board.end_tick();
 
-    const LoopSignals<double> s = physical<Format>(servo.controller().signals(), scaling);
-    const double r = s.r;
+    const LoopSignals<typename Format::Sample> signals = servo.controller().signals();
+    const double r = static_cast<double>(signals.r) * scale.position;
+    const double y = static_cast<double>(signals.y) * scale.position;
+    const double u = static_cast<double>(signals.u) * scale.voltage;
     const double e = r - y_true;
     const bool in_window = n >= first && n <= last;
     if (in_window) {
-      m.e_m_nm = std::max(m.e_m_nm, std::abs(e) * 1e3);
-      m.measured_e_m_nm = std::max(m.measured_e_m_nm, std::abs(r - s.y) * 1e3);
+      e_m_nm = std::max(e_m_nm, std::abs(e) * 1e3);
+      measured_e_m_nm = std::max(measured_e_m_nm, std::abs(r - y) * 1e3);
       sum_e2 += e * e;
       ++window_samples;
-      const double excursion = std::max({s.u - sigma2, sigma1 - s.u, 0.0});
-      m.sat_u_m_v = std::max(m.sat_u_m_v, excursion);
+      const double excursion = std::max({u - sigma2, sigma1 - u, 0.0});
+      sat_u_m_v = std::max(sat_u_m_v, excursion);
       if (excursion > 0.0) ++saturated;
-      m.u_min_v = std::min(m.u_min_v, s.u);
-      m.u_max_v = std::max(m.u_max_v, s.u);
+      u_min_v = std::min(u_min_v, u);
+      u_max_v = std::max(u_max_v, u);
     }
     if (request.keep_trace) {
+      const LoopSignals<double> s = physical<Format>(signals, scaling);
       const PlantSample& p = board.plant().last();
       result.trace.push_back(
           TraceRow{static_cast<double>(n) / fs, r, y_true, s.y, e, s.e, s.y_d, s.y_lin, s.u_lin,
@@ -258,15 +283,16 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   m.simulated_s = static_cast<double>(n) / fs;
   m.wall_s = std::chrono::duration<double>(stop - start).count();
   m.ns_per_sample = n > 0 ? m.wall_s * 1e9 / static_cast<double>(n) : 0.0;
+  m.e_m_nm = e_m_nm;
+  m.measured_e_m_nm = measured_e_m_nm;
+  m.sat_u_m_v = sat_u_m_v;
   m.l2_nm =
       window_samples > 0 ? std::sqrt(sum_e2 / static_cast<double>(window_samples)) * 1e3 : 0.0;
   m.saturated_fraction = window_samples > 0
                              ? static_cast<double>(saturated) / static_cast<double>(window_samples)
                              : 0.0;
-  if (window_samples == 0) {
-    m.u_min_v = 0.0;
-    m.u_max_v = 0.0;
-  }
+  m.u_min_v = window_samples > 0 ? u_min_v : 0.0;
+  m.u_max_v = window_samples > 0 ? u_max_v : 0.0;
   m.q31_saturations = servo.controller().saturation_count();
   m.nonfinite = servo.controller().nonfinite();
 }

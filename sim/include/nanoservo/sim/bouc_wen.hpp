@@ -19,6 +19,13 @@
 
 namespace nanoservo::sim {
 
+// Two doubles in one vector (GCC/Clang vector extension), for pairs of independent operations
+// of the plant step: one SSE2 register and one instruction for both lanes on x86-64. Every
+// operation is elementwise IEEE double arithmetic, so each lane rounds exactly as the scalar
+// operation would; where there are no double vectors (the MCU of the processor-in-the-loop
+// tests) the compiler lowers each operation to those two scalar operations.
+typedef double DoublePair __attribute__((vector_size(16)));
+
 struct BoucWenParameters {
   bool enabled = false;
   double a = 0.0;      // A, dimensionless
@@ -69,6 +76,28 @@ constexpr double exp_by_halving(double x) {
   return y;
 }
 
+// series<9, 1>(x) (phi1 for |x| <= 1/16) with the eight factors x / (m + 1) formed two at a time
+// in DoublePair lanes (discrete_stage.hpp's vector type): the same products, so the same bits,
+// in four instead of eight multiplications. The running product and sum stay the scalar chain
+// of series(). The one-sample stage step (DS-1) calls this once per sample.
+[[gnu::always_inline]] inline double phi1_small(double x) {
+  static constexpr DoublePair kFactors[4] = {{kReciprocal[1], kReciprocal[2]},
+                                             {kReciprocal[3], kReciprocal[4]},
+                                             {kReciprocal[5], kReciprocal[6]},
+                                             {kReciprocal[7], kReciprocal[8]}};
+  const DoublePair xx = {x, x};
+  double term = 1.0;
+  double sum = 1.0;
+  for (const DoublePair& pair : kFactors) {
+    const DoublePair f = xx * pair;
+    term *= f[0];
+    sum += term;
+    term *= f[1];
+    sum += term;
+  }
+  return sum;
+}
+
 // phi1(x) = (e^x - 1) / x, with phi1(0) = 1; the series keeps full precision near 0. The first
 // term left out (the tail is below twice that): |x| <= 1/16 with 9 terms, (1/16)^9 / 10! = 4e-18;
 // |x| <= 0.5 with 17 terms, 0.5^17 / 18! = 1e-21.
@@ -115,6 +144,12 @@ class BoucWen {
   // it once per sample, where a call costs about a quarter of its arithmetic.
   [[nodiscard, gnu::always_inline]] constexpr double along(double h0, double k, double dv) const {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);
+  }
+
+  // along() for |k dv| <= 1/16, where phi1 is the 9-term series: the same bits without phi1's
+  // range tests, and its factors formed in pairs (phi1_small).
+  [[nodiscard, gnu::always_inline]] double along_small(double h0, double k, double dv) const {
+    return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1_small(-k * dv);
   }
 
  private:

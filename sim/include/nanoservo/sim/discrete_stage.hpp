@@ -69,6 +69,12 @@ struct SampleMap {
   std::array<double, 2> q_v{};
   std::array<double, 2> u{};
   std::array<std::array<double, 2>, kSeriesTerms> moments{};
+  // The same coefficients as (x_o, x_o') row pairs for the step (DoublePair, bouc_wen.hpp):
+  // column 0 and 1 of p, q_p, q_v, u and each moment. Filled by from().
+  struct Rows {
+    DoublePair p_x1{}, p_x2{}, q_p{}, q_v{}, u{};
+    DoublePair moments[kSeriesTerms]{};
+  } rows{};
 
   static constexpr SampleMap from(const DiscreteStageMatrices& m) {
     SampleMap s;
@@ -130,6 +136,14 @@ struct SampleMap {
       s.u[0] += w[static_cast<std::size_t>(i)].x1;
       s.u[1] += w[static_cast<std::size_t>(i)].x2;
     }
+    s.rows.p_x1 = DoublePair{s.p[0][0], s.p[1][0]};
+    s.rows.p_x2 = DoublePair{s.p[0][1], s.p[1][1]};
+    s.rows.q_p = DoublePair{s.q_p[0], s.q_p[1]};
+    s.rows.q_v = DoublePair{s.q_v[0], s.q_v[1]};
+    s.rows.u = DoublePair{s.u[0], s.u[1]};
+    for (std::size_t j = 0; j < kSeriesTerms; ++j) {
+      s.rows.moments[j] = DoublePair{s.moments[j][0], s.moments[j][1]};
+    }
     return s;
   }
 };
@@ -143,12 +157,14 @@ class DiscreteStage {
         map_(SampleMap::from(m)),
         state_(initial),
         hysteresis_(hysteresis, initial.h),
-        hysteresis_on_(hysteresis.enabled) {}
+        hysteresis_on_(hysteresis.enabled),
+        rates_{{hysteresis_.rate(1.0, 1.0), hysteresis_.rate(1.0, -1.0)},
+               {hysteresis_.rate(-1.0, 1.0), hysteresis_.rate(-1.0, -1.0)}} {}
 
   // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
   // plant's sample, with the rare sub-step path kept out of line, so the (DS-1) path is one
   // straight sequence in the simulation loop.
-  [[gnu::always_inline]] constexpr void step(double v) {
+  [[gnu::always_inline]] void step(double v) {
     const double vp0 = state_.x[0];
     const double h0 = state_.h;
     const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
@@ -156,14 +172,20 @@ class DiscreteStage {
       whole_sample(v, h0, 0.0, 0.0, h0);
       return;
     }
-    const double d = delta < 0.0 ? -1.0 : 1.0;
-    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
-    const double k = hysteresis_.rate(d, s);
+    // d = sgn(delta) and s = sgn(h_0) (d at h_0 = 0) as "is negative" flags; k = rate(d, s)
+    // from the table of its four values.
+    const bool d_negative = delta < 0.0;
+    const bool s_negative = h0 < 0.0 || (!(h0 > 0.0) && d_negative);
+    const double k = rates_[d_negative][s_negative];
     const double x = -k * delta;
     const double reach = x * map_.rho_n;
     if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
-      const double h_end = hysteresis_.along(h0, k, delta * map_.rho_n);
-      if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant (DS-1)
+      // |k delta rho_N| is |reach| to within two roundings, so <= 0.02 (1 + 2^-51) < 1/16:
+      // phi1 takes its 9-term series, which along_small evaluates without the range tests.
+      static_assert(SampleMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
+      const double h_end = hysteresis_.along_small(h0, k, delta * map_.rho_n);
+      // No zero crossing (h_end s >= 0 for s = +-1): one quadrant, (DS-1).
+      if (h0 == 0.0 || (s_negative ? h_end <= 0.0 : h_end >= 0.0)) {
         whole_sample(v, h0, (hysteresis_.parameters().a - k * h0) * delta, x, h_end);
         return;
       }
@@ -202,21 +224,20 @@ class DiscreteStage {
 
  private:
   // (DS-1), with scale = (A - k h_0) delta and x = -k delta (0 and 0 without hysteresis motion).
-  constexpr void whole_sample(double v, double h0, double scale, double x, double h_end) {
-    double series1 = map_.moments[SampleMap::kSeriesTerms - 1][0];
-    double series2 = map_.moments[SampleMap::kSeriesTerms - 1][1];
+  // Both mechanics rows at once, lane 0 x_o and lane 1 x_o' (DoublePair): each lane performs
+  // the scalar row's operations in the scalar row's order, Horner's rule for the series and
+  // then P m_0 + q_p v_p,0 + q_v v + U h_0 + scale series added left to right.
+  void whole_sample(double v, double h0, double scale, double x, double h_end) {
+    const SampleMap::Rows& r = map_.rows;
+    DoublePair series = r.moments[SampleMap::kSeriesTerms - 1];
     for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
-      const auto jj = static_cast<std::size_t>(j);
-      series1 = series1 * x + map_.moments[jj][0];
-      series2 = series2 * x + map_.moments[jj][1];
+      series = series * x + r.moments[static_cast<std::size_t>(j)];
     }
     const double vp0 = state_.x[0];
-    const double x1 = state_.x[1];
-    const double x2 = state_.x[2];
-    state_.x[1] = map_.p[0][0] * x1 + map_.p[0][1] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
-                  map_.u[0] * h0 + scale * series1;
-    state_.x[2] = map_.p[1][0] * x1 + map_.p[1][1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
-                  map_.u[1] * h0 + scale * series2;
+    const DoublePair m = r.p_x1 * state_.x[1] + r.p_x2 * state_.x[2] + r.q_p * vp0 + r.q_v * v +
+                         r.u * h0 + scale * series;
+    state_.x[1] = m[0];
+    state_.x[2] = m[1];
     state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
     state_.h = h_end;
   }
@@ -226,6 +247,8 @@ class DiscreteStage {
   StageState state_{};
   BoucWen hysteresis_{};
   bool hysteresis_on_ = false;
+  // k = B d + Gamma s (BoucWen::rate) by [d < 0][s < 0], computed with rate() itself.
+  double rates_[2][2]{};
   std::int64_t sub_step_samples_ = 0;
 };
 

@@ -25,13 +25,19 @@ class EncoderModel {
  public:
   constexpr EncoderModel() = default;
   constexpr explicit EncoderModel(const EncoderParameters& p)
-      : p_(p), rng_(p.noise_seed), counts_per_m_(1.0 / p.resolution_m) {}
+      : p_(p),
+        rng_(p.noise_seed),
+        counts_per_m_(1.0 / p.resolution_m),
+        first_fault_sample_(first_fault_sample(p)) {}
 
   // Samples the physical position at sample index n.
   constexpr hal::EncoderSample sample(double position_m, std::int64_t n) {
     double measured = position_m - p_.zero_offset_m;
     if (p_.noise_rms_m > 0.0) measured += p_.noise_rms_m * rng_.gaussian();
     std::int64_t counts = round_to_count(measured * counts_per_m_);
+    // Before the first sample a fault could touch, neither injector acts: one compare instead
+    // of the two injectors' tests.
+    if (n < first_fault_sample_) return {wrap(counts), true};
     if (p_.jump_at_sample >= 0 && n >= p_.jump_at_sample) counts += p_.jump_counts;
     hal::EncoderSample s{};
     const bool lost = p_.lost_from_sample >= 0 && n >= p_.lost_from_sample &&
@@ -41,16 +47,28 @@ class EncoderModel {
       s.signal_ok = false;
       return s;
     }
-    // Two's-complement wrap of a 32-bit hardware counter.
-    last_count_ = static_cast<std::int32_t>(
-        static_cast<std::uint32_t>(static_cast<std::uint64_t>(counts) & 0xFFFFFFFFULL));
-    s.count = last_count_;
+    s.count = wrap(counts);
     return s;
   }
 
   [[nodiscard]] constexpr const EncoderParameters& parameters() const { return p_; }
 
  private:
+  // Two's-complement wrap of a 32-bit hardware counter; remembered for a lost signal.
+  constexpr std::int32_t wrap(std::int64_t counts) {
+    last_count_ = static_cast<std::int32_t>(
+        static_cast<std::uint32_t>(static_cast<std::uint64_t>(counts) & 0xFFFFFFFFULL));
+    return last_count_;
+  }
+
+  // The earliest sample index at which an enabled injector can act (INT64_MAX: none).
+  static constexpr std::int64_t first_fault_sample(const EncoderParameters& p) {
+    std::int64_t first = INT64_MAX;
+    if (p.jump_at_sample >= 0) first = p.jump_at_sample;
+    if (p.lost_from_sample >= 0 && p.lost_from_sample < first) first = p.lost_from_sample;
+    return first;
+  }
+
   // Round half away from zero; |x| is far below 2^62 for any physical position.
   static constexpr std::int64_t round_to_count(double x) {
     return x < 0.0 ? -static_cast<std::int64_t>(-x + 0.5) : static_cast<std::int64_t>(x + 0.5);
@@ -59,6 +77,7 @@ class EncoderModel {
   EncoderParameters p_{};
   Xoshiro256 rng_{};
   double counts_per_m_ = 1.0 / 1.2e-9;
+  std::int64_t first_fault_sample_ = INT64_MAX;
   std::int32_t last_count_ = 0;
 };
 

@@ -49,7 +49,7 @@ class SimulatedPlant {
   }
 
   // Holds the DAC code over [nT, (n+1)T) and advances to the next instant.
-  constexpr void advance(std::uint32_t dac_code) {
+  void advance(std::uint32_t dac_code) {
     last_.interference_v = interference_.next(n_);
     last_.drive_v = actuator_.drive(dac_code, last_.interference_v);
     last_.position_m = position_m_;

@@ -1,0 +1,271 @@
+// The plant step's cheaper forms against plain reference implementations of the same
+// arithmetic, bit for bit (==, not a tolerance): the results of `nanoservo sim` and of the
+// processor-in-the-loop runs must not change with them.
+//   - Xoshiro256::gaussian (the lane sums folded by a multiplication) against xoshiro256** as
+//     published and the sum of its eight 16-bit fields taken one by one;
+//   - bouc_wen_math::phi1_small (the factors formed in pairs) against series<9, 1>;
+//   - DiscreteStage::step ((DS-1) on row pairs, k from a table, along_small) against the scalar
+//     step it replaces, written out here;
+//   - EncoderModel's fault-free fast path against the injectors tested on every sample.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+
+#include "nanoservo/sim/encoder_model.hpp"
+#include "nanoservo/sim/noise.hpp"
+#include "nanoservo/sim/plant_setup.hpp"
+
+namespace nanoservo::sim {
+namespace {
+
+// xoshiro256** 1.0 (Blackman and Vigna), seeded by splitmix64 as noise.hpp documents.
+class ReferenceXoshiro {
+ public:
+  explicit ReferenceXoshiro(std::uint64_t seed) {
+    for (auto& word : s_) {
+      seed += 0x9E3779B97F4A7C15ULL;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+      word = z ^ (z >> 31);
+    }
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = std::rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = std::rotl(s_[3], 45);
+    return result;
+  }
+  // Irwin-Hall n = 8 over 16-bit fields, scaled to unit variance (noise.hpp's definition).
+  double gaussian() {
+    std::uint64_t sum = 0;
+    for (int word = 0; word < 2; ++word) {
+      const std::uint64_t w = next();
+      for (int field = 0; field < 4; ++field) sum += (w >> (16 * field)) & 0xFFFFU;
+    }
+    return (static_cast<double>(sum) - 8.0 * 32767.5) * (1.0 / 53509.91992145008);
+  }
+
+ private:
+  std::array<std::uint64_t, 4> s_{};
+};
+
+TEST(PlantStepEquivalence, GaussianEqualsTheReferenceSequence) {
+  for (const std::uint64_t seed :
+       {std::uint64_t{1}, std::uint64_t{0x5EED5EED}, ~std::uint64_t{0}}) {
+    Xoshiro256 fast(seed);
+    ReferenceXoshiro reference(seed);
+    int mismatches = 0;
+    double extreme = 0.0;
+    for (int i = 0; i < 1'000'000; ++i) {
+      const double a = fast.gaussian();
+      const double b = reference.gaussian();
+      if (std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b)) ++mismatches;
+      extreme = std::max(extreme, std::abs(a));
+    }
+    EXPECT_EQ(mismatches, 0) << "seed " << seed;
+    // The draws reach the tails where the lane sums are largest (|z| > 4 once in ~1e5 at
+    // n = 8), so the carry-free fold was exercised near its limits.
+    EXPECT_GT(extreme, 4.0) << "seed " << seed;
+  }
+}
+
+TEST(PlantStepEquivalence, PairwisePhi1EqualsTheSeries) {
+  Xoshiro256 rng(3);
+  int mismatches = 0;
+  auto check = [&](double x) {
+    const double a = bouc_wen_math::phi1_small(x);
+    const double b = bouc_wen_math::series<9, 1>(x);
+    if (std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b)) ++mismatches;
+  };
+  for (const double x : {0.0, -0.0, 0.0625, -0.0625, 1e-300, -1e-300, 4.9e-324, 0.02, -0.02}) {
+    check(x);
+  }
+  for (int i = 0; i < 1'000'000; ++i) {
+    const double x = (rng.uniform() - 0.5) * 0.125;  // [-1/16, 1/16)
+    check(x);
+    check(x * 1e-6);  // the typical |k delta| of a tracking sample is 1e-3 .. 1e-6
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+// The scalar step as it was before the row pairs: same scheme, one row at a time.
+class ScalarStage {
+ public:
+  ScalarStage(const DiscreteStageMatrices& m, const BoucWenParameters& p, const StageState& s0)
+      : m_(m), map_(SampleMap::from(m)), state_(s0), bw_(p, s0.h), on_(p.enabled) {}
+
+  void step(double v) {
+    const double vp0 = state_.x[0];
+    const double h0 = state_.h;
+    const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
+    if (!on_ || delta == 0.0) {
+      whole_sample(v, h0, 0.0, 0.0, h0);
+      return;
+    }
+    const double d = delta < 0.0 ? -1.0 : 1.0;
+    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
+    const double k = bw_.rate(d, s);
+    const double x = -k * delta;
+    const double reach = x * map_.rho_n;
+    if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
+      const double h_end = bw_.along(h0, k, delta * map_.rho_n);
+      if (h0 == 0.0 || h_end * s >= 0.0) {
+        whole_sample(v, h0, (bw_.parameters().a - k * h0) * delta, x, h_end);
+        return;
+      }
+    }
+    bw_.reset(state_.h);
+    for (std::int32_t i = 0; i < m_.sub_steps; ++i) {
+      const double vp_start = state_.x[0];
+      const double vp_end = m_.phi[0][0] * vp_start + m_.gamma_v[0] * v;
+      const double h_start = state_.h;
+      const double h_end = bw_.advance(vp_end - vp_start);
+      const double h_mean = 0.5 * (h_start + h_end);
+      const double x1 = state_.x[1];
+      const double x2 = state_.x[2];
+      state_.x[1] = m_.phi[1][0] * vp_start + m_.phi[1][1] * x1 + m_.phi[1][2] * x2 +
+                    m_.gamma_v[1] * v + m_.gamma_h[1] * h_mean;
+      state_.x[2] = m_.phi[2][0] * vp_start + m_.phi[2][1] * x1 + m_.phi[2][2] * x2 +
+                    m_.gamma_v[2] * v + m_.gamma_h[2] * h_mean;
+      state_.x[0] = vp_end;
+      state_.h = h_end;
+    }
+  }
+  const StageState& state() const { return state_; }
+
+ private:
+  void whole_sample(double v, double h0, double scale, double x, double h_end) {
+    double series1 = map_.moments[SampleMap::kSeriesTerms - 1][0];
+    double series2 = map_.moments[SampleMap::kSeriesTerms - 1][1];
+    for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
+      const auto jj = static_cast<std::size_t>(j);
+      series1 = series1 * x + map_.moments[jj][0];
+      series2 = series2 * x + map_.moments[jj][1];
+    }
+    const double vp0 = state_.x[0];
+    const double x1 = state_.x[1];
+    const double x2 = state_.x[2];
+    state_.x[1] = map_.p[0][0] * x1 + map_.p[0][1] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
+                  map_.u[0] * h0 + scale * series1;
+    state_.x[2] = map_.p[1][0] * x1 + map_.p[1][1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
+                  map_.u[1] * h0 + scale * series2;
+    state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
+    state_.h = h_end;
+  }
+
+  DiscreteStageMatrices m_;
+  SampleMap map_;
+  StageState state_;
+  BoucWen bw_;
+  bool on_;
+};
+
+bool same_bits(const StageState& a, const StageState& b) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::bit_cast<std::uint64_t>(a.x[i]) != std::bit_cast<std::uint64_t>(b.x[i])) return false;
+  }
+  return std::bit_cast<std::uint64_t>(a.h) == std::bit_cast<std::uint64_t>(b.h);
+}
+
+TEST(PlantStepEquivalence, StageStepEqualsTheScalarStep) {
+  for (const std::string preset : {"paper", "stress", "linear"}) {
+    const BoucWenParameters bw = hysteresis_preset(preset);
+    const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
+    StageState initial{};
+    initial.h = cal.h_at_zero_v;
+    initial.x[1] = cal.zero_offset_m;
+    const DiscreteStageMatrices m =
+        discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, 4);
+    DiscreteStage stage(m, bw, initial);
+    ScalarStage reference(m, bw, initial);
+    Xoshiro256 rng(11);
+    int first_mismatch = -1;
+    constexpr int kSamples = 40000;
+    for (int n = 0; n < kSamples && first_mismatch < 0; ++n) {
+      // Full-stroke 50 Hz with DAC-sized noise; from 1 s on, 0.3 V steps at 100 Hz (the
+      // sub-step path) and, every 50th sample, a held drive (delta = 0 after the electrical
+      // pole has settled is rare; a repeated v exercises the same branch inputs).
+      const double t = n * 5e-5;
+      const double square = (t > 1.0 && n % 200 >= 100) ? 0.3 : 0.0;
+      const double v = 3.41 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) +
+                       3e-4 * rng.gaussian() + square;
+      stage.step(v);
+      reference.step(v);
+      if (!same_bits(stage.state(), reference.state())) first_mismatch = n;
+    }
+    EXPECT_EQ(first_mismatch, -1) << preset;
+    // Both paths ran: the one-sample form and the sub-step recursion.
+    if (preset != "linear") {
+      EXPECT_GT(stage.sub_step_samples(), 100) << preset;
+      EXPECT_LT(stage.sub_step_samples(), kSamples / 5) << preset;
+    }
+  }
+}
+
+// The encoder as it was: both injectors tested on every sample.
+hal::EncoderSample reference_encoder(const EncoderParameters& p, Xoshiro256& rng,
+                                     std::int32_t& last, double position_m, std::int64_t n) {
+  double measured = position_m - p.zero_offset_m;
+  if (p.noise_rms_m > 0.0) measured += p.noise_rms_m * rng.gaussian();
+  const double c = measured * (1.0 / p.resolution_m);
+  std::int64_t counts =
+      c < 0.0 ? -static_cast<std::int64_t>(-c + 0.5) : static_cast<std::int64_t>(c + 0.5);
+  if (p.jump_at_sample >= 0 && n >= p.jump_at_sample) counts += p.jump_counts;
+  hal::EncoderSample s{};
+  if (p.lost_from_sample >= 0 && n >= p.lost_from_sample &&
+      n < p.lost_from_sample + p.lost_samples) {
+    s.count = last;
+    s.signal_ok = false;
+    return s;
+  }
+  last = static_cast<std::int32_t>(static_cast<std::uint32_t>(counts & 0xFFFFFFFF));
+  s.count = last;
+  return s;
+}
+
+TEST(PlantStepEquivalence, EncoderFastPathEqualsTheInjectors) {
+  struct Case {
+    std::int64_t jump_at, lost_from, lost_for;
+  };
+  // No fault; a jump only; a loss only; a loss before a jump; a jump before a loss.
+  for (const Case c : {Case{-1, -1, 0}, Case{300, -1, 0}, Case{-1, 200, 50}, Case{500, 100, 20},
+                       Case{100, 400, 30}}) {
+    EncoderParameters p;
+    p.jump_at_sample = c.jump_at;
+    p.jump_counts = 1234;
+    p.lost_from_sample = c.lost_from;
+    p.lost_samples = c.lost_for;
+    EncoderModel encoder(p);
+    Xoshiro256 rng(p.noise_seed);
+    std::int32_t last = 0;
+    int mismatches = 0;
+    int lost = 0;
+    for (std::int64_t n = 0; n < 1000; ++n) {
+      // Through zero and back: both signs of the count (4 um peak, 1.2 nm counts).
+      const double position =
+          4e-6 * std::sin(2.0 * std::numbers::pi * static_cast<double>(n) / 400.0);
+      const hal::EncoderSample a = encoder.sample(position, n);
+      const hal::EncoderSample b = reference_encoder(p, rng, last, position, n);
+      if (a.count != b.count || a.signal_ok != b.signal_ok || a.index_seen != b.index_seen) {
+        ++mismatches;
+      }
+      if (!a.signal_ok) ++lost;
+    }
+    EXPECT_EQ(mismatches, 0) << "jump " << c.jump_at << " lost " << c.lost_from;
+    EXPECT_EQ(lost, c.lost_from >= 0 ? c.lost_for : 0);
+  }
+}
+
+}  // namespace
+}  // namespace nanoservo::sim
