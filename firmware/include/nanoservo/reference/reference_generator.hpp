@@ -232,7 +232,7 @@ class ReferenceGenerator {
       case Waveform::kSine:
         break;
     }
-    return unit_sine_q31(phase);
+    return unit_sine_q31_inline(phase);  // once per sample in the ISR: inlined
   }
 
   constexpr void advance_envelope(std::uint64_t samples) {

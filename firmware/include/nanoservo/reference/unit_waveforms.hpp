@@ -69,7 +69,11 @@ inline constexpr auto kQuarterSineTable = make_quarter_sine_table();
 
 }  // namespace detail
 
-constexpr std::int32_t unit_sine_q31(std::uint32_t phase) {
+// The body of unit_sine_q31, always inlined: the reference generator's per-sample call site
+// uses it directly, where an out-of-line call also spills and reloads the generator's live
+// registers around it (about 12 instructions per sample on x86-64). Other callers keep the
+// out-of-line unit_sine_q31 below.
+[[gnu::always_inline]] constexpr std::int32_t unit_sine_q31_inline(std::uint32_t phase) {
   constexpr unsigned kFractionBits = 20;  // 30 bits per quadrant = 10 index + 20 fraction
   const std::uint32_t quadrant = phase >> 30U;
   std::uint32_t within = phase & 0x3FFFFFFFU;
@@ -86,6 +90,10 @@ constexpr std::int32_t unit_sine_q31(std::uint32_t phase) {
   const auto magnitude = static_cast<std::int32_t>(value);  // 0 .. 2^31 − 1
   const std::int32_t negative = -static_cast<std::int32_t>((quadrant >> 1U) & 1U);  // 0 or −1
   return (magnitude ^ negative) - negative;  // −magnitude in the lower half period
+}
+
+constexpr std::int32_t unit_sine_q31(std::uint32_t phase) {
+  return unit_sine_q31_inline(phase);
 }
 
 constexpr std::int32_t unit_triangle_q31(std::uint32_t phase) {
