@@ -4,7 +4,7 @@
 //   - Xoshiro256::gaussian (the lane sums folded by a multiplication) against xoshiro256** as
 //     published and the sum of its eight 16-bit fields taken one by one;
 //   - bouc_wen_math::phi1_small (the factors formed in pairs) against series<9, 1>;
-//   - DiscreteStage::step ((DS-1) on row pairs, k from a table, along_small) against the scalar
+//   - DiscreteStage::step ((DS-1) on row pairs, along_small) against the scalar
 //     step it replaces, written out here;
 //   - EncoderModel's fault-free fast path against the injectors tested on every sample.
 #include <gtest/gtest.h>

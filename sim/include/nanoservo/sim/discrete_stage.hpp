@@ -157,9 +157,7 @@ class DiscreteStage {
         map_(SampleMap::from(m)),
         state_(initial),
         hysteresis_(hysteresis, initial.h),
-        hysteresis_on_(hysteresis.enabled),
-        rates_{{hysteresis_.rate(1.0, 1.0), hysteresis_.rate(1.0, -1.0)},
-               {hysteresis_.rate(-1.0, 1.0), hysteresis_.rate(-1.0, -1.0)}} {}
+        hysteresis_on_(hysteresis.enabled) {}
 
   // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
   // plant's sample, with the rare sub-step path kept out of line, so the (DS-1) path is one
@@ -172,11 +170,12 @@ class DiscreteStage {
       whole_sample(v, h0, 0.0, 0.0, h0);
       return;
     }
-    // d = sgn(delta) and s = sgn(h_0) (d at h_0 = 0) as "is negative" flags; k = rate(d, s)
-    // from the table of its four values.
-    const bool d_negative = delta < 0.0;
-    const bool s_negative = h0 < 0.0 || (!(h0 > 0.0) && d_negative);
-    const double k = rates_[d_negative][s_negative];
+    // d and s by predicted branches, not a data-dependent table index: a selected k would put
+    // the compare of h_0 on the loop-carried chain h_0 -> k -> phi1 -> h_end (BM_PlantSample
+    // measured 20 -> 25 ns with a table, at 7 fewer instructions).
+    const double d = delta < 0.0 ? -1.0 : 1.0;
+    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
+    const double k = hysteresis_.rate(d, s);
     const double x = -k * delta;
     const double reach = x * map_.rho_n;
     if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
@@ -184,8 +183,7 @@ class DiscreteStage {
       // phi1 takes its 9-term series, which along_small evaluates without the range tests.
       static_assert(SampleMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
       const double h_end = hysteresis_.along_small(h0, k, delta * map_.rho_n);
-      // No zero crossing (h_end s >= 0 for s = +-1): one quadrant, (DS-1).
-      if (h0 == 0.0 || (s_negative ? h_end <= 0.0 : h_end >= 0.0)) {
+      if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant (DS-1)
         whole_sample(v, h0, (hysteresis_.parameters().a - k * h0) * delta, x, h_end);
         return;
       }
@@ -247,8 +245,6 @@ class DiscreteStage {
   StageState state_{};
   BoucWen hysteresis_{};
   bool hysteresis_on_ = false;
-  // k = B d + Gamma s (BoucWen::rate) by [d < 0][s < 0], computed with rate() itself.
-  double rates_[2][2]{};
   std::int64_t sub_step_samples_ = 0;
 };
 
