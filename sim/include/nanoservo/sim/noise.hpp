@@ -42,9 +42,7 @@ class Xoshiro256 {
     const std::uint64_t second = next();
     const std::uint64_t lanes = (first & kLowFields) + ((first >> 16U) & kLowFields) +
                                 (second & kLowFields) + ((second >> 16U) & kLowFields);
-    // Both lanes added by one multiplication: lanes (2^32 + 1) = hi 2^64 + (hi + lo) 2^32 + lo,
-    // whose bits 32..63 are hi + lo modulo 2^64 (lo < 2^32, hi + lo < 2^20: no carry in or out).
-    const std::uint64_t sum = (lanes * 0x0000000100000001ULL) >> 32U;
+    const std::uint64_t sum = (lanes & 0xFFFFFFFFULL) + (lanes >> 32U);
     constexpr double kMean = 8.0 * 32767.5;
     constexpr double kScale = 1.0 / 53509.91992145008;  // sqrt(8 * (65536^2 - 1) / 12)
     return (static_cast<double>(sum) - kMean) * kScale;
