@@ -69,6 +69,12 @@ struct SampleMap {
   std::array<double, 2> q_v{};
   std::array<double, 2> u{};
   std::array<std::array<double, 2>, kSeriesTerms> moments{};
+  // The same coefficients as (x_o, x_o') row pairs for the step (DoublePair, bouc_wen.hpp):
+  // column 0 and 1 of p, q_p, q_v, u and each moment. Filled by from().
+  struct Rows {
+    DoublePair p_x1{}, p_x2{}, q_p{}, q_v{}, u{};
+    DoublePair moments[kSeriesTerms]{};
+  } rows{};
 
   static constexpr SampleMap from(const DiscreteStageMatrices& m) {
     SampleMap s;
@@ -130,6 +136,14 @@ struct SampleMap {
       s.u[0] += w[static_cast<std::size_t>(i)].x1;
       s.u[1] += w[static_cast<std::size_t>(i)].x2;
     }
+    s.rows.p_x1 = DoublePair{s.p[0][0], s.p[1][0]};
+    s.rows.p_x2 = DoublePair{s.p[0][1], s.p[1][1]};
+    s.rows.q_p = DoublePair{s.q_p[0], s.q_p[1]};
+    s.rows.q_v = DoublePair{s.q_v[0], s.q_v[1]};
+    s.rows.u = DoublePair{s.u[0], s.u[1]};
+    for (std::size_t j = 0; j < kSeriesTerms; ++j) {
+      s.rows.moments[j] = DoublePair{s.moments[j][0], s.moments[j][1]};
+    }
     return s;
   }
 };
@@ -148,7 +162,7 @@ class DiscreteStage {
   // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
   // plant's sample, with the rare sub-step path kept out of line, so the (DS-1) path is one
   // straight sequence in the simulation loop.
-  [[gnu::always_inline]] constexpr void step(double v) {
+  [[gnu::always_inline]] void step(double v) {
     const double vp0 = state_.x[0];
     const double h0 = state_.h;
     const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
@@ -156,13 +170,19 @@ class DiscreteStage {
       whole_sample(v, h0, 0.0, 0.0, h0);
       return;
     }
+    // d and s by predicted branches, not a data-dependent table index: a selected k would put
+    // the compare of h_0 on the loop-carried chain h_0 -> k -> phi1 -> h_end (BM_PlantSample
+    // measured 20 -> 25 ns with a table, at 7 fewer instructions).
     const double d = delta < 0.0 ? -1.0 : 1.0;
     const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
     const double k = hysteresis_.rate(d, s);
     const double x = -k * delta;
     const double reach = x * map_.rho_n;
     if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
-      const double h_end = hysteresis_.along(h0, k, delta * map_.rho_n);
+      // |k delta rho_N| is |reach| to within two roundings, so <= 0.02 (1 + 2^-51) < 1/16:
+      // phi1 takes its 9-term series, which along_small evaluates without the range tests.
+      static_assert(SampleMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
+      const double h_end = hysteresis_.along_small(h0, k, delta * map_.rho_n);
       if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant (DS-1)
         whole_sample(v, h0, (hysteresis_.parameters().a - k * h0) * delta, x, h_end);
         return;
@@ -202,21 +222,20 @@ class DiscreteStage {
 
  private:
   // (DS-1), with scale = (A - k h_0) delta and x = -k delta (0 and 0 without hysteresis motion).
-  constexpr void whole_sample(double v, double h0, double scale, double x, double h_end) {
-    double series1 = map_.moments[SampleMap::kSeriesTerms - 1][0];
-    double series2 = map_.moments[SampleMap::kSeriesTerms - 1][1];
+  // Both mechanics rows at once, lane 0 x_o and lane 1 x_o' (DoublePair): each lane performs
+  // the scalar row's operations in the scalar row's order, Horner's rule for the series and
+  // then P m_0 + q_p v_p,0 + q_v v + U h_0 + scale series added left to right.
+  void whole_sample(double v, double h0, double scale, double x, double h_end) {
+    const SampleMap::Rows& r = map_.rows;
+    DoublePair series = r.moments[SampleMap::kSeriesTerms - 1];
     for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
-      const auto jj = static_cast<std::size_t>(j);
-      series1 = series1 * x + map_.moments[jj][0];
-      series2 = series2 * x + map_.moments[jj][1];
+      series = series * x + r.moments[static_cast<std::size_t>(j)];
     }
     const double vp0 = state_.x[0];
-    const double x1 = state_.x[1];
-    const double x2 = state_.x[2];
-    state_.x[1] = map_.p[0][0] * x1 + map_.p[0][1] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
-                  map_.u[0] * h0 + scale * series1;
-    state_.x[2] = map_.p[1][0] * x1 + map_.p[1][1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
-                  map_.u[1] * h0 + scale * series2;
+    const DoublePair m = r.p_x1 * state_.x[1] + r.p_x2 * state_.x[2] + r.q_p * vp0 + r.q_v * v +
+                         r.u * h0 + scale * series;
+    state_.x[1] = m[0];
+    state_.x[2] = m[1];
     state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
     state_.h = h_end;
   }
