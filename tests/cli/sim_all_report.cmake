@@ -9,7 +9,10 @@ endif()
 file(READ ${OUT}/report.md report)
 foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  "## Fig. 14 with the robust-mode design" "## Fig. 19 with the robust-mode design"
-                 "| linear loop f32 / q31 |" "## The paper's claim" "**Verdict.**")
+                 "| linear loop f32 / q31 |" "## The paper's claim" "**Verdict.**"
+                 # The Q31 table2 run without antiwindup is stopped by the supervisor; the
+                 # report must say so next to its "diverged" verdict.
+                 "run without antiwindup counts as diverged because the supervisor latched")
   string(FIND "${report}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "report.md lacks '${expected}'")

@@ -34,6 +34,18 @@ std::string verdicts(const std::map<Key, Entry>& runs, const Key& key) {
   return out;
 }
 
+// A run that counts as diverged because the supervisor stopped it is a protective stop, not
+// the unbounded oscillation of Fig. 17: the sentence names the fault so the verdict is not read
+// as one.
+std::string fault_sentence(const std::map<Key, Entry>& runs, const Key& key) {
+  const auto it = runs.find(key);
+  if (it == runs.end() || it->second.result.metrics.fault.empty()) return "";
+  return " The " + key.numeric + " run without antiwindup counts as diverged because the " +
+         "supervisor latched \"" + it->second.result.metrics.fault +
+         "\" and ramped the DAC to safe (|e| then exceeds 20 µm): a protective stop on the " +
+         "windup, not an unbounded oscillation (sim/README.md, Fig. 17).";
+}
+
 // Whether the paper's ordering robust < W-P < adaptive IM (Table II) reproduces, from the runs.
 std::string ordering_paragraph(const std::map<Key, Entry>& runs, const std::string& scenario) {
   std::string out =
@@ -279,7 +291,9 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   md << "\nTargets (robust): " << verdicts(runs, {t2, "nominal", "robust", "f32", "paper"})
      << " (f32); " << verdicts(runs, {t2, "nominal", "robust", "q31", "paper"})
      << " (q31). Without antiwindup: " << verdicts(runs, {t2, "nominal", "none", "f32", "paper"})
-     << " (f32), " << verdicts(runs, {t2, "nominal", "none", "q31", "paper"}) << " (q31).\n\n"
+     << " (f32), " << verdicts(runs, {t2, "nominal", "none", "q31", "paper"}) << " (q31)."
+     << fault_sentence(runs, {t2, "nominal", "none", "f32", "paper"})
+     << fault_sentence(runs, {t2, "nominal", "none", "q31", "paper"}) << "\n\n"
      << "Stress stage (12 % hysteresis):\n\n| index | robust f32 | robust q31 | W-P f32 | W-P q31 "
         "| none f32 | none q31 |\n|---|---|---|---|---|---|---|\n";
   for (const auto& [index, paper, unused] : rows) {
