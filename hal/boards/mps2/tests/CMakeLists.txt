@@ -1,5 +1,7 @@
 # Target unit tests: run on the emulated Cortex-M under QEMU.
 nanoservo_add_target_test(startup SOURCES startup_test.cpp)
+# Float environment inside an exception handler; the image defines its own SysTick_Handler.
+nanoservo_add_target_test(isr_float_environment SOURCES isr_float_environment_test.cpp)
 nanoservo_add_target_test(firmware_core SOURCES firmware_core_test.cpp)
 target_include_directories(target_test_firmware_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../bench)
 nanoservo_add_mps2_image(target_test_fault SOURCES fault_test.cpp)
