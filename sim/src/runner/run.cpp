@@ -234,10 +234,12 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
     servo.on_tick();
     board.end_tick();
 
-    const LoopSignals<typename Format::Sample> signals = servo.controller().signals();
-    const double r = static_cast<double>(signals.r) * scale.position;
-    const double y = static_cast<double>(signals.y) * scale.position;
-    const double u = static_cast<double>(signals.u) * scale.voltage;
+    // r, y and u straight from the controller: signals() assembles all ten fields (a copy
+    // through the stack every sample), which only the trace below needs.
+    const auto& controller = servo.controller();
+    const double r = static_cast<double>(controller.reference()) * scale.position;
+    const double y = static_cast<double>(controller.measured_position()) * scale.position;
+    const double u = static_cast<double>(controller.command()) * scale.voltage;
     const double e = r - y_true;
     const bool in_window = n >= first && n <= last;
     if (in_window) {
@@ -252,7 +254,7 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
       u_max_v = std::max(u_max_v, u);
     }
     if (request.keep_trace) {
-      const LoopSignals<double> s = physical<Format>(signals, scaling);
+      const LoopSignals<double> s = physical<Format>(controller.signals(), scaling);
       const PlantSample& p = board.plant().last();
       result.trace.push_back(
           TraceRow{static_cast<double>(n) / fs, r, y_true, s.y, e, s.e, s.y_d, s.y_lin, s.u_lin,

@@ -27,6 +27,7 @@ namespace nanoservo::app {
 struct FixedMultiplier {
   std::int64_t m = 0;
   unsigned k = 0;
+  std::int64_t half = 0;  // 2^(k-1), the round-half-up offset, precomputed for the per-sample use
 };
 
 inline FixedMultiplier fixed_multiplier(double value, unsigned max_k) {
@@ -40,6 +41,7 @@ inline FixedMultiplier fixed_multiplier(double value, unsigned max_k) {
   }
   f.m = static_cast<std::int64_t>(scaled + 0.5);
   f.k = k;
+  f.half = k > 0 ? std::int64_t{1} << (k - 1) : 0;
   return f;
 }
 
@@ -82,8 +84,7 @@ class UnitConversion {
     if constexpr (std::is_same_v<Format, Q31>) {
       constexpr std::int64_t kLimit = std::int64_t{1} << 30;
       const std::int64_t c = counts > kLimit ? kLimit : (counts < -kLimit ? -kLimit : counts);
-      const std::int64_t y =
-          (c * position_.m + (std::int64_t{1} << (position_.k - 1))) >> position_.k;
+      const std::int64_t y = (c * position_.m + position_.half) >> position_.k;
       constexpr std::int64_t kMax = 2147483647;
       return static_cast<std::int32_t>(y > kMax ? kMax : (y < -kMax - 1 ? -kMax - 1 : y));
     } else {
@@ -93,8 +94,7 @@ class UnitConversion {
 
   std::uint32_t dac_code(Sample u) const {
     if constexpr (std::is_same_v<Format, Q31>) {
-      const std::int64_t code =
-          (std::int64_t{u} * code_.m + (std::int64_t{1} << (code_.k - 1))) >> code_.k;
+      const std::int64_t code = (std::int64_t{u} * code_.m + code_.half) >> code_.k;
       const auto max = static_cast<std::int64_t>(dac_max_code_);
       return static_cast<std::uint32_t>(code < 0 ? 0 : (code > max ? max : code));
     } else {

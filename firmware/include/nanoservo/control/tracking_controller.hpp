@@ -218,6 +218,11 @@ class TrackingController {
     }
     return s;
   }
+  // r, y and u of the last step, stored in both formats: a reader that needs only these skips
+  // signals()' copy of all ten fields.
+  Sample reference() const { return signals_.r; }
+  Sample measured_position() const { return signals_.y; }
+  Sample command() const { return signals_.u; }
   std::uint32_t saturation_count() const { return saturations_; }
   std::uint32_t error_clip_count() const { return error_clips_; }
   bool nonfinite() const { return !(nonfinite_probe_ == 0.0F); }

@@ -53,7 +53,13 @@ class SimDac {
 class SimEncoder {
  public:
   [[nodiscard]] hal::EncoderSample read() const { return sample_; }
-  void set(const hal::EncoderSample& s) { sample_ = s; }
+  // Field by field: a whole-struct copy makes GCC pack the returned sample into one 64-bit
+  // register (shifts and ors) before the store, every sample.
+  void set(const hal::EncoderSample& s) {
+    sample_.count = s.count;
+    sample_.signal_ok = s.signal_ok;
+    sample_.index_seen = s.index_seen;
+  }
 
  private:
   hal::EncoderSample sample_{};
