@@ -156,9 +156,9 @@ class ScalarStage {
     const double vp0 = state_.x[0];
     const double x1 = state_.x[1];
     const double x2 = state_.x[2];
-    state_.x[1] = map_.p[0][0] * x1 + map_.p[0][1] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
+    state_.x[1] = map_.p_x1[0] * x1 + map_.p_x2[0] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
                   map_.u[0] * h0 + scale * series1;
-    state_.x[2] = map_.p[1][0] * x1 + map_.p[1][1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
+    state_.x[2] = map_.p_x1[1] * x1 + map_.p_x2[1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
                   map_.u[1] * h0 + scale * series2;
     state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
     state_.h = h_end;

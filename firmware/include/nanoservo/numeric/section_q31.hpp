@@ -118,11 +118,7 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
   p.kind = s.kind;
   if (s.kind == SectionKind::kBiquad) {
     const int post_shift = s.exponent[0];
-    if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
-      for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = s.mantissa[i];
-    } else {
-      p.m = s.mantissa;
-    }
+    for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = s.mantissa[i];
     const std::int64_t clip = std::int64_t{1} << (60 - post_shift);
     p.clip_low = -clip;
     p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
@@ -140,11 +136,7 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     m = {s.mantissa[0], s.mantissa[1], 0, s.mantissa[2], 0};
     e = {s.exponent[0], s.exponent[1], 0, s.exponent[2], 0};
   }
-  if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
-    for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = m[i];
-  } else {
-    p.m = m;
-  }
+  for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.m[i] = m[i];  // int32 or int64
   for (std::size_t i = 0; i < 3; ++i) p.shift[i] = static_cast<std::uint8_t>(4 - e[i]);
   for (std::size_t i = 3; i < 5; ++i) p.shift[i] = static_cast<std::uint8_t>(2 - e[i]);
   if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {

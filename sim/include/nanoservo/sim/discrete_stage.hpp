@@ -64,17 +64,15 @@ struct SampleMap {
   double vp_from_vp = 0.0;  // v_p,N = vp_from_vp v_p,0 + vp_from_v v
   double vp_from_v = 0.0;
   double rho_n = 0.0;
-  std::array<std::array<double, 2>, 2> p{};  // rows x_o, x_o'; columns x_o, x_o'
-  std::array<double, 2> q_p{};
-  std::array<double, 2> q_v{};
-  std::array<double, 2> u{};
-  std::array<std::array<double, 2>, kSeriesTerms> moments{};
-  // The same coefficients as (x_o, x_o') row pairs for the step (DoublePair, bouc_wen.hpp):
-  // column 0 and 1 of p, q_p, q_v, u and each moment. Filled by from().
-  struct Rows {
-    DoublePair p_x1{}, p_x2{}, q_p{}, q_v{}, u{};
-    DoublePair moments[kSeriesTerms]{};
-  } rows{};
+  // The mechanics coefficients of (DS-1) as (x_o, x_o') row pairs, lane 0 the x_o row and
+  // lane 1 the x_o' row (DoublePair, bouc_wen.hpp), so the step updates both rows at once:
+  // P's columns for x_o and x_o', q_p, q_v, U and the moments M_j.
+  DoublePair p_x1{};
+  DoublePair p_x2{};
+  DoublePair q_p{};
+  DoublePair q_v{};
+  DoublePair u{};
+  DoublePair moments[kSeriesTerms]{};
 
   static constexpr SampleMap from(const DiscreteStageMatrices& m) {
     SampleMap s;
@@ -101,9 +99,10 @@ struct SampleMap {
     const Mech from_x2 = run(0.0, 1.0, 0.0, 0.0, -1);
     const Mech from_vp = run(0.0, 0.0, 1.0, 0.0, -1);
     const Mech from_v = run(0.0, 0.0, 0.0, 1.0, -1);
-    s.p = {{{from_x1.x1, from_x2.x1}, {from_x1.x2, from_x2.x2}}};
-    s.q_p = {from_vp.x1, from_vp.x2};
-    s.q_v = {from_v.x1, from_v.x2};
+    s.p_x1 = DoublePair{from_x1.x1, from_x1.x2};
+    s.p_x2 = DoublePair{from_x2.x1, from_x2.x2};
+    s.q_p = DoublePair{from_vp.x1, from_vp.x2};
+    s.q_v = DoublePair{from_v.x1, from_v.x2};
     std::array<Mech, kMaxSubSteps> w{};
     for (int i = 0; i < n; ++i) w[static_cast<std::size_t>(i)] = run(0.0, 0.0, 0.0, 0.0, i);
     double vp_from_vp = 1.0;
@@ -135,14 +134,6 @@ struct SampleMap {
     for (int i = 0; i < n; ++i) {
       s.u[0] += w[static_cast<std::size_t>(i)].x1;
       s.u[1] += w[static_cast<std::size_t>(i)].x2;
-    }
-    s.rows.p_x1 = DoublePair{s.p[0][0], s.p[1][0]};
-    s.rows.p_x2 = DoublePair{s.p[0][1], s.p[1][1]};
-    s.rows.q_p = DoublePair{s.q_p[0], s.q_p[1]};
-    s.rows.q_v = DoublePair{s.q_v[0], s.q_v[1]};
-    s.rows.u = DoublePair{s.u[0], s.u[1]};
-    for (std::size_t j = 0; j < kSeriesTerms; ++j) {
-      s.rows.moments[j] = DoublePair{s.moments[j][0], s.moments[j][1]};
     }
     return s;
   }
@@ -226,7 +217,7 @@ class DiscreteStage {
   // the scalar row's operations in the scalar row's order, Horner's rule for the series and
   // then P m_0 + q_p v_p,0 + q_v v + U h_0 + scale series added left to right.
   void whole_sample(double v, double h0, double scale, double x, double h_end) {
-    const SampleMap::Rows& r = map_.rows;
+    const SampleMap& r = map_;
     DoublePair series = r.moments[SampleMap::kSeriesTerms - 1];
     for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
       series = series * x + r.moments[static_cast<std::size_t>(j)];
