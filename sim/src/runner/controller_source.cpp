@@ -22,6 +22,10 @@
 #include "nanoservo/generated/paper_50hz_robust.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_50HZ_ROBUST 1
 #endif
+#if __has_include("nanoservo/generated/paper_50hz_paper_shape.hpp")
+#include "nanoservo/generated/paper_50hz_paper_shape.hpp"
+#define NANOSERVO_SIM_HAVE_PAPER_50HZ_PAPER_SHAPE 1
+#endif
 
 namespace nanoservo::sim {
 
@@ -45,9 +49,18 @@ ControllerSet builtin_controller(const std::string& name) {
   }
 #endif
 #ifdef NANOSERVO_SIM_HAVE_PAPER_50HZ_ROBUST
-  if (name == "paper_50hz_robust") {  // robust-mode stabilizer (tools/designs/paper-50hz-robust.toml)
+  if (name ==
+      "paper_50hz_robust") {  // robust-mode stabilizer (tools/designs/paper-50hz-robust.toml)
     set.coefficients.f32 = generated::paper_50hz_robust::kControllerF32;
     set.coefficients.q31 = generated::paper_50hz_robust::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_PAPER_50HZ_PAPER_SHAPE
+  // The paper's loop shape, for comparison only (tools/designs/paper-50hz-paper-shape.toml).
+  if (name == "paper_50hz_paper_shape") {
+    set.coefficients.f32 = generated::paper_50hz_paper_shape::kControllerF32;
+    set.coefficients.q31 = generated::paper_50hz_paper_shape::kControllerQ31;
     return set;
   }
 #endif
