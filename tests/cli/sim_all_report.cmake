@@ -12,10 +12,22 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  "| linear loop f32 / q31 |" "## The paper's claim" "**Verdict.**"
                  # The Q31 table2 run without antiwindup is stopped by the supervisor; the
                  # report must say so next to its "diverged" verdict.
-                 "run without antiwindup counts as diverged because the supervisor latched")
+                 "run without antiwindup counts as diverged because the supervisor latched"
+                 # Fig. 17 beside the paper's loop shape (report_loop_shape.cpp): the comparison
+                 # runs, their table rows and the verdict sentence drawn from them.
+                 "## Fig. 17 beside the paper's loop shape"
+                 "| table2-saturation none | e_m |" "| table1-50hz robust | L2[e] |"
+                 "V (f32).** The report's controller ")
   string(FIND "${report}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "report.md lacks '${expected}'")
+  endif()
+endforeach()
+# The comparison rows are runs, not placeholders: each has its metrics.json.
+foreach(run table2-saturation/none-f32-paper table2-saturation/robust-q31-paper
+            table1-50hz/robust-f32-paper)
+  if(NOT EXISTS ${OUT}/paper-loop-shape/${run}/metrics.json)
+    message(FATAL_ERROR "sim --all wrote no paper-loop-shape/${run}/metrics.json")
   endif()
 endforeach()
 if(NOT EXISTS ${OUT}/all.json)

@@ -11,6 +11,7 @@
 #include "nanoservo/sim/loop_width.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 #include "outputs.hpp"
+#include "report_loop_shape.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
 #include "run.hpp"
@@ -91,9 +92,12 @@ std::string controllers_by_scenario() {
   return out;
 }
 
+// The scenario's controller, or --controller DIR for every scenario; `builtin_only` (the
+// paper-loop-shape comparison) always takes the scenario's generated controller.
 ControllerSet controller_for(const Scenario& s, const AllOptions& o,
-                             std::map<std::string, ControllerSet>& cache) {
-  if (o.controller_dir) {
+                             std::map<std::string, ControllerSet>& cache,
+                             bool builtin_only = false) {
+  if (o.controller_dir && !builtin_only) {
     const std::string key = o.controller_dir->string();
     if (!cache.count(key)) cache[key] = load_controller_dir(*o.controller_dir);
     return cache[key];
@@ -109,6 +113,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
     Scenario scenario;
     CaseSpec spec;
     RunRequest request;
+    bool loop_shape_comparison = false;  // report_loop_shape.hpp
   };
   std::vector<Job> jobs;
   for (const std::string& name : builtin_scenario_names()) {
@@ -136,6 +141,30 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
     }
   }
 
+  // The paper-loop-shape comparison, when its generated controller is in this build.
+  bool have_paper_loop_shape = true;
+  try {
+    (void)builtin_controller(report::kPaperLoopShapeController);
+  } catch (const ScenarioError&) {
+    have_paper_loop_shape = false;
+  }
+  if (have_paper_loop_shape) {
+    for (const report::LoopShapeRun& run : report::paper_loop_shape_runs()) {
+      Scenario s = load_scenario(run.scenario);
+      s.controller = report::kPaperLoopShapeController;
+      CaseSpec spec = scenario_cases(s).front();
+      spec.label = report::kPaperLoopShapeLabel;
+      for (const std::string numeric : {"f32", "q31"}) {
+        RunRequest r;
+        r.aw = run.aw;
+        r.numeric = numeric;
+        r.stage_preset = s.stage.preset;
+        r.keep_trace = options.plots && numeric == "f32" && run.aw == "none";
+        jobs.push_back({s, spec, r, true});
+      }
+    }
+  }
+
   std::map<std::string, ControllerSet> cache;
   std::map<Key, Entry> runs;
   nlohmann::json all = nlohmann::json::array();
@@ -143,7 +172,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   double untraced_samples = 0.0, untraced_wall = 0.0;  // issue 5's throughput: trace writing off
   std::size_t done = 0;
   for (const Job& job : jobs) {
-    const ControllerSet controllers = controller_for(job.scenario, options, cache);
+    const ControllerSet controllers =
+        controller_for(job.scenario, options, cache, job.loop_shape_comparison);
     RunResult result = run_case(job.scenario, job.spec, job.request, controllers);
     simulated += result.metrics.simulated_s;
     wall += result.metrics.wall_s;
@@ -151,7 +181,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
       untraced_samples += static_cast<double>(result.metrics.samples);
       untraced_wall += result.metrics.wall_s;
     }
-    const std::string sub = job.scenario.name + "/" +
+    const std::string sub = (job.loop_shape_comparison ? "paper-loop-shape/" : "") +
+                            job.scenario.name + "/" +
                             (job.scenario.cases.empty() ? "" : job.spec.label + "/") +
                             job.request.aw + "-" + job.request.numeric + "-" + result.stage.preset;
     std::filesystem::create_directories(dir / sub);
@@ -309,6 +340,11 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   }
 
   md << "\n" << ordering_paragraph(runs, t2) << "\n";
+  if (have_paper_loop_shape) {
+    md << report::paper_loop_shape_markdown(
+        runs, options.controller_dir ? options.controller_dir->string() + "/controller.bin"
+                                     : "generated " + load_scenario(t2).controller);
+  }
 
   // Figs. 14 and 19 with the paper-weight design and with the robust design, each with the
   // linear certificate of its controller, then the conclusion on the paper's claim.
