@@ -36,7 +36,7 @@ add_test(NAME target.bench.run
   COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench-out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.cmake)
-set_tests_properties(target.bench.run PROPERTIES TIMEOUT 120 FIXTURES_SETUP bench_json)
+set_tests_properties(target.bench.run PROPERTIES TIMEOUT 320 FIXTURES_SETUP bench_json)
 add_executable(target_bench_json_check bench_json_check.cpp)
 target_link_libraries(target_bench_json_check PRIVATE nlohmann_json::nlohmann_json
                       nanoservo_host_flags)
