@@ -59,10 +59,10 @@ Metrics run(const std::string& scenario_name, const std::string& controller, con
   return r.metrics;
 }
 
-#define CONTROLLERS_OR_SKIP()                                                  \
-  do {                                                                         \
-    if (!have_controllers()) GTEST_SKIP() << "no generated controllers (yet)"; \
-  } while (false)
+// Both headers are checked in (firmware/generated), so a missing one is a build defect, not a
+// reason to skip.
+#define REQUIRE_CONTROLLERS() \
+  ASSERT_TRUE(have_controllers()) << "paper_50hz or paper_50hz_paper_shape is not built in"
 
 // At the scenario's sigma2 = 6.75 V the paper's loop shape without antiwindup does not
 // reproduce Fig. 17 either: a bounded orbit (7.09 um, 2.8 times inside the 20 um limit; a 20 s
@@ -70,7 +70,7 @@ Metrics run(const std::string& scenario_name, const std::string& controller, con
 // 4.32 um because of the smaller margin. Robust AW keeps the same loop within Table II's e_m
 // bound of 1.6 um (measured 1.43 um).
 TEST(PaperLoopShape, WithoutAntiwindupStaysBoundedAtTheScenarioDepth) {
-  CONTROLLERS_OR_SKIP();
+  REQUIRE_CONTROLLERS();
   const Metrics paper = run("table2-saturation", kPaperShape, "none", "f32");
   const Metrics shipped = run("table2-saturation", kShipped, "none", "f32");
   EXPECT_FALSE(paper.diverged) << paper.divergence;
@@ -90,7 +90,7 @@ TEST(PaperLoopShape, WithoutAntiwindupStaysBoundedAtTheScenarioDepth) {
 // stops it (0.273 s), while the shipped loop stays on a bounded orbit (10.58 um; 20 s: 10.56-
 // 10.59 um, trend +3.7 nm). Robust AW keeps the paper-shape loop bounded there (2.80 um).
 TEST(PaperLoopShape, DivergesAtAShallowerSaturationThanTheShippedLoop) {
-  CONTROLLERS_OR_SKIP();
+  REQUIRE_CONTROLLERS();
   constexpr double kSigma2V = 6.695;
   const Metrics paper = run("table2-saturation", kPaperShape, "none", "f32", kSigma2V);
   EXPECT_TRUE(paper.diverged);
@@ -109,7 +109,7 @@ TEST(PaperLoopShape, DivergesAtAShallowerSaturationThanTheShippedLoop) {
 // 512.8 nm / 204.8 nm in both formats, 14 % and 28 % beyond the bounds (e_m <= 450 nm,
 // L2 <= 160 nm); the shipped design meets them (TrackingTargets).
 TEST(PaperLoopShape, MissesTableOneAt50Hz) {
-  CONTROLLERS_OR_SKIP();
+  REQUIRE_CONTROLLERS();
   for (const std::string numeric : {"f32", "q31"}) {
     const Metrics m = run("table1-50hz", kPaperShape, "robust", numeric);
     EXPECT_FALSE(m.diverged) << numeric;
