@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -117,6 +119,54 @@ TEST(ReferenceGenerator, AdvanceIsBitIdenticalToStepping) {
     EXPECT_EQ(std::bit_cast<std::uint32_t>(a.value()), std::bit_cast<std::uint32_t>(b.value()));
     EXPECT_EQ(qa.value(), qb.value());
     EXPECT_EQ(a.state(), EnvelopeState::kRunning);
+  }
+}
+
+// next() takes running_value() while the envelope is at its top: it must give value()'s bits
+// (the general form with envelope_q31()) in every state, ramps and restarts included.
+template <class Format>
+void expect_next_equals_value(const ReferenceConfig& c, float rest_um) {
+  ReferenceGenerator<Format> g;
+  ASSERT_EQ(g.configure(c), ReferenceStatus::kOk);
+  if constexpr (std::is_same_v<Format, Q31>) {
+    ASSERT_TRUE(g.set_rest(static_cast<std::int32_t>(rest_um / 128.0F * 2147483648.0F)));
+  } else {
+    ASSERT_TRUE(g.set_rest(rest_um));
+  }
+  auto bits = [](typename Format::Sample v) {
+    if constexpr (std::is_same_v<Format, Q31>) {
+      return static_cast<std::uint32_t>(v);
+    } else {
+      return std::bit_cast<std::uint32_t>(v);
+    }
+  };
+  int running = 0;
+  for (int round = 0; round < 2; ++round) {
+    g.start();
+    for (int n = 0; n < 30000; ++n) {
+      if (n == 20000) g.stop();
+      running += g.state() == EnvelopeState::kRunning ? 1 : 0;
+      const auto want = g.value();
+      ASSERT_EQ(bits(g.next()), bits(want)) << "sample " << n << ", round " << round;
+    }
+  }
+  EXPECT_GT(running, 30000);  // the fast path ran
+}
+
+TEST(ReferenceGenerator, NextWhileRunningEqualsTheEnvelopeForm) {
+  for (const Waveform w : {Waveform::kSine, Waveform::kTriangle}) {
+    for (const std::uint32_t ramp : {0U, 1U, 2000U}) {
+      ReferenceConfig c = sine_50hz();
+      c.waveform = w;
+      c.frequency_hz = 37.3F;
+      c.ramp_samples = ramp;
+      expect_next_equals_value<F32>(c, 3.7F);
+      expect_next_equals_value<Q31>(c, 3.7F);
+      c.offset_um = 20.0F;  // a negative swing base: offset below rest
+      c.amplitude_um = 7.5F;
+      expect_next_equals_value<F32>(c, 61.0F);
+      expect_next_equals_value<Q31>(c, 61.0F);
+    }
   }
 }
 

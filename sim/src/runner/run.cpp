@@ -223,7 +223,16 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   std::int64_t saturated = 0;
   if (request.keep_trace) result.trace.reserve(static_cast<std::size_t>(total));
   // The metrics need only r, y and u of the controller's signals; the trace needs all of them.
+  // F32 signals are in um and V already: the unit factor is 1 and x * 1.0 = x, so the F32 loop
+  // converts without the multiply.
   const PhysicalScale scale = physical_scale<Format>(scaling);
+  const auto physical_value = [](typename Format::Sample v, double unit) {
+    if constexpr (std::same_as<Format, Q31>) {
+      return static_cast<double>(v) * unit;
+    } else {
+      return static_cast<double>(v);
+    }
+  };
 
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = thread_cpu_seconds();
@@ -237,9 +246,9 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
     // r, y and u straight from the controller: signals() assembles all ten fields (a copy
     // through the stack every sample), which only the trace below needs.
     const auto& controller = servo.controller();
-    const double r = static_cast<double>(controller.reference()) * scale.position;
-    const double y = static_cast<double>(controller.measured_position()) * scale.position;
-    const double u = static_cast<double>(controller.command()) * scale.voltage;
+    const double r = physical_value(controller.reference(), scale.position);
+    const double y = physical_value(controller.measured_position(), scale.position);
+    const double u = physical_value(controller.command(), scale.voltage);
     const double e = r - y_true;
     const bool in_window = n >= first && n <= last;
     if (in_window) {
@@ -261,8 +270,8 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
                    s.u_d, s.u, s.u_m, s.u_tilde, p.drive_v, p.hysteresis_v,
                    static_cast<double>(servo.last_injection()) * injection_v_per_unit});
     }
-    const bool out_of_travel =
-        y_true < kTravelMinUm || y_true > kTravelMaxUm || !std::isfinite(y_true);
+    // Outside [min, max], infinite or NaN (every comparison with NaN is false): one test.
+    const bool out_of_travel = !(y_true >= kTravelMinUm && y_true <= kTravelMaxUm);
     const bool error_too_large = n >= first && std::abs(e) > kDivergenceErrorUm;
     const bool faulted = servo.supervisor().state() == supervisor::State::kFault;
     if (faulted && m.fault.empty()) {

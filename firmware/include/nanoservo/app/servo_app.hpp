@@ -338,7 +338,9 @@ class ServoApp {
   };
 
   // The step of stage 4: the plain step unless a test signal is configured (a configuration
-  // branch, the same every sample).
+  // branch, the same every sample). Left to the compiler: forced inline into on_tick it cost 28
+  // (F32) and 4 (Q31) instructions per sample more (callgrind, GCC 12), as did on_tick forced
+  // inline into the loop that calls it (37 and 16).
   Sample controlled_step(Sample r, Sample y) {
     if constexpr (kControllerTakesInjection) {
       if (injection_.enabled()) {
@@ -368,7 +370,11 @@ class ServoApp {
   }
 
   void update_max(const StageCycles& c) {
-    auto raise = [](std::uint32_t& m, std::uint32_t v) { m = v > m ? v : m; };
+    // A branch, not a select: a maximum rarely rises after the first ticks, so the predicted
+    // branch skips the store (a select stored every field every tick).
+    auto raise = [](std::uint32_t& m, std::uint32_t v) {
+      if (v > m) m = v;
+    };
     raise(max_cycles_.encoder, c.encoder);
     raise(max_cycles_.checks, c.checks);
     raise(max_cycles_.reference, c.reference);

@@ -135,8 +135,15 @@ class ReferenceGenerator {
     ramp_position_ = 0;
   }
 
-  // The reference for this sample; then advances one sample.
+  // The reference for this sample; then advances one sample. While running (the envelope at
+  // its top, where it stays for all but the ramps) the envelope needs neither its tests nor its
+  // advance: running_value() is value() with the envelope kQ31Max, the same bits.
   constexpr Sample next() {
+    if (state_ == EnvelopeState::kRunning) {
+      const Sample r = running_value();
+      phase_.step();
+      return r;
+    }
     const Sample r = value();
     phase_.step();
     advance_envelope(1);
@@ -164,6 +171,24 @@ class ReferenceGenerator {
       const float w = static_cast<float>(unit) * kQ31Unit;
       const float env = static_cast<float>(envelope) * kQ31Unit;
       return rest_ + env * (swing_base_ + amplitude_ * w);
+    }
+  }
+
+  // value() in kRunning, where envelope_q31() is kQ31Max (ramp_position_ = ramp_samples: the
+  // ramp up ends there, and start() sets it when there is no ramp). F32: float(2^31 − 1) rounds
+  // to 2^31, so env is exactly 1.0F and env · x = x for every x, also flushed subnormals (the
+  // sum below sees x as 0 either way). Q31: the same rounding product as value().
+  constexpr Sample running_value() const {
+    const std::int32_t unit = unit_value(phase_.phase32());
+    if constexpr (std::is_same_v<Format, Q31>) {
+      const std::int64_t swing = swing_base_ + multiply_q31(amplitude_, unit);
+      const std::int64_t r = std::int64_t{rest_} + multiply_q31(kQ31Max, swing);
+      return static_cast<std::int32_t>(r > kQ31Max ? kQ31Max : (r < -kQ31Max ? -kQ31Max : r));
+    } else {
+      constexpr float kQ31Unit = 4.656612873077392578125e-10F;  // 2^-31, exact
+      static_assert(static_cast<float>(kQ31Max) * kQ31Unit == 1.0F);
+      const float w = static_cast<float>(unit) * kQ31Unit;
+      return rest_ + (swing_base_ + amplitude_ * w);
     }
   }
 
