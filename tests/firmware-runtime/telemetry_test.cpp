@@ -321,6 +321,27 @@ TEST(TelemetryChannel, DecimationSelectsEveryNthSample) {
   for (std::size_t i = 0; i < indices.size(); ++i) EXPECT_EQ(indices[i], 7U * i);
 }
 
+// Disabled mid-run (configure between samples), the channel keeps nothing; enabled again, it
+// keeps the first sample and then every decimation-th, as after the first configure.
+TEST(TelemetryChannel, DisablingKeepsNothingAndReenablingRestartsTheDecimation) {
+  TelemetryChannel<64> channel(NumericTag::kF32);
+  channel.configure({kLoopSignalsMask, 5, true});
+  std::vector<std::uint32_t> kept;
+  auto offer = [&](std::uint32_t n) {
+    const std::uint32_t before = channel.pushed_count();
+    channel.offer_filled([&](Record& r) { r.sample_index = n; });
+    if (channel.pushed_count() != before) kept.push_back(n);
+  };
+  // Off for fewer samples than the countdown had left (3 after sample 11), then for many.
+  const std::uint32_t switches[] = {12, 14, 26, 50, 62};
+  std::uint32_t n = 0;
+  for (std::size_t i = 0; i < std::size(switches); ++i) {
+    for (; n < switches[i]; ++n) offer(n);
+    channel.configure({kLoopSignalsMask, 5, i % 2 == 1});
+  }
+  EXPECT_EQ(kept, (std::vector<std::uint32_t>{0, 5, 10, 14, 19, 24, 50, 55, 60}));
+}
+
 TEST(TelemetryChannel, OverflowIsCountedReportedAndMatchesTheGaps) {
   TelemetryChannel<16> channel(NumericTag::kQ31);
   channel.configure({kAllChannelsMask, 1, true});

@@ -64,6 +64,7 @@ class UnitConversion {
       return false;
     }
     dac_max_code_ = dac_max_code;
+    dac_max_code_f_ = static_cast<float>(dac_max_code);
     um_per_count_ = um_per_count;
     codes_per_volt_ = static_cast<float>(dac_max_code) / dac_full_scale_v;
     if constexpr (std::is_same_v<Format, Q31>) {
@@ -99,9 +100,8 @@ class UnitConversion {
       return static_cast<std::uint32_t>(code < 0 ? 0 : (code > max ? max : code));
     } else {
       const float scaled = u * codes_per_volt_ + 0.5F;
-      const auto max = static_cast<float>(dac_max_code_);
       if (!(scaled > 0.0F)) return 0U;  // also NaN
-      if (scaled >= max) return dac_max_code_;
+      if (scaled >= dac_max_code_f_) return dac_max_code_;
       return static_cast<std::uint32_t>(scaled);
     }
   }
@@ -112,6 +112,7 @@ class UnitConversion {
   float um_per_count_ = 0.0012F;
   float codes_per_volt_ = 104857.5F;
   std::uint32_t dac_max_code_ = (1U << 20) - 1U;
+  float dac_max_code_f_ = 1048575.0F;  // float(dac_max_code_), converted once in configure()
   FixedMultiplier position_{};
   FixedMultiplier code_{};
 };

@@ -91,12 +91,14 @@ class TelemetryChannel {
 
  private:
   // Advances the decimation countdown; true when this sample's record is due.
+  // The countdown first: it is non-zero on all but one sample in `decimation`. Disabled, it
+  // stays 0 (configure() zeroes it and nothing below runs), so the order changes no result.
   bool take_due() {
-    if (!config_.enabled) return false;
     if (countdown_ != 0) {
       --countdown_;
       return false;
     }
+    if (!config_.enabled) return false;
     countdown_ = config_.decimation - 1U;
     return true;
   }
