@@ -76,12 +76,25 @@ std::int32_t drive_sample(Data& data, int n, std::int32_t& held) {
   return (n / 64) % 2 == 0 ? held : data.sample();
 }
 
+// The host form's whole state as a function of the portable form's (section_q31.hpp, "Host
+// form"): δ keeps S1 and S2 as they are; kBiquad keeps the transposed words w3 = b1 x1,
+// w1 = (b2 x2 >> 2) - F(a1, Y1) - F(a2, Y2) and w2 = (b2 x1 >> 2) - F(a2, Y1), with F(a, Y) the
+// portable kernel's own feedback floor(floor(a Y / 2^32) / 4).
 void expect_same_state(const PreparedSectionQ31Portable& p, const PreparedSectionQ31Wide& w,
                        int n) {
-  ASSERT_EQ(p.w1, w.w1) << "sample " << n;
-  ASSERT_EQ(p.w2, w.w2) << "sample " << n;
-  ASSERT_EQ(std::int64_t{p.x1}, w.x1) << "sample " << n;
-  ASSERT_EQ(std::int64_t{p.x2}, w.x2) << "sample " << n;
+  if (p.kind != SectionKind::kBiquad) {
+    ASSERT_EQ(p.w1, w.w1) << "sample " << n;
+    ASSERT_EQ(p.w2, w.w2) << "sample " << n;
+    return;
+  }
+  const auto feedback = [](std::int32_t a, std::int64_t y) {
+    return mul_32x64_floor<32>(a, y) >> 2;
+  };
+  const std::int64_t b2x1 = (std::int64_t{p.m[2]} * p.x1) >> 2;
+  const std::int64_t b2x2 = (std::int64_t{p.m[2]} * p.x2) >> 2;
+  ASSERT_EQ(std::int64_t{p.m[1]} * p.x1, w.w3) << "sample " << n;
+  ASSERT_EQ(b2x2 - feedback(p.m[3], p.w1) - feedback(p.m[4], p.w2), w.w1) << "sample " << n;
+  ASSERT_EQ(b2x1 - feedback(p.m[4], p.w1), w.w2) << "sample " << n;
 }
 
 struct Coverage {
@@ -179,6 +192,27 @@ TEST(HostKernelHelpers, MergedFloorsEqualNestedFloors) {
       const std::int64_t power = std::int64_t{1} << (62 - k);
       ASSERT_EQ(floor_by_power(mul_wide_floor<27>(m, yc), power), mul_32x64_floor<29>(m, yc) >> k)
           << m << " " << yc << " " << k;
+    }
+  }
+}
+
+// The biquad feedback on the host form's state: floor(floor(a Y / 2^32) / 4) with
+// Y = c * 2^(ps + 3) equals floor((a 2^ps) c / 2^31), for every postShift ps and every clamped
+// accumulator c in [-2^(60 - ps), 2^(60 - ps)), the bounds included.
+TEST(HostKernelHelpers, PrescaledFeedbackEqualsScaledState) {
+  Data data(4);
+  for (int ps = 0; ps <= kBiquadMaxPostShift; ++ps) {
+    const std::int64_t clip = std::int64_t{1} << (60 - ps);
+    const std::array<std::int64_t, 6> edges{-clip, clip - 1, 0, -1, 1, clip / 3};
+    for (int i = 0; i < 100000; ++i) {
+      const std::int32_t a = i < 2 ? (i == 0 ? kMantissaMax : -kMantissaMax) : data.mantissa();
+      const std::int64_t c =
+          i < 6 ? edges[static_cast<std::size_t>(i)]
+                : static_cast<std::int64_t>(data.pick(static_cast<std::uint64_t>(2 * clip))) - clip;
+      const std::int64_t y = c * (std::int64_t{1} << (ps + 3));
+      ASSERT_EQ(mul_wide_floor<31>(std::int64_t{a} * (std::int64_t{1} << ps), c),
+                mul_32x64_floor<32>(a, y) >> 2)
+          << a << " " << c << " " << ps;
     }
   }
 }

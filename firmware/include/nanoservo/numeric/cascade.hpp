@@ -100,10 +100,7 @@ class Cascade<Q31> {
 
   constexpr void reset() {
     for (auto& s : sections_) {
-      s.w1 = 0;
-      s.w2 = 0;
-      s.x1 = 0;
-      s.x2 = 0;
+      clear_state(s);
     }
   }
 

@@ -38,10 +38,7 @@ class FixedCascade {
         s.s2 = 0.0F;
         s.r1 = 0.0F;
       } else {
-        s.w1 = 0;
-        s.w2 = 0;
-        s.x1 = 0;
-        s.x2 = 0;
+        clear_state(s);
       }
     }
   }

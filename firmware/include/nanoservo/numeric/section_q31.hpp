@@ -82,8 +82,19 @@ struct PreparedSectionQ31Portable {
 // (tests/firmware-kernels/host_kernel_equivalence_test.cpp compares the two forms over every
 // postShift and δ exponent, with random and edge-value data that drives every clamp).
 //   - floor(floor(p / 2^a) / 2^b) = floor(p / 2^(a + b)) for integers p and a, b >= 0, so
-//     kBiquad's feedback floor(floor(a Y / 2^32) / 4) is one 128-bit shift by 34, and δ's
+//     kBiquad's feedback floor(floor(a Y / 2^32) / 4) is one 128-bit shift, and δ's
 //     floor(floor(c Yc / 2^29) / 2^(2 - e)) equals floor(floor(c Yc / 2^27) / 2^(4 - e)).
+//   - kBiquad's feedback F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is
+//     floor((a 2^postShift) clipped / 2^31): the host form stores the feedback mantissas times
+//     2^postShift (below 2^39) and keeps no Y, so the state needs no multiply.
+//   - kBiquad's state is transposed: instead of x1, x2, Y1, Y2 (four loads and four stores per
+//     sample, two of them the delay-line shift) it holds the terms of the coming accumulators
+//     as soon as their operands are known, three words read and written once each:
+//       w3 = b1 x1 (exact), w1 = P = (b2 x2 >> 2) - F(a1, Y1) - F(a2, Y2),
+//       w2 = T = (b2 x1 >> 2) - F(a2, Y1)   (the part of the accumulator after next),
+//     and acc = ((b0 x + w3) >> 2) + w1 is the contract's sum with its integer terms grouped
+//     differently (|w1| < 3 * 2^60, so no grouping overflows). Reset (all zero) is the
+//     portable form's zero state.
 //   - δ's off-path right shifts (d1 x, d0 x and the two c Yc terms, none of which reaches this
 //     sample's output) are floor_by_power multiplies by a precomputed power of two, which needs
 //     no shift count in CL. The d2 x shift on the input-output path stays a shift (one cycle).
@@ -91,6 +102,8 @@ struct PreparedSectionQ31Portable {
 //     unsigned exceeds clip_high - clip_low exactly when the clamp changes acc.
 struct PreparedSectionQ31Wide {
   SectionKind kind = SectionKind::kBiquad;
+  // kBiquad: {b0, b1, b2, a1 * 2^postShift, a2 * 2^postShift} (the feedback mantissas carry the
+  // state scale, see "Host form"); δ: as the portable form.
   std::array<std::int64_t, kSectionCoefficients> m{};
   std::array<std::uint8_t, kSectionCoefficients> shift{};
   // δ: the off-path products' shifts as multipliers for floor_by_power (wide_arithmetic.hpp):
@@ -99,13 +112,15 @@ struct PreparedSectionQ31Wide {
   std::int64_t clip_low = 0;
   std::int64_t clip_high = 0;
   std::int64_t clip_span = 0;  // clip_high - clip_low
-  std::int64_t state_scale = 0;
   std::int64_t output_half_lsb = 0;
   std::uint8_t output_shift = 0;
+  // kBiquad (the transposed state, see "Host form"): w1 = P, the part of the next sample's
+  // accumulator that does not depend on its input; w2 = T, the part of the accumulator two
+  // samples ahead that is known now; w3 = Q = b1 x, the exact product of the last input.
+  // δ: w1 = S1, w2 = S2, w3 unused.
   std::int64_t w1 = 0;
   std::int64_t w2 = 0;
-  std::int64_t x1 = 0;
-  std::int64_t x2 = 0;
+  std::int64_t w3 = 0;
 };
 
 using PreparedSectionQ31 =
@@ -124,8 +139,11 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
     if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
       p.clip_span = p.clip_high - p.clip_low;
+      // |a| * 2^postShift < 2^39: the feedback products' state scale (see "Host form").
+      for (std::size_t i = 3; i < 5; ++i) p.m[i] = p.m[i] * (std::int64_t{1} << post_shift);
+    } else {
+      p.state_scale = std::int64_t{1} << (post_shift + 3);
     }
-    p.state_scale = std::int64_t{1} << (post_shift + 3);
     p.output_half_lsb = std::int64_t{1} << (28 - post_shift);
     p.output_shift = static_cast<std::uint8_t>(29 - post_shift);
     return p;
@@ -145,6 +163,20 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     for (std::size_t i = 3; i < 5; ++i) p.power[i] = std::int64_t{1} << (62 - p.shift[i]);
   }
   return p;
+}
+
+// The zero state (of either form), as after prepare.
+constexpr void clear_state(PreparedSectionQ31Portable& s) {
+  s.w1 = 0;
+  s.w2 = 0;
+  s.x1 = 0;
+  s.x2 = 0;
+}
+
+constexpr void clear_state(PreparedSectionQ31Wide& s) {
+  s.w1 = 0;
+  s.w2 = 0;
+  s.w3 = 0;
 }
 
 // Requires validate(s) == kOk.
@@ -233,34 +265,35 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 // no value. Without it GCC sinks the state stores of every section of an unrolled cascade to
 // the end of the block and, inside ServoApp's step, spills the pending values to the stack
 // (callgrind, q31-robust-fixed: 1445 against 1380 instructions per sample). The δ kernels
-// have no input states (kInputStates = false).
-template <bool kInputStates>
+// have two state words (kWords = 2), the biquad three.
+template <int kWords>
 [[gnu::always_inline]] inline void store_state_here(PreparedSectionQ31Wide& s) {
-  if constexpr (kInputStates) {
-    asm volatile("" : "+m"(s.w1), "+m"(s.w2), "+m"(s.x1), "+m"(s.x2));
+  if constexpr (kWords == 3) {
+    asm volatile("" : "+m"(s.w1), "+m"(s.w2), "+m"(s.w3));
   } else {
     asm volatile("" : "+m"(s.w1), "+m"(s.w2));
   }
 }
 
-// Host form of kBiquad (see "Host form" above): the portable kernel's integers, x and the result
-// as int64 holding a Q31 value. The output is (clipped + bias) >> (29 - postShift) as in the
-// portable kernel's 64-bit-shift path.
+// Host form of kBiquad (see "Host form" above): the portable kernel's integers in the
+// transposed state, x and the result as int64 holding a Q31 value. The output is
+// (clipped + bias) >> (29 - postShift) as in the portable kernel's 64-bit-shift path.
 template <Q31Rounding kRounding = Q31Rounding::kNearest>
 [[gnu::always_inline]] inline std::int64_t step_biquad_q31_wide(PreparedSectionQ31Wide& s,
                                                                 std::int64_t x,
                                                                 std::uint32_t& saturations) {
-  const std::int64_t past =
-      ((s.m[2] * s.x2) >> 2) - mul_wide_floor<34>(s.m[3], s.w1) - mul_wide_floor<34>(s.m[4], s.w2);
-  const std::int64_t acc = ((s.m[0] * x + s.m[1] * s.x1) >> 2) + past;
+  // acc = ((b0 x + b1 x1) >> 2) + (b2 x2 >> 2) - F(a1, Y1) - F(a2, Y2), with w3 = b1 x1 and
+  // w1 = the last three terms, both computed in the previous sample.
+  const std::int64_t acc = ((s.m[0] * x + s.w3) >> 2) + s.w1;
   // |acc| < 5 * 2^60 and |clip_low| <= 2^60, so acc - clip_low cannot overflow.
   saturations += outside(acc, s.clip_low, s.clip_span);
   const std::int64_t clipped = clamp64(acc, s.clip_low, s.clip_high);
-  s.x2 = s.x1;
-  s.x1 = x;
-  s.w2 = s.w1;
-  s.w1 = clipped * s.state_scale;
-  store_state_here<true>(s);
+  // F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is
+  // floor(a 2^postShift clipped / 2^31); m[3], m[4] hold a * 2^postShift.
+  s.w1 = s.w2 - mul_wide_floor<31>(s.m[3], clipped);
+  s.w2 = ((s.m[2] * x) >> 2) - mul_wide_floor<31>(s.m[4], clipped);
+  s.w3 = s.m[1] * x;
+  store_state_here<3>(s);
   const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
   return (clipped + bias) >> s.output_shift;
 }
@@ -290,7 +323,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
     clamps += differs(s.w1, s1_feed);
   }
   saturations += clamps;
-  store_state_here<false>(s);
+  store_state_here<2>(s);
   return (yc + kBias) >> 27;
 }
 
