@@ -100,6 +100,8 @@ void expect_same_state(const PreparedSectionQ31Portable& p, const PreparedSectio
 struct Coverage {
   std::uint64_t steps = 0;
   std::uint64_t clamped_steps = 0;
+  std::uint64_t narrow_sections = 0;  // δ sections that also ran the narrow kernel
+  std::uint64_t general_only_sections = 0;
 };
 
 // Steps both forms of one section side by side; returns how many steps clamped.
@@ -108,20 +110,34 @@ void compare_section(const SectionQ31& q, Data& data, int samples, Coverage& cov
   ASSERT_EQ(validate(q), QuantizeStatus::kOk);
   PreparedSectionQ31Portable portable = prepare_as<PreparedSectionQ31Portable>(q);
   PreparedSectionQ31Wide wide = prepare_as<PreparedSectionQ31Wide>(q);
+  // δ: the general kernel on every section, the narrow one too where the exponents allow it.
+  PreparedSectionQ31Wide narrow = wide;
+  const bool is_delta = q.kind != SectionKind::kBiquad;
+  if (is_delta) {
+    coverage.narrow_sections += wide.narrow ? 1 : 0;
+    coverage.general_only_sections += wide.narrow ? 0 : 1;
+  }
   std::uint32_t sat_portable = 0;
   std::uint32_t sat_wide = 0;
+  std::uint32_t sat_narrow = 0;
   std::int32_t held = 0;
   for (int n = 0; n < samples; ++n) {
     const std::int32_t x = drive_sample(data, n, held);
     const std::uint32_t before = sat_portable;
     std::int32_t y_portable = 0;
     std::int64_t y_wide = 0;
-    if (q.kind == SectionKind::kBiquad) {
+    if (!is_delta) {
       y_portable = step_biquad_q31_inline<kRounding>(portable, x, sat_portable);
       y_wide = step_biquad_q31_wide<kRounding>(wide, x, sat_wide);
     } else {
       y_portable = step_delta_q31_inline<kRounding>(portable, x, sat_portable);
-      y_wide = step_delta_q31_wide<kRounding>(wide, x, sat_wide);
+      y_wide = step_delta_q31_general<kRounding>(wide, x, sat_wide);
+      if (wide.narrow) {
+        ASSERT_EQ(std::int64_t{y_portable}, step_delta_q31_narrow<kRounding>(narrow, x, sat_narrow))
+            << "narrow, sample " << n;
+        ASSERT_EQ(sat_portable, sat_narrow) << "narrow, sample " << n;
+        expect_same_state(portable, narrow, n);
+      }
     }
     ASSERT_EQ(std::int64_t{y_portable}, y_wide) << "sample " << n;
     ASSERT_EQ(sat_portable, sat_wide) << "sample " << n;
@@ -141,21 +157,25 @@ SectionQ31 random_biquad(Data& data, int post_shift) {
   return q;
 }
 
-int random_delta_exponent(Data& data) {
-  return kDeltaMinExponent + static_cast<int>(data.pick(static_cast<std::uint64_t>(
-                                 kDeltaMaxExponent - kDeltaMinExponent + 1)));
+int random_delta_exponent(Data& data, int lowest = kDeltaMinExponent) {
+  return lowest +
+         static_cast<int>(data.pick(static_cast<std::uint64_t>(kDeltaMaxExponent - lowest + 1)));
 }
+
+// The lowest exponent of a δ section the narrow host kernel takes (every shift <= 32).
+constexpr int kNarrowDeltaMinExponent = -28;
 
 // kDelta2 with every coefficient at `exponent` except the one at `slot`, which takes `exponent`
 // too when slot is 5 (all the same), else a random one.
-SectionQ31 random_delta(Data& data, SectionKind kind, std::size_t slot, int exponent) {
+SectionQ31 random_delta(Data& data, SectionKind kind, std::size_t slot, int exponent,
+                        int lowest = kDeltaMinExponent) {
   SectionQ31 q;
   q.kind = kind;
   const std::size_t used = kind == SectionKind::kDelta1 ? 3 : 5;
   for (std::size_t i = 0; i < used; ++i) {
     q.mantissa[i] = data.mantissa();
-    q.exponent[i] =
-        static_cast<std::int8_t>(i == slot || slot == 5 ? exponent : random_delta_exponent(data));
+    q.exponent[i] = static_cast<std::int8_t>(
+        i == slot || slot == 5 ? exponent : random_delta_exponent(data, lowest));
   }
   return q;
 }
@@ -283,8 +303,12 @@ void deltas_over_every_exponent(SectionKind kind) {
   const std::size_t used = kind == SectionKind::kDelta1 ? 3 : 5;
   for (int e = kDeltaMinExponent; e <= kDeltaMaxExponent; ++e) {
     // Every coefficient at every exponent, the others random; and all at the same exponent.
+    // Once more with the other coefficients in the narrow range, so the narrow kernel runs
+    // at every exponent it takes, its bounds (d -28, c -30) included.
     for (std::size_t slot = 0; slot < used; ++slot) {
       compare_section<kRounding>(random_delta(data, kind, slot, e), data, 600, coverage);
+      compare_section<kRounding>(random_delta(data, kind, slot, e, kNarrowDeltaMinExponent), data,
+                                 600, coverage);
     }
     compare_section<kRounding>(random_delta(data, kind, 5, e), data, 600, coverage);
   }
@@ -296,6 +320,8 @@ void deltas_over_every_exponent(SectionKind kind) {
       coverage);
   EXPECT_GT(coverage.clamped_steps, coverage.steps / 20);
   EXPECT_LT(coverage.clamped_steps, coverage.steps - coverage.steps / 20);
+  EXPECT_GT(coverage.narrow_sections, 100U);
+  EXPECT_GT(coverage.general_only_sections, 100U);
 }
 
 TEST(HostKernelEquivalence, Delta1EveryExponentNearest) {
@@ -349,21 +375,33 @@ constexpr CascadeLayout kMixedLayout{
     {SectionKind::kBiquad, SectionKind::kDelta1, SectionKind::kBiquad, SectionKind::kDelta2,
      SectionKind::kBiquad, SectionKind::kDelta2}};
 
+// Random cascades of the mixed layout, with exponents over the whole δ range (almost never all
+// narrow: FixedCascade runs its general δ kernels) and within the narrow range (its narrow ones).
 TEST(HostKernelEquivalence, RandomCascadesMatchPortableChain) {
   Data data(30);
   Coverage coverage;
-  for (int trial = 0; trial < 200; ++trial) {
+  int all_narrow = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int lowest = trial % 2 == 0 ? kDeltaMinExponent : kNarrowDeltaMinExponent;
     CascadeCoefficients<SectionQ31> c;
     c.section_count = kMixedLayout.count;
+    bool narrow = true;
     for (std::size_t i = 0; i < kMixedLayout.count; ++i) {
       const SectionKind kind = kMixedLayout.kinds[i];
-      c.sections[i] = kind == SectionKind::kBiquad
-                          ? random_biquad(data, static_cast<int>(data.pick(9)))
-                          : random_delta(data, kind, 0, random_delta_exponent(data));
+      c.sections[i] =
+          kind == SectionKind::kBiquad
+              ? random_biquad(data, static_cast<int>(data.pick(9)))
+              : random_delta(data, kind, 0, random_delta_exponent(data, lowest), lowest);
+      if (kind != SectionKind::kBiquad) {
+        narrow = narrow && prepare_as<PreparedSectionQ31Wide>(c.sections[i]).narrow;
+      }
     }
+    all_narrow += narrow ? 1 : 0;
     compare_cascades<kMixedLayout>(c, data, 1000, INT32_MAX, coverage);
   }
   EXPECT_GT(coverage.clamped_steps, coverage.steps / 20);
+  EXPECT_GE(all_narrow, 200);
+  EXPECT_LT(all_narrow, 300);
 }
 
 // The shipped paper_50hz K (5 biquads, δ1, δ2), the layout the firmware runs unrolled, with

@@ -28,6 +28,11 @@ class FixedCascade {
     const QuantizeStatus status = validate(c);
     if (status != QuantizeStatus::kOk) return status;
     for (std::size_t i = 0; i < kCount; ++i) sections_[i] = prepare(c.sections[i]);
+    if constexpr (std::same_as<Format, Q31> && kHostWideWords) {
+      narrow_ = true;
+      for (const auto& s : sections_)
+        narrow_ = narrow_ && (s.kind == SectionKind::kBiquad || s.narrow);
+    }
     return QuantizeStatus::kOk;
   }
 
@@ -68,8 +73,14 @@ class FixedCascade {
                                                       std::index_sequence<I...>) {
     if constexpr (kHostWideWords) {
       // Host form (section_q31.hpp): the sample stays int64 from section to section.
+      // One test per step picks the δ kernels: the narrow form when every δ section of the
+      // cascade allows it (the generated designs do), else the general one.
       std::int64_t w = x;
-      ((w = step_chained<kLayout.kinds[I]>(sections_[I], w, saturations)), ...);
+      if (!kHasDelta || narrow_) {
+        ((w = step_chained<kLayout.kinds[I], true>(sections_[I], w, saturations)), ...);
+      } else {
+        ((w = step_chained<kLayout.kinds[I], false>(sections_[I], w, saturations)), ...);
+      }
       return static_cast<std::int32_t>(w);
     } else {
       ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
@@ -88,7 +99,17 @@ class FixedCascade {
     }
   }
 
+  static constexpr bool kHasDelta = [] {
+    for (std::size_t i = 0; i < kCount; ++i) {
+      if (kLayout.kinds[i] != SectionKind::kBiquad) return true;
+    }
+    return false;
+  }();
+
   std::array<Prepared, kCount> sections_{};
+  // Host form only (no member on the MCU): every δ section has narrow exponents.
+  struct NoFlag {};
+  [[no_unique_address]] std::conditional_t<kHostWideWords, bool, NoFlag> narrow_{};
 };
 
 // The cascade type of one block: run-time Cascade for kAnyControllerLayout, else unrolled.

@@ -100,6 +100,11 @@ struct PreparedSectionQ31Portable {
 //     no shift count in CL. The d2 x shift on the input-output path stays a shift (one cycle).
 //   - kBiquad counts its clamp as outside(acc, clip_low, clip_span): acc - clip_low read as
 //     unsigned exceeds clip_high - clip_low exactly when the clamp changes acc.
+//   - δ sections whose shifts are all at most 32 (d exponents >= -28, c exponents >= -30, which
+//     every shipped design meets) run step_delta_q31_narrow: each product is the high word of
+//     one widening multiply by a prescaled mantissa, with no shift and no second multiply. The
+//     choice depends on the coefficients only (a prepared flag: per section in Cascade, one test
+//     per cascade in FixedCascade), so every sample runs the same instructions.
 struct PreparedSectionQ31Wide {
   SectionKind kind = SectionKind::kBiquad;
   // kBiquad: {b0, b1, b2, a1 * 2^postShift, a2 * 2^postShift} (the feedback mantissas carry the
@@ -109,6 +114,11 @@ struct PreparedSectionQ31Wide {
   // δ: the off-path products' shifts as multipliers for floor_by_power (wide_arithmetic.hpp):
   // [1], [2] = 2^(64 - shift) for d1 x, d0 x; [3], [4] = 2^(62 - shift) for floor(m Yc / 2^27).
   std::array<std::int64_t, kSectionCoefficients> power{};
+  // δ with narrow exponents (every d exponent >= -28, every c exponent >= -30, i.e. every
+  // shift <= 32): each product is the high word of one widening multiply, see "Host form".
+  // scaled[i] = m[i] * 2^(32 - shift[i]), below 2^63.
+  std::array<std::int64_t, kSectionCoefficients> scaled{};
+  bool narrow = false;
   std::int64_t clip_low = 0;
   std::int64_t clip_high = 0;
   std::int64_t clip_span = 0;  // clip_high - clip_low
@@ -161,6 +171,11 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     // shift in [2, 60] for d (i < 3), [0, 58] for c: both exponents below lie in [4, 62].
     for (std::size_t i = 1; i < 3; ++i) p.power[i] = std::int64_t{1} << (64 - p.shift[i]);
     for (std::size_t i = 3; i < 5; ++i) p.power[i] = std::int64_t{1} << (62 - p.shift[i]);
+    p.narrow = true;
+    for (std::size_t i = 0; i < kSectionCoefficients; ++i) p.narrow = p.narrow && p.shift[i] <= 32;
+    for (std::size_t i = 0; i < kSectionCoefficients && p.narrow; ++i) {
+      p.scaled[i] = p.m[i] * (std::int64_t{1} << (32 - p.shift[i]));
+    }
   }
   return p;
 }
@@ -298,11 +313,45 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   return (clipped + bias) >> s.output_shift;
 }
 
-// Host form of kDelta1 / kDelta2: the portable kernel with 64-bit operands.
+// Host form of kDelta1 / kDelta2 for a section with narrow exponents (s.narrow): every product
+// is the high word of one widening multiply instead of a product and a floor_by_power (or a
+// shift). d x = floor(m x / 2^s) = high(m 2^(32 - s) * x 2^32) for s <= 32 (|x 2^32| <= 2^63),
+// and c Yc = floor(m Yc / 2^(29 + k)) = high(m 2^(32 - k) * 8 Yc) for k <= 32 (|8 Yc| <= 2^61).
 template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
-[[gnu::always_inline]] inline std::int64_t step_delta_q31_wide(PreparedSectionQ31Wide& s,
-                                                               std::int64_t x,
-                                                               std::uint32_t& saturations) {
+[[gnu::always_inline]] inline std::int64_t step_delta_q31_narrow(PreparedSectionQ31Wide& s,
+                                                                 std::int64_t x,
+                                                                 std::uint32_t& saturations) {
+  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
+  constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
+  constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
+  const std::int64_t xw = x * (std::int64_t{1} << 32);
+  const std::int64_t y = floor_by_power(s.scaled[0], xw) + s.w1;
+  const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
+  const std::int64_t ycw = yc * 8;
+  const std::int64_t s1_feed =
+      s.w1 + floor_by_power(s.scaled[1], xw) - floor_by_power(s.scaled[3], ycw);
+  std::uint32_t clamps = differs(yc, y);
+  if constexpr (kSecondState) {
+    const std::int64_t s1 = s1_feed + s.w2;
+    const std::int64_t s2 =
+        s.w2 + floor_by_power(s.scaled[2], xw) - floor_by_power(s.scaled[4], ycw);
+    s.w1 = clamp64(s1, -kStateClip, kStateClip);
+    s.w2 = clamp64(s2, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1) + differs(s.w2, s2);
+  } else {
+    s.w1 = clamp64(s1_feed, -kStateClip, kStateClip);
+    clamps += differs(s.w1, s1_feed);
+  }
+  saturations += clamps;
+  store_state_here<2>(s);
+  return (yc + kBias) >> 27;
+}
+
+// Host form of kDelta1 / kDelta2 for any exponents: the portable kernel with 64-bit operands.
+template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
+[[gnu::always_inline]] inline std::int64_t step_delta_q31_general(PreparedSectionQ31Wide& s,
+                                                                  std::int64_t x,
+                                                                  std::uint32_t& saturations) {
   constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
   constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
   constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
@@ -327,6 +376,16 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
   return (yc + kBias) >> 27;
 }
 
+// Host form of kDelta1 / kDelta2: the section's own form, chosen by its coefficients (the same
+// instruction path for every sample).
+template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
+[[gnu::always_inline]] inline std::int64_t step_delta_q31_wide(PreparedSectionQ31Wide& s,
+                                                               std::int64_t x,
+                                                               std::uint32_t& saturations) {
+  if (s.narrow) return step_delta_q31_narrow<kRounding, kSecondState>(s, x, saturations);
+  return step_delta_q31_general<kRounding, kSecondState>(s, x, saturations);
+}
+
 // The host form behind the portable kernels' interface (int32 in and out).
 template <Q31Rounding kRounding = Q31Rounding::kNearest>
 [[gnu::always_inline]] inline std::int32_t step_biquad_q31_inline(PreparedSectionQ31Wide& s,
@@ -345,14 +404,18 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 // One section in the host form with the sample kept as int64 from section to section (the
 // cascades' host path): kKind fixed at compile time (FixedCascade; kDelta1 skips S2 as in the
 // portable FixedCascade) or the section's own kind (kind_at_run_time, Cascade).
-template <SectionKind kKind>
+// kNarrow (FixedCascade, when every δ section of the cascade has narrow exponents) runs the
+// narrow δ kernel without testing each section's flag.
+template <SectionKind kKind, bool kNarrow = false>
 [[gnu::always_inline]] inline std::int64_t step_chained(PreparedSectionQ31Wide& s, std::int64_t x,
                                                         std::uint32_t& saturations) {
+  constexpr bool kSecondState = kKind == SectionKind::kDelta2;
   if constexpr (kKind == SectionKind::kBiquad) {
     return step_biquad_q31_wide(s, x, saturations);
+  } else if constexpr (kNarrow) {
+    return step_delta_q31_narrow<Q31Rounding::kNearest, kSecondState>(s, x, saturations);
   } else {
-    return step_delta_q31_wide<Q31Rounding::kNearest, kKind == SectionKind::kDelta2>(s, x,
-                                                                                     saturations);
+    return step_delta_q31_general<Q31Rounding::kNearest, kSecondState>(s, x, saturations);
   }
 }
 
