@@ -92,7 +92,15 @@ constexpr std::int64_t max64(std::int64_t a, std::int64_t b) {
   return a - (d & (d >> 63));
 }
 
+// Requires lo <= hi. On hosts with selects both bounds are compared with v itself, so the two
+// compares run in parallel and v reaches the result through two selects instead of a select, a
+// compare and a select (one cycle less on the sections' input-to-output path); the value is
+// max(min(v, hi), lo) in both forms.
 constexpr std::int64_t clamp64(std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if constexpr (kHostConditionalSelect) {
+    const std::int64_t upper = v > hi ? hi : v;
+    return v < lo ? lo : upper;
+  }
   return max64(min64(v, hi), lo);
 }
 
