@@ -9,6 +9,7 @@ add_executable(sim_tests
   discrete_stage_test.cpp
   plant_step_equivalence_test.cpp
   saturation_depth_test.cpp
+  saturation_event_test.cpp
   tracking_targets_test.cpp
   report_sweeps_test.cpp
   float_environment_test.cpp

@@ -169,7 +169,8 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
 
   app::ServoConfig config;
   config.um_per_count = static_cast<float>(scenario.sensor.resolution_nm * 1e-3);
-  config.supervisor = supervisor_for_resolution(scenario.sensor.resolution_nm);
+  config.supervisor = request.supervisor ? *request.supervisor
+                                         : supervisor_for_resolution(scenario.sensor.resolution_nm);
   config.zero_count = 0;  // homed: count 0 at rest with 0 V (plant_setup.encoder.zero_offset_m)
   config.dac_full_scale_v = static_cast<float>(plant_setup.dac.span_v);
   config.latch = scenario.actuator.computation_delay ? app::LatchTiming::kNextTick

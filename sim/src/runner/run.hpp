@@ -3,10 +3,12 @@
 // and calibration, DAC, encoder, disturbances), puts the firmware control step on a SimBoard
 // and steps both in lockstep, computing the paper's indices (Sec. V-B) over the window.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controller_source.hpp"
+#include "nanoservo/supervisor/supervisor.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::sim {
@@ -17,6 +19,12 @@ struct RunRequest {
   std::string stage_preset;     // empty: the scenario's
   bool interference = false;    // force the scenario's [interference] on
   bool keep_trace = true;
+  // Replaces the supervisor's limits, which are otherwise the firmware's defaults scaled to the
+  // scenario's encoder. For characterizations only: widening the encoder-jump and travel limits
+  // shows whether a transient the supervisor stops would have stayed bounded (sim/README.md,
+  // "Fig. 17"). The runner's own divergence checks (|e| > 20 um after t0, position outside
+  // [-10, 110] um) still apply.
+  std::optional<supervisor::SupervisorConfig> supervisor;
 };
 
 // Indices over [t0, t0 + T_f]. The tracking error is e = r - y with y the true stage position
