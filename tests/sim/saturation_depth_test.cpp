@@ -7,7 +7,10 @@
 // than the supervisor's 48 mm/s encoder-jump limit (three times the reference's peak speed); the
 // supervisor stops tracking and |e| passes 20 um. This test pins both sides of that statement at
 // sigma2 = 6.60 V, 2 % deeper than the scenario: `none` must diverge, and robust AW must keep
-// the same loop bounded.
+// the same loop bounded. With the supervisor's jump and travel limits widened the oscillation
+// does not keep growing: a flat 23.97-23.99 um orbit over 20 s at 6.60 V (beyond the 20 um
+// limit), bounded down to 6.505 V (sim/README.md, "Fig. 17"; tests/sim/saturation_event_test.cpp
+// for the same finding after a fast start-up or a large interference pulse).
 #include <gtest/gtest.h>
 
 #include <cstdio>
