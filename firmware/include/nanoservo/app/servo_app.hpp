@@ -370,11 +370,9 @@ class ServoApp {
   }
 
   void update_max(const StageCycles& c) {
-    // A branch, not a select: a maximum rarely rises after the first ticks, so the predicted
-    // branch skips the store (a select stored every field every tick).
-    auto raise = [](std::uint32_t& m, std::uint32_t v) {
-      if (v > m) m = v;
-    };
+    // A select, not a branch: this runs in the ISR, whose path must not depend on the data (a
+    // branch that skips the store saved about one instruction per field on the host).
+    auto raise = [](std::uint32_t& m, std::uint32_t v) { m = v > m ? v : m; };
     raise(max_cycles_.encoder, c.encoder);
     raise(max_cycles_.checks, c.checks);
     raise(max_cycles_.reference, c.reference);
