@@ -46,7 +46,10 @@
 // controller that never injects pays nothing for the feature.
 //
 // Constant time: for given coefficients and mode the step runs the same instructions for any
-// data; clamps and saturations are min/max selects. Overflow: F32 keeps a sticky nonfinite flag
+// data; clamps and saturations are min/max selects (on the MCU, checked under QEMU). On 64-bit
+// hosts the Q31 saturations (kernel clamps and saturate(), never the σ1/σ2 clamp of u) are
+// predicted branches with the same values, slower only in a sample that saturates
+// (wide_arithmetic.hpp, clamp_counted). Overflow: F32 keeps a sticky nonfinite flag
 // and u_m finite (a NaN u yields σ2's clamp side via min/max ordering, the supervisor then
 // ramps to safe). The flag probes u only: a non-finite e makes u non-finite in the same step
 // (K's first operation on e, p0*e + s1, and the internal model's on u_lin - u_d propagate it),

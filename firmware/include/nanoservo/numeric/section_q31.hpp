@@ -10,7 +10,8 @@
 //   magnitude, so five of them cannot overflow 64 bits.
 //   Output clip: acc is clamped to [-2^(60 - postShift), 2^(60 - postShift) - 1 - 2^(28 -
 //   postShift)], the Q31 range [-1, 1) less half an output LSB, so the rounded output never
-//   exceeds INT32_MAX; each clamp counts one saturation. All clamps are branch-free selects.
+//   exceeds INT32_MAX; each clamp counts one saturation. All clamps are branch-free selects
+//   (the MCU form; the host form's are predicted branches, see "Host form").
 //   Feedback state (1.63): Y = clamped acc * 2^(postShift + 3), exact.
 //   Output: q = round(Y / 2^32), the high word of Y + 2^31 (floor: the high word of Y).
 //   State: x1, x2 (Q31 inputs), Y1, Y2 (Q1.63 outputs before output rounding).
@@ -85,8 +86,11 @@ struct PreparedSectionQ31Portable {
 //     kBiquad's feedback floor(floor(a Y / 2^32) / 4) is one 128-bit shift, and δ's
 //     floor(floor(c Yc / 2^29) / 2^(2 - e)) equals floor(floor(c Yc / 2^27) / 2^(4 - e)).
 //   - kBiquad's feedback F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is
-//     floor((a 2^postShift) clipped / 2^31): the host form stores the feedback mantissas times
-//     2^postShift (below 2^39) and keeps no Y, so the state needs no multiply.
+//     floor((a 2^31) (clipped 2^(postShift + 2)) / 2^64), the high word of one widening
+//     multiply: the host form stores the feedback mantissas times 2^31 (|a 2^31| < 2^62) and
+//     shifts the clamped accumulator once for both products (|clipped 2^(postShift + 2)| <=
+//     2^62), so neither product needs the double-word shift (SHRD) that floor(p / 2^31) of a
+//     128-bit p costs, and the state keeps no Y.
 //   - kBiquad's state is transposed: instead of x1, x2, Y1, Y2 (four loads and four stores per
 //     sample, two of them the delay-line shift) it holds the terms of the coming accumulators
 //     as soon as their operands are known, three words read and written once each:
@@ -100,6 +104,11 @@ struct PreparedSectionQ31Portable {
 //     no shift count in CL. The d2 x shift on the input-output path stays a shift (one cycle).
 //   - kBiquad counts its clamp as outside(acc, clip_low, clip_span): acc - clip_low read as
 //     unsigned exceeds clip_high - clip_low exactly when the clamp changes acc.
+//   - The clamps of the biquad accumulator and of the narrow δ kernel's output and states are
+//     clamp_counted (wide_arithmetic.hpp): a predicted branch to a cold clamp64 that also
+//     counts, instead of two selects on the section's input-output path. A clamp acts only in
+//     a sample that saturates, which the supervisor latches as a fault; the values are the
+//     selects' values in every sample.
 //   - δ sections whose shifts are all at most 32 (d exponents >= -28, c exponents >= -30, which
 //     every shipped design meets) run step_delta_q31_narrow: each product is the high word of
 //     one widening multiply by a prescaled mantissa, with no shift and no second multiply. The
@@ -107,9 +116,11 @@ struct PreparedSectionQ31Portable {
 //     per cascade in FixedCascade), so every sample runs the same instructions.
 struct PreparedSectionQ31Wide {
   SectionKind kind = SectionKind::kBiquad;
-  // kBiquad: {b0, b1, b2, a1 * 2^postShift, a2 * 2^postShift} (the feedback mantissas carry the
-  // state scale, see "Host form"); δ: as the portable form.
+  // kBiquad: {b0, b1, b2, a1 * 2^31, a2 * 2^31} (the feedback mantissas scaled for a high-word
+  // product, see "Host form"); δ: as the portable form.
   std::array<std::int64_t, kSectionCoefficients> m{};
+  // kBiquad: postShift + 2, the left shift of the clamped accumulator for the feedback products.
+  std::uint8_t feedback_shift = 0;
   std::array<std::uint8_t, kSectionCoefficients> shift{};
   // δ: the off-path products' shifts as multipliers for floor_by_power (wide_arithmetic.hpp):
   // [1], [2] = 2^(64 - shift) for d1 x, d0 x; [3], [4] = 2^(62 - shift) for floor(m Yc / 2^27).
@@ -149,8 +160,9 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     p.clip_high = clip - 1 - (std::int64_t{1} << (28 - post_shift));
     if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
       p.clip_span = p.clip_high - p.clip_low;
-      // |a| * 2^postShift < 2^39: the feedback products' state scale (see "Host form").
-      for (std::size_t i = 3; i < 5; ++i) p.m[i] = p.m[i] * (std::int64_t{1} << post_shift);
+      // |a| * 2^31 < 2^62 and |clipped| * 2^(postShift + 2) <= 2^62 (see "Host form").
+      for (std::size_t i = 3; i < 5; ++i) p.m[i] = p.m[i] * (std::int64_t{1} << 31);
+      p.feedback_shift = static_cast<std::uint8_t>(post_shift + 2);
     } else {
       p.state_scale = std::int64_t{1} << (post_shift + 3);
     }
@@ -301,12 +313,13 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   // w1 = the last three terms, both computed in the previous sample.
   const std::int64_t acc = ((s.m[0] * x + s.w3) >> 2) + s.w1;
   // |acc| < 5 * 2^60 and |clip_low| <= 2^60, so acc - clip_low cannot overflow.
-  saturations += outside(acc, s.clip_low, s.clip_span);
-  const std::int64_t clipped = clamp64(acc, s.clip_low, s.clip_high);
-  // F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is
-  // floor(a 2^postShift clipped / 2^31); m[3], m[4] hold a * 2^postShift.
-  s.w1 = s.w2 - mul_wide_floor<31>(s.m[3], clipped);
-  s.w2 = ((s.m[2] * x) >> 2) - mul_wide_floor<31>(s.m[4], clipped);
+  const std::int64_t clipped =
+      clamp_counted(acc, s.clip_low, s.clip_span, s.clip_high, saturations);
+  // F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is the high word of
+  // (a 2^31) (clipped 2^(postShift + 2)); m[3], m[4] hold a * 2^31 (see "Host form").
+  const std::int64_t feedback_operand = shift_left(clipped, s.feedback_shift);
+  s.w1 = s.w2 - floor_by_power(s.m[3], feedback_operand);
+  s.w2 = ((s.m[2] * x) >> 2) - floor_by_power(s.m[4], feedback_operand);
   s.w3 = s.m[1] * x;
   store_state_here<3>(s);
   const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
@@ -326,23 +339,20 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
   constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
   const std::int64_t xw = x * (std::int64_t{1} << 32);
   const std::int64_t y = floor_by_power(s.scaled[0], xw) + s.w1;
-  const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
+  const std::int64_t yc = clamp_counted(y, -kOutputClip, 2 * kOutputClip - 1 - kBias,
+                                        kOutputClip - 1 - kBias, saturations);
   const std::int64_t ycw = yc * 8;
   const std::int64_t s1_feed =
       s.w1 + floor_by_power(s.scaled[1], xw) - floor_by_power(s.scaled[3], ycw);
-  std::uint32_t clamps = differs(yc, y);
   if constexpr (kSecondState) {
     const std::int64_t s1 = s1_feed + s.w2;
     const std::int64_t s2 =
         s.w2 + floor_by_power(s.scaled[2], xw) - floor_by_power(s.scaled[4], ycw);
-    s.w1 = clamp64(s1, -kStateClip, kStateClip);
-    s.w2 = clamp64(s2, -kStateClip, kStateClip);
-    clamps += differs(s.w1, s1) + differs(s.w2, s2);
+    s.w1 = clamp_counted(s1, -kStateClip, 2 * kStateClip, kStateClip, saturations);
+    s.w2 = clamp_counted(s2, -kStateClip, 2 * kStateClip, kStateClip, saturations);
   } else {
-    s.w1 = clamp64(s1_feed, -kStateClip, kStateClip);
-    clamps += differs(s.w1, s1_feed);
+    s.w1 = clamp_counted(s1_feed, -kStateClip, 2 * kStateClip, kStateClip, saturations);
   }
-  saturations += clamps;
   store_state_here<2>(s);
   return (yc + kBias) >> 27;
 }

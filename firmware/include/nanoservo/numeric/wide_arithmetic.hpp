@@ -119,12 +119,45 @@ constexpr std::uint32_t outside(std::int64_t v, std::int64_t low, std::int64_t s
   return static_cast<std::uint64_t>(v - low) > static_cast<std::uint64_t>(span) ? 1U : 0U;
 }
 
+// ---- Counted clamps on hosts: predicted branches ------------------------------------------------
+// clamp64 with the saturation count, for the host form of the Q31 kernels (section_q31.hpp) and
+// the controller's intermediate sums. A clamp that acts is a kernel saturation, which the
+// supervisor turns into a kAccumulatorSaturation fault (threshold 0 by default), so in a healthy
+// run none acts. As selects, each clamp put its compares and two conditional moves on the path
+// from a section's input to its output, and that path binds the host loop's time (the robust
+// loop's latency chain θ2 -> e -> K -> internal model -> u -> ũ -> θ2 crosses 15 of them per
+// sample). As a predicted branch the test runs beside the path. The value is the same either
+// way (the cold path is clamp64 and counts one), so outputs, states and counts stay bit-identical
+// to the MCU form; only the time of a sample in which a clamp acts differs. The MCU keeps the
+// branch-free selects: its step is constant-time, checked by instruction counts under QEMU
+// (tests/target).
+[[gnu::cold, gnu::noinline]] constexpr std::int64_t clamp_acted(std::int64_t v, std::int64_t lo,
+                                                                std::int64_t hi,
+                                                                std::uint32_t& saturations) {
+  saturations += 1;
+  return clamp64(v, lo, hi);
+}
+
+// clamp64(v, lo, hi), adding 1 to saturations when the clamp acts; span = hi - lo >= 0.
+[[gnu::always_inline]] constexpr std::int64_t clamp_counted(std::int64_t v, std::int64_t lo,
+                                                            std::int64_t span, std::int64_t hi,
+                                                            std::uint32_t& saturations) {
+  if (outside(v, lo, span)) [[unlikely]] {
+    return clamp_acted(v, lo, hi, saturations);
+  }
+  return v;
+}
+
 // v * 2^k for k in [0, 63] with two's-complement wrap, which callers rule out by range.
 constexpr std::int64_t shift_left(std::int64_t v, unsigned k) {
   return static_cast<std::int64_t>(static_cast<std::uint64_t>(v) << k);
 }
 
 constexpr std::int32_t saturate_to_q31(std::int64_t v, std::uint32_t& saturations) {
+  if constexpr (kHostConditionalSelect) {
+    constexpr std::int64_t kSpan = std::int64_t{INT32_MAX} - INT32_MIN;
+    return static_cast<std::int32_t>(clamp_counted(v, INT32_MIN, kSpan, INT32_MAX, saturations));
+  }
   const std::int64_t c = clamp64(v, INT32_MIN, INT32_MAX);
   saturations += differs(c, v);
   return static_cast<std::int32_t>(c);
