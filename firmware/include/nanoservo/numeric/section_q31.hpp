@@ -104,6 +104,13 @@ struct PreparedSectionQ31Portable {
 //     no shift count in CL. The d2 x shift on the input-output path stays a shift (one cycle).
 //   - kBiquad counts its clamp as outside(acc, clip_low, clip_span): acc - clip_low read as
 //     unsigned exceeds clip_high - clip_low exactly when the clamp changes acc.
+//   - kBiquad's output (clipped + bias) >> (29 - ps) is, when acc lies inside the clip range,
+//     floor((t + 4 (w1 + bias)) / 2^(31 - ps)) with t = b0 x + w3 (acc = floor(t / 4) + w1 and
+//     floor(floor(v / 4) / 2^k) = floor(v / 2^(k + 2))): 4 (w1 + bias) is formed from the state
+//     before x arrives, so the path from x to the output is a product, an add and a shift. The
+//     sum can exceed 64 bits only when acc is outside the clip range (inside, |t + 4 (w1 +
+//     bias)| < 2^(62 - ps) + 4), so it is formed with wrapping unsigned adds, and a sample whose
+//     accumulator the clamp changes recomputes the output from the clamped value.
 //   - The clamps of the biquad accumulator and of the narrow δ kernel's output and states are
 //     clamp_counted (wide_arithmetic.hpp): a predicted branch to a cold clamp64 that also
 //     counts, instead of two selects on the section's input-output path. A clamp acts only in
@@ -135,6 +142,9 @@ struct PreparedSectionQ31Wide {
   std::int64_t clip_span = 0;  // clip_high - clip_low
   std::int64_t output_half_lsb = 0;
   std::uint8_t output_shift = 0;
+  // kBiquad: output_shift + 2 and 4 * output_half_lsb, the fast output's (see "Host form").
+  std::uint8_t output_shift_ahead = 0;
+  std::uint64_t output_bias_ahead = 0;
   // kBiquad (the transposed state, see "Host form"): w1 = P, the part of the next sample's
   // accumulator that does not depend on its input; w2 = T, the part of the accumulator two
   // samples ahead that is known now; w3 = Q = b1 x, the exact product of the last input.
@@ -168,6 +178,10 @@ constexpr Prepared prepare_as(const SectionQ31& s) {
     }
     p.output_half_lsb = std::int64_t{1} << (28 - post_shift);
     p.output_shift = static_cast<std::uint8_t>(29 - post_shift);
+    if constexpr (std::same_as<Prepared, PreparedSectionQ31Wide>) {
+      p.output_shift_ahead = static_cast<std::uint8_t>(31 - post_shift);
+      p.output_bias_ahead = std::uint64_t{1} << (30 - post_shift);
+    }
     return p;
   }
   std::array<std::int32_t, 5> m = s.mantissa;
@@ -310,11 +324,23 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
                                                                 std::int64_t x,
                                                                 std::uint32_t& saturations) {
   // acc = ((b0 x + b1 x1) >> 2) + (b2 x2 >> 2) - F(a1, Y1) - F(a2, Y2), with w3 = b1 x1 and
-  // w1 = the last three terms, both computed in the previous sample.
-  const std::int64_t acc = ((s.m[0] * x + s.w3) >> 2) + s.w1;
+  // w1 = the last three terms, both computed in the previous sample. |t| < 2^63.
+  const std::int64_t t = s.m[0] * x + s.w3;
+  const std::int64_t acc = (t >> 2) + s.w1;
+  const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
+  // The output (acc + bias) >> (29 - postShift) as floor((t + 4 (w1 + bias)) / 2^(31 -
+  // postShift)) (see "Host form"): one add and one shift after the product, the second operand
+  // known before x. Wrapping sums: exact whenever acc lies inside the clip range.
+  const std::uint64_t bias_ahead = kRounding == Q31Rounding::kNearest ? s.output_bias_ahead : 0;
+  const std::uint64_t ahead = (static_cast<std::uint64_t>(s.w1) << 2) + bias_ahead;
+  std::int64_t y =
+      static_cast<std::int64_t>(static_cast<std::uint64_t>(t) + ahead) >> s.output_shift_ahead;
   // |acc| < 5 * 2^60 and |clip_low| <= 2^60, so acc - clip_low cannot overflow.
-  const std::int64_t clipped =
-      clamp_counted(acc, s.clip_low, s.clip_span, s.clip_high, saturations);
+  std::int64_t clipped = acc;
+  if (outside(acc, s.clip_low, s.clip_span)) [[unlikely]] {
+    clipped = clamp_acted(acc, s.clip_low, s.clip_high, saturations);
+    y = (clipped + bias) >> s.output_shift;
+  }
   // F(a, Y) = floor(a Y / 2^34) with Y = clipped * 2^(postShift + 3) is the high word of
   // (a 2^31) (clipped 2^(postShift + 2)); m[3], m[4] hold a * 2^31 (see "Host form").
   const std::int64_t feedback_operand = shift_left(clipped, s.feedback_shift);
@@ -322,8 +348,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   s.w2 = ((s.m[2] * x) >> 2) - floor_by_power(s.m[4], feedback_operand);
   s.w3 = s.m[1] * x;
   store_state_here<3>(s);
-  const std::int64_t bias = kRounding == Q31Rounding::kNearest ? s.output_half_lsb : 0;
-  return (clipped + bias) >> s.output_shift;
+  return y;
 }
 
 // Host form of kDelta1 / kDelta2 for a section with narrow exponents (s.narrow): every product
@@ -338,9 +363,18 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
   constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
   constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
   const std::int64_t xw = x * (std::int64_t{1} << 32);
-  const std::int64_t y = floor_by_power(s.scaled[0], xw) + s.w1;
-  const std::int64_t yc = clamp_counted(y, -kOutputClip, 2 * kOutputClip - 1 - kBias,
-                                        kOutputClip - 1 - kBias, saturations);
+  const std::int64_t product = floor_by_power(s.scaled[0], xw);
+  const std::int64_t y = product + s.w1;
+  // The output (yc + bias) >> 27 with S1 + bias formed before x arrives (one add after the
+  // product instead of two); the empty asm keeps GCC from reassociating it into y + bias.
+  std::int64_t ahead = s.w1 + kBias;
+  asm("" : "+r"(ahead));
+  std::int64_t out = (product + ahead) >> 27;
+  std::int64_t yc = y;
+  if (outside(y, -kOutputClip, 2 * kOutputClip - 1 - kBias)) [[unlikely]] {
+    yc = clamp_acted(y, -kOutputClip, kOutputClip - 1 - kBias, saturations);
+    out = (yc + kBias) >> 27;
+  }
   const std::int64_t ycw = yc * 8;
   const std::int64_t s1_feed =
       s.w1 + floor_by_power(s.scaled[1], xw) - floor_by_power(s.scaled[3], ycw);
@@ -354,7 +388,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
     s.w1 = clamp_counted(s1_feed, -kStateClip, 2 * kStateClip, kStateClip, saturations);
   }
   store_state_here<2>(s);
-  return (yc + kBias) >> 27;
+  return out;
 }
 
 // Host form of kDelta1 / kDelta2 for any exponents: the portable kernel with 64-bit operands.
