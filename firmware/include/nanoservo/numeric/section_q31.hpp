@@ -335,6 +335,9 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   const std::uint64_t ahead = (static_cast<std::uint64_t>(s.w1) << 2) + bias_ahead;
   std::int64_t y =
       static_cast<std::int64_t>(static_cast<std::uint64_t>(t) + ahead) >> s.output_shift_ahead;
+  // Keeps the fast output ahead of the clamp test: otherwise GCC sinks it into the branch's
+  // not-taken side and lays that side out of line, two taken jumps per section.
+  asm volatile("" : "+r"(y));
   // |acc| < 5 * 2^60 and |clip_low| <= 2^60, so acc - clip_low cannot overflow.
   std::int64_t clipped = acc;
   if (outside(acc, s.clip_low, s.clip_span)) [[unlikely]] {
@@ -370,6 +373,7 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
   std::int64_t ahead = s.w1 + kBias;
   asm("" : "+r"(ahead));
   std::int64_t out = (product + ahead) >> 27;
+  asm volatile("" : "+r"(out));  // as in step_biquad_q31_wide
   std::int64_t yc = y;
   if (outside(y, -kOutputClip, 2 * kOutputClip - 1 - kBias)) [[unlikely]] {
     yc = clamp_acted(y, -kOutputClip, kOutputClip - 1 - kBias, saturations);
