@@ -8,6 +8,7 @@ add_executable(sim_tests
   substep_test.cpp
   discrete_stage_test.cpp
   plant_step_equivalence_test.cpp
+  sim_board_test.cpp
   saturation_depth_test.cpp
   saturation_event_test.cpp
   tracking_targets_test.cpp

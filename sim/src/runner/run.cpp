@@ -162,8 +162,13 @@ template <NumericFormat Format, class App>
 void run_loop(const Scenario& scenario, const RunRequest& request, const ControllerSet& set,
               const PlantSetup& plant_setup, double zero_offset_m, RunResult& result) {
   const double fs = scenario.sample_rate_hz;
-  // The app latches the DAC itself (LatchTiming): the board adds no delay of its own.
-  SimBoard board(plant_setup, false);
+  // The app latches the DAC itself (LatchTiming): the board adds no delay of its own. With the
+  // computation delay the app latches at the tick instant (kNextTick), where the board's own
+  // LDAC pulse latches the same code and lets the plant step before the firmware step
+  // (sim_board.hpp: the same results, and the plant's arithmetic overlaps the firmware step).
+  const bool latch_at_tick = scenario.actuator.computation_delay;
+  SimBoard board(plant_setup, false, hal::kFirmwareUnderflow,
+                 latch_at_tick ? DacLatch::kAtTick : DacLatch::kByFirmware);
   auto application = std::make_unique<App>(board);
   App& servo = *application;
 
@@ -173,8 +178,7 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
                                          : supervisor_for_resolution(scenario.sensor.resolution_nm);
   config.zero_count = 0;  // homed: count 0 at rest with 0 V (plant_setup.encoder.zero_offset_m)
   config.dac_full_scale_v = static_cast<float>(plant_setup.dac.span_v);
-  config.latch = scenario.actuator.computation_delay ? app::LatchTiming::kNextTick
-                                                     : app::LatchTiming::kEndOfStep;
+  config.latch = latch_at_tick ? app::LatchTiming::kNextTick : app::LatchTiming::kEndOfStep;
   config.mode = parse_mode(request.aw);
   config.rest_at_measured_position = true;
   reference::ReferenceConfig& ref = config.reference;

@@ -58,9 +58,11 @@ inline std::vector<std::uint32_t> full_stroke_50hz_codes() {
 }
 
 // ServoApp on a SimBoard, armed and tracking. App is a ServoApp<SimBoard, Format, Controller>.
-template <class App>
+// The app's default LatchTiming::kNextTick, with the board's LDAC at the tick (sim_board.hpp)
+// unless kLatch says otherwise (kByFirmware: the plant steps after the firmware step).
+template <class App, DacLatch kLatch = DacLatch::kAtTick>
 struct ClosedLoop {
-  SimBoard board{paper_stage(), false};
+  SimBoard board{paper_stage(), false, hal::kFirmwareUnderflow, kLatch};
   std::unique_ptr<App> servo = std::make_unique<App>(board);
 
   // False when the app refused the controller or the configuration.

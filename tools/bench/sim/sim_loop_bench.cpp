@@ -55,10 +55,10 @@ void BM_PlantSampleAlternating(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantSampleAlternating);
 
-template <class App>
+template <class App, DacLatch kLatch = DacLatch::kAtTick>
 void closed_loop(benchmark::State& state) {
   const ControllerSet set = bench::bench_controller();
-  bench::ClosedLoop<App> loop;
+  bench::ClosedLoop<App, kLatch> loop;
   if (!loop.start(set, static_cast<AntiwindupMode>(state.range(0)))) {
     state.SkipWithError("ServoApp set-up failed (a fixed layout needs the generated design)");
     return;
@@ -83,6 +83,26 @@ BENCHMARK_TEMPLATE(BM_ClosedLoop, F32)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 BENCHMARK_TEMPLATE(BM_ClosedLoop, Q31)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, F32)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, Q31)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
+
+// BM_ClosedLoopFixedLayout with the plant stepped after the firmware step (the board's
+// kByFirmware latch, the order before session 6; same results). A filter that matches both,
+// e.g. 'BM_ClosedLoopFixedLayout(PlantAfterStep)?<' with --benchmark_min_time=0.1, runs the two
+// orders back to back in one process: on this VM, whose speed changes every few seconds, that
+// pairs them better than alternating binaries does (sim/README.md, Throughput, session 6).
+template <class Format>
+void BM_ClosedLoopFixedLayoutPlantAfterStep(benchmark::State& state) {
+  closed_loop<FixedLayoutApp<Format>, DacLatch::kByFirmware>(state);
+}
+BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayoutPlantAfterStep, F32)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("aw");
+BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayoutPlantAfterStep, Q31)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("aw");
 
 // Two independent closed loops (robust AW, fixed layout), one sample of each per iteration. A
 // time per iteration near BM_ClosedLoopFixedLayout's would mean that one loop is bound by its

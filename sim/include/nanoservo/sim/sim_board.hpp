@@ -4,13 +4,30 @@
 // code above it is the same that runs on the MCU; only the peripherals are simulated.
 //
 // One control period n, driven by the lockstep runner (lockstep.hpp):
-//   begin_tick():  the encoder is sampled at t = nT (the firmware reads it in its step),
+//   begin_tick():  the encoder reading at t = nT (the firmware reads it in its step), taken
+//                  when the plant reached nT,
 //   firmware step: reads encoder(), writes dac() and latches it (LDAC),
-//   end_tick():    the plant advances over [nT, (n+1)T) with the DAC output held (ZOH).
+//   end_tick():    the plant advances over [nT, (n+1)T) with the DAC output held (ZOH)
+//                  (with kAtTick below, begin_tick() did that already).
 // With the computation delay on (the default, as on a real ISR whose step ends after the
 // sampling instant), the code latched during tick n reaches the amplifier at the next LDAC,
 // t = (n+1)T; the plant's period n is driven by the code latched during tick n-1.
 // Without it the code acts at once (an infinitely fast controller).
+//
+// LDAC at the tick (DacLatch::kAtTick): the board pulses LDAC itself at t = nT, as a timer
+// output wired to the AD5791's LDAC pin would. That is the instant ServoApp's
+// LatchTiming::kNextTick latches at (first thing in its step, before the code changes), so the
+// firmware's own latch then latches the same code again and changes nothing. The code that
+// drives period n is then known at begin_tick(), and begin_tick() steps the plant over
+// [nT, (n+1)T) right away and takes the reading for (n+1)T; end_tick() only ends the tick.
+// Same operations on the same values, the noise drawn in the same order, so the same results
+// as stepping at end_tick(); what changes is the program order. The plant's period n depends
+// on the code of tick n-1 only, and stepped before the firmware step of tick n (instead of
+// after it) its arithmetic overlaps the controller's dependency chain of tick n in the
+// processor (sim/README.md "Throughput", session 6). Only for firmware that latches at the
+// start of its step: with kEndOfStep the plant would get each code one period late.
+// kByFirmware (the default) steps at end_tick() with whatever the step latched, for any latch
+// timing.
 //
 // Float environment: while the board exists, the thread that constructed it runs with the
 // target's float semantics (hal/float_environment.hpp): flush-to-zero by default, as the MCU
@@ -124,11 +141,22 @@ class SimPin {
   bool level_ = false;
 };
 
+// Who latches the DAC (header comment).
+enum class DacLatch : std::uint8_t {
+  kByFirmware = 0,  // only the firmware's latch(); the plant steps at end_tick()
+  kAtTick = 1,      // the board latches at begin_tick() and steps the plant there
+};
+
 class SimBoard {
  public:
   SimBoard(const PlantSetup& plant, bool computation_delay,
-           hal::Underflow underflow = hal::kFirmwareUnderflow)
-      : float_environment_(underflow), plant_(plant), computation_delay_(computation_delay) {}
+           hal::Underflow underflow = hal::kFirmwareUnderflow,
+           DacLatch dac_latch = DacLatch::kByFirmware)
+      : float_environment_(underflow),
+        plant_(plant),
+        next_reading_(plant_.read_encoder()),
+        computation_delay_(computation_delay),
+        latch_at_tick_(dac_latch == DacLatch::kAtTick) {}
 
   SimDac& dac() { return dac_; }
   SimEncoder& encoder() { return encoder_; }
@@ -138,15 +166,21 @@ class SimBoard {
   SimPin& timing_pin() { return timing_pin_; }
   SimPin& fault_led() { return fault_led_; }
 
-  // Samples the sensor at t = nT, before the firmware step of tick n.
-  void begin_tick() { encoder_.set(plant_.read_encoder()); }
+  // The tick instant t = nT, before the firmware step of tick n: the sensor reading at nT;
+  // with kAtTick also the LDAC pulse and the plant's period n.
+  void begin_tick() {
+    encoder_.set(next_reading_);
+    if (latch_at_tick_) {
+      dac_.latch();
+      step_period();
+    }
+  }
 
-  // Advances the plant over the period after the step of tick n.
+  // After the firmware step of tick n: with kByFirmware the plant's period n, driven by what
+  // the step latched.
   void end_tick() {
-    const std::uint32_t code = computation_delay_ ? previous_latched_ : dac_.latched();
+    if (!latch_at_tick_) step_period();
     previous_latched_ = dac_.latched();
-    applied_code_ = code;
-    plant_.advance(code);
     cycles_.advance_sample();
   }
 
@@ -157,8 +191,23 @@ class SimBoard {
   [[nodiscard]] bool computation_delay() const { return computation_delay_; }
 
  private:
+  // Advances the plant over [nT, (n+1)T) and samples the sensor at (n+1)T: the reading
+  // depends only on the plant, so taking it now or at the next begin_tick() is the same.
+  // The reading is stored field by field, as in SimEncoder::set (a whole-struct copy makes
+  // GCC pack it into one register first).
+  void step_period() {
+    const std::uint32_t code = computation_delay_ ? previous_latched_ : dac_.latched();
+    applied_code_ = code;
+    plant_.advance(code);
+    const hal::EncoderSample reading = plant_.read_encoder();
+    next_reading_.count = reading.count;
+    next_reading_.signal_ok = reading.signal_ok;
+    next_reading_.index_seen = reading.index_seen;
+  }
+
   hal::BoardFloatEnvironment float_environment_;  // first: set before and kept after the rest
   SimulatedPlant plant_;
+  hal::EncoderSample next_reading_{};  // taken when the plant reached the coming tick
   SimDac dac_{};
   SimEncoder encoder_{};
   SimTick tick_{};
@@ -167,6 +216,7 @@ class SimBoard {
   SimPin timing_pin_{};
   SimPin fault_led_{};
   bool computation_delay_ = true;
+  bool latch_at_tick_ = false;
   std::uint32_t previous_latched_ = 0;
   std::uint32_t applied_code_ = 0;
 };
