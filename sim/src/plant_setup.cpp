@@ -135,4 +135,17 @@ StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCal
   return p;
 }
 
+PlantSetup homed_identified_stage(const BoucWenParameters& hysteresis, double sample_time_s,
+                                  int sub_steps) {
+  const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, kIdentifiedPhysics);
+  PlantSetup setup;
+  setup.matrices =
+      discretize(calibrated_physics(kIdentifiedPhysics, cal), sample_time_s, sub_steps);
+  setup.hysteresis = hysteresis;
+  setup.initial.h = cal.h_at_zero_v;
+  setup.initial.x[1] = cal.zero_offset_m;
+  setup.encoder.zero_offset_m = cal.zero_offset_m;
+  return setup;
+}
+
 }  // namespace nanoservo::sim

@@ -165,15 +165,8 @@ ThetaDecay run_clip_then_decay(AntiwindupMode mode, hal::Underflow underflow) {
   using App = app::ServoApp<sim::SimBoard, F32>;
   const sim::Scenario scenario = sim::load_scenario("table1-50hz");
   const sim::BoucWenParameters hysteresis = sim::hysteresis_preset(scenario.stage.preset);
-  const sim::HysteresisCalibration cal =
-      sim::calibrate_hysteresis(hysteresis, sim::kIdentifiedPhysics);
-  sim::PlantSetup setup;
-  setup.matrices = sim::discretize(sim::calibrated_physics(sim::kIdentifiedPhysics, cal),
-                                   1.0 / scenario.sample_rate_hz, scenario.stage.sub_steps);
-  setup.hysteresis = hysteresis;
-  setup.initial.h = cal.h_at_zero_v;
-  setup.initial.x[1] = cal.zero_offset_m;
-  setup.encoder.zero_offset_m = cal.zero_offset_m;
+  sim::PlantSetup setup = sim::homed_identified_stage(hysteresis, 1.0 / scenario.sample_rate_hz,
+                                                      scenario.stage.sub_steps);
 
   const sim::ControllerSet controllers = sim::builtin_controller(scenario.controller);
   std::vector<std::byte> blob(blob::kMaxBlobBytes);

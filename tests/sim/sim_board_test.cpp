@@ -22,15 +22,7 @@ enum class Latch { kAtStart, kAtEnd, kNever };
 
 // The paper stage with hysteresis and sensor noise, so the readings depend on the noise draws.
 PlantSetup noisy_paper_stage() {
-  const BoucWenParameters hysteresis = hysteresis_preset("paper");
-  const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, kIdentifiedPhysics);
-  PlantSetup setup;
-  setup.matrices = discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, 4);
-  setup.hysteresis = hysteresis;
-  setup.initial.h = cal.h_at_zero_v;
-  setup.initial.x[1] = cal.zero_offset_m;
-  setup.encoder.zero_offset_m = cal.zero_offset_m;
-  return setup;
+  return homed_identified_stage(hysteresis_preset("paper"), 5e-5, 4);
 }
 
 // A 50 Hz full-stroke drive with a step halfway (the step takes the sub-step path).

@@ -34,15 +34,7 @@ inline ControllerSet bench_controller() {
 }
 
 inline PlantSetup paper_stage() {
-  const BoucWenParameters hysteresis = hysteresis_preset("paper");
-  const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, kIdentifiedPhysics);
-  PlantSetup setup;
-  setup.matrices = discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, 4);
-  setup.hysteresis = hysteresis;
-  setup.initial.h = cal.h_at_zero_v;
-  setup.initial.x[1] = cal.zero_offset_m;
-  setup.encoder.zero_offset_m = cal.zero_offset_m;
-  return setup;
+  return homed_identified_stage(hysteresis_preset("paper"), 5e-5, 4);
 }
 
 // One period (400 samples at 20 kHz) of the open-loop drive 3.41 (1 - cos(2 pi 50 t)) V as

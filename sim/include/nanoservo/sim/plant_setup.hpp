@@ -6,6 +6,7 @@
 
 #include "nanoservo/sim/bouc_wen.hpp"
 #include "nanoservo/sim/discrete_stage.hpp"
+#include "nanoservo/sim/simulated_plant.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 
 namespace nanoservo::sim {
@@ -39,5 +40,11 @@ HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
 
 // The stage physics with the calibration applied (force constant scaled).
 StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c);
+
+// The identified stage with `hysteresis`, calibrated and homed (at rest at 0 V on the periodic
+// loop, reading count 0), discretized at sample_time_s with sub_steps: the set-up every
+// scenario starts from before its variations, actuator and sensor settings.
+PlantSetup homed_identified_stage(const BoucWenParameters& hysteresis, double sample_time_s,
+                                  int sub_steps);
 
 }  // namespace nanoservo::sim
