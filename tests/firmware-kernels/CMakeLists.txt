@@ -22,7 +22,8 @@ add_test(NAME firmware.determinism_O0_vs_O2
 # Constant time: callgrind instruction counts of saturated and unsaturated steps must be equal.
 # "Saturated" is the actuator's σ1/σ2 saturation, a select on every target. A Q31 kernel clamp
 # that acts is a fault and on the host takes a cold branch (wide_arithmetic.hpp, clamp_counted);
-# the MCU build's constant time, kernel clamps included, is measured under QEMU (tests/target).
+# the MCU build keeps branch-free mask selects there, and its constant time is measured under
+# QEMU (tests/target).
 add_executable(firmware_step_cost_driver constant_time/step_cost_driver.cpp)
 target_include_directories(firmware_step_cost_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_firmware)
