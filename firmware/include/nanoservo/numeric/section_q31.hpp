@@ -225,6 +225,10 @@ constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
   return prepare_as<PreparedSectionQ31>(s);
 }
 
+// δ clamps (header contract): Y to ±2^58 units (the Q31 range), the states to ±2^60.
+inline constexpr std::int64_t kDeltaOutputClip = std::int64_t{1} << 58;
+inline constexpr std::int64_t kDeltaStateClip = std::int64_t{1} << 60;
+
 template <Q31Rounding kRounding>
 constexpr std::int64_t rounding_bias(unsigned shift) {
   return kRounding == Q31Rounding::kNearest ? (std::int64_t{1} << (shift - 1)) : 0;
@@ -277,8 +281,8 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 [[gnu::always_inline]] inline std::int32_t step_delta_q31_inline(PreparedSectionQ31Portable& s,
                                                                  std::int32_t x,
                                                                  std::uint32_t& saturations) {
-  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
-  constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
+  constexpr std::int64_t kOutputClip = kDeltaOutputClip;
+  constexpr std::int64_t kStateClip = kDeltaStateClip;
   constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
   const std::int64_t y = ((static_cast<std::int64_t>(s.m[0]) * x) >> s.shift[0]) + s.w1;
   const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
@@ -354,6 +358,51 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
   return y;
 }
 
+// The two host δ kernels below differ only in how they form the products; the output and the
+// state updates are these (the portable kernel's clamps and counts, see "Host form").
+
+// Y = product + S1, clamped and counted (yc), and the Q31 output (yc + bias) >> 27 with S1 +
+// bias formed before the product arrives (one add after the product instead of two).
+template <Q31Rounding kRounding>
+[[gnu::always_inline]] inline std::int64_t delta_output_wide(std::int64_t product, std::int64_t s1,
+                                                             std::int64_t& yc,
+                                                             std::uint32_t& saturations) {
+  constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
+  constexpr std::int64_t kHigh = kDeltaOutputClip - 1 - kBias;
+  const std::int64_t y = product + s1;
+  // The empty asm keeps GCC from reassociating S1 + bias into y + bias.
+  std::int64_t ahead = s1 + kBias;
+  asm("" : "+r"(ahead));
+  std::int64_t out = (product + ahead) >> 27;
+  asm volatile("" : "+r"(out));  // as in step_biquad_q31_wide
+  yc = y;
+  if (outside(y, -kDeltaOutputClip, kHigh + kDeltaOutputClip)) [[unlikely]] {
+    yc = clamp_acted(y, -kDeltaOutputClip, kHigh, saturations);
+    out = (yc + kBias) >> 27;
+  }
+  return out;
+}
+
+// S1' = S1 + S2 + s1_terms, S2' = S2 + s2_terms (kSecondState), else S1' = S1 + s1_terms;
+// each clamped to ±2^60 and counted.
+template <bool kSecondState>
+[[gnu::always_inline]] inline void update_delta_states_wide(PreparedSectionQ31Wide& s,
+                                                            std::int64_t s1_terms,
+                                                            std::int64_t s2_terms,
+                                                            std::uint32_t& saturations) {
+  constexpr std::int64_t kSpan = 2 * kDeltaStateClip;
+  const std::int64_t s1_feed = s.w1 + s1_terms;
+  if constexpr (kSecondState) {
+    const std::int64_t s1 = s1_feed + s.w2;
+    const std::int64_t s2 = s.w2 + s2_terms;
+    s.w1 = clamp_counted(s1, -kDeltaStateClip, kSpan, kDeltaStateClip, saturations);
+    s.w2 = clamp_counted(s2, -kDeltaStateClip, kSpan, kDeltaStateClip, saturations);
+  } else {
+    s.w1 = clamp_counted(s1_feed, -kDeltaStateClip, kSpan, kDeltaStateClip, saturations);
+  }
+  store_state_here<2>(s);
+}
+
 // Host form of kDelta1 / kDelta2 for a section with narrow exponents (s.narrow): every product
 // is the high word of one widening multiply instead of a product and a floor_by_power (or a
 // shift). d x = floor(m x / 2^s) = high(m 2^(32 - s) * x 2^32) for s <= 32 (|x 2^32| <= 2^63),
@@ -362,36 +411,15 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 [[gnu::always_inline]] inline std::int64_t step_delta_q31_narrow(PreparedSectionQ31Wide& s,
                                                                  std::int64_t x,
                                                                  std::uint32_t& saturations) {
-  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
-  constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
-  constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
   const std::int64_t xw = x * (std::int64_t{1} << 32);
-  const std::int64_t product = floor_by_power(s.scaled[0], xw);
-  const std::int64_t y = product + s.w1;
-  // The output (yc + bias) >> 27 with S1 + bias formed before x arrives (one add after the
-  // product instead of two); the empty asm keeps GCC from reassociating it into y + bias.
-  std::int64_t ahead = s.w1 + kBias;
-  asm("" : "+r"(ahead));
-  std::int64_t out = (product + ahead) >> 27;
-  asm volatile("" : "+r"(out));  // as in step_biquad_q31_wide
-  std::int64_t yc = y;
-  if (outside(y, -kOutputClip, 2 * kOutputClip - 1 - kBias)) [[unlikely]] {
-    yc = clamp_acted(y, -kOutputClip, kOutputClip - 1 - kBias, saturations);
-    out = (yc + kBias) >> 27;
-  }
+  std::int64_t yc = 0;
+  const std::int64_t out =
+      delta_output_wide<kRounding>(floor_by_power(s.scaled[0], xw), s.w1, yc, saturations);
   const std::int64_t ycw = yc * 8;
-  const std::int64_t s1_feed =
-      s.w1 + floor_by_power(s.scaled[1], xw) - floor_by_power(s.scaled[3], ycw);
-  if constexpr (kSecondState) {
-    const std::int64_t s1 = s1_feed + s.w2;
-    const std::int64_t s2 =
-        s.w2 + floor_by_power(s.scaled[2], xw) - floor_by_power(s.scaled[4], ycw);
-    s.w1 = clamp_counted(s1, -kStateClip, 2 * kStateClip, kStateClip, saturations);
-    s.w2 = clamp_counted(s2, -kStateClip, 2 * kStateClip, kStateClip, saturations);
-  } else {
-    s.w1 = clamp_counted(s1_feed, -kStateClip, 2 * kStateClip, kStateClip, saturations);
-  }
-  store_state_here<2>(s);
+  const std::int64_t s1_terms = floor_by_power(s.scaled[1], xw) - floor_by_power(s.scaled[3], ycw);
+  const std::int64_t s2_terms =
+      kSecondState ? floor_by_power(s.scaled[2], xw) - floor_by_power(s.scaled[4], ycw) : 0;
+  update_delta_states_wide<kSecondState>(s, s1_terms, s2_terms, saturations);
   return out;
 }
 
@@ -400,28 +428,17 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
 [[gnu::always_inline]] inline std::int64_t step_delta_q31_general(PreparedSectionQ31Wide& s,
                                                                   std::int64_t x,
                                                                   std::uint32_t& saturations) {
-  constexpr std::int64_t kOutputClip = std::int64_t{1} << 58;
-  constexpr std::int64_t kStateClip = std::int64_t{1} << 60;
-  constexpr std::int64_t kBias = rounding_bias<kRounding>(27);
-  const std::int64_t y = ((s.m[0] * x) >> s.shift[0]) + s.w1;
-  const std::int64_t yc = clamp64(y, -kOutputClip, kOutputClip - 1 - kBias);
-  const std::int64_t s1_feed = s.w1 + floor_by_power(s.m[1] * x, s.power[1]) -
-                               floor_by_power(mul_wide_floor<27>(s.m[3], yc), s.power[3]);
-  std::uint32_t clamps = differs(yc, y);
-  if constexpr (kSecondState) {
-    const std::int64_t s1 = s1_feed + s.w2;
-    const std::int64_t s2 = s.w2 + floor_by_power(s.m[2] * x, s.power[2]) -
-                            floor_by_power(mul_wide_floor<27>(s.m[4], yc), s.power[4]);
-    s.w1 = clamp64(s1, -kStateClip, kStateClip);
-    s.w2 = clamp64(s2, -kStateClip, kStateClip);
-    clamps += differs(s.w1, s1) + differs(s.w2, s2);
-  } else {
-    s.w1 = clamp64(s1_feed, -kStateClip, kStateClip);
-    clamps += differs(s.w1, s1_feed);
-  }
-  saturations += clamps;
-  store_state_here<2>(s);
-  return (yc + kBias) >> 27;
+  std::int64_t yc = 0;
+  const std::int64_t out =
+      delta_output_wide<kRounding>((s.m[0] * x) >> s.shift[0], s.w1, yc, saturations);
+  const std::int64_t s1_terms = floor_by_power(s.m[1] * x, s.power[1]) -
+                                floor_by_power(mul_wide_floor<27>(s.m[3], yc), s.power[3]);
+  const std::int64_t s2_terms = kSecondState
+                                    ? floor_by_power(s.m[2] * x, s.power[2]) -
+                                          floor_by_power(mul_wide_floor<27>(s.m[4], yc), s.power[4])
+                                    : 0;
+  update_delta_states_wide<kSecondState>(s, s1_terms, s2_terms, saturations);
+  return out;
 }
 
 // Host form of kDelta1 / kDelta2: the section's own form, chosen by its coefficients (the same
