@@ -161,13 +161,8 @@ class ReferenceGenerator {
     const std::int32_t unit = unit_value(phase_.phase32());
     const std::int32_t envelope = envelope_q31();
     if constexpr (std::is_same_v<Format, Q31>) {
-      const std::int64_t swing = swing_base_ + multiply_q31(amplitude_, unit);
-      // |swing| < 2^32 and envelope < 2^31: the product fits in 63 bits. r is a convex
-      // combination of rest and offset + A·w, so the clamp only absorbs rounding at the edge.
-      const std::int64_t r = std::int64_t{rest_} + multiply_q31(envelope, swing);
-      return static_cast<std::int32_t>(r > kQ31Max ? kQ31Max : (r < -kQ31Max ? -kQ31Max : r));
+      return q31_reference(unit, envelope);
     } else {
-      constexpr float kQ31Unit = 4.656612873077392578125e-10F;  // 2^-31, exact
       const float w = static_cast<float>(unit) * kQ31Unit;
       const float env = static_cast<float>(envelope) * kQ31Unit;
       return rest_ + env * (swing_base_ + amplitude_ * w);
@@ -181,11 +176,8 @@ class ReferenceGenerator {
   constexpr Sample running_value() const {
     const std::int32_t unit = unit_value(phase_.phase32());
     if constexpr (std::is_same_v<Format, Q31>) {
-      const std::int64_t swing = swing_base_ + multiply_q31(amplitude_, unit);
-      const std::int64_t r = std::int64_t{rest_} + multiply_q31(kQ31Max, swing);
-      return static_cast<std::int32_t>(r > kQ31Max ? kQ31Max : (r < -kQ31Max ? -kQ31Max : r));
+      return q31_reference(unit, kQ31Max);
     } else {
-      constexpr float kQ31Unit = 4.656612873077392578125e-10F;  // 2^-31, exact
       static_assert(static_cast<float>(kQ31Max) * kQ31Unit == 1.0F);
       const float w = static_cast<float>(unit) * kQ31Unit;
       return rest_ + (swing_base_ + amplitude_ * w);
@@ -233,6 +225,18 @@ class ReferenceGenerator {
   }
 
  private:
+  static constexpr float kQ31Unit = 4.656612873077392578125e-10F;  // 2^-31, exact
+
+  // Q31: rest + envelope · (offset + A·w), the unit waveform w and the envelope in Q31.
+  constexpr std::int32_t q31_reference(
+      std::int32_t unit, std::int32_t envelope) const requires std::is_same_v<Format, Q31> {
+    const std::int64_t swing = swing_base_ + multiply_q31(amplitude_, unit);
+    // |swing| < 2^32 and envelope < 2^31: the product fits in 63 bits. r is a convex
+    // combination of rest and offset + A·w, so the clamp only absorbs rounding at the edge.
+    const std::int64_t r = std::int64_t{rest_} + multiply_q31(envelope, swing);
+    return static_cast<std::int32_t>(r > kQ31Max ? kQ31Max : (r < -kQ31Max ? -kQ31Max : r));
+  }
+
   static constexpr float abs(float v) { return v < 0.0F ? -v : v; }
 
   static constexpr std::int32_t to_q31(double fraction) {
