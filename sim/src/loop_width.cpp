@@ -31,10 +31,7 @@ LoopWidthMeasurement measure_open_loop_width(const std::string& preset, double d
   const BoucWenParameters bw = hysteresis_preset(preset);
   const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
   const StagePhysics physics = calibrated_physics(kIdentifiedPhysics, cal);
-  StageState initial{};
-  initial.h = cal.h_at_zero_v;
-  initial.x[1] = cal.zero_offset_m;
-  DiscreteStage stage(discretize(physics, kSampleTime, 4), bw, initial);
+  DiscreteStage stage(discretize(physics, kSampleTime, 4), bw, rest_state(cal));
 
   const double peak = cal.full_stroke_drive_v;
   const auto samples_per_period = static_cast<long>(std::lround(1.0 / (drive_hz * kSampleTime)));

@@ -1,6 +1,7 @@
 #include "nanoservo/sim/plant_setup.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <mutex>
 #include <stdexcept>
@@ -9,31 +10,111 @@
 
 namespace nanoservo::sim {
 
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+
+// e^M through the similar matrix diag(1/scale) M diag(scale), whose states are all of order one
+// (metres over the static gain, velocities times T as well): the mechanics rows hold entries of
+// 1e2 next to 1e-5 in SI units, and scaling and squaring would otherwise lose about six digits of
+// the 1e-5 m positions to the 1 V electrical states.
+Matrix scaled_exp(const Matrix& m, const Eigen::VectorXd& scale) {
+  const Matrix similar = scale.cwiseInverse().asDiagonal() * m * scale.asDiagonal();
+  return scale.asDiagonal() * similar.exp() * scale.cwiseInverse().asDiagonal();
+}
+
+// The linear system behind (FS-1) for a fixed hysteresis slope g (discrete_stage.hpp), times T:
+// states {1, phi, phi^2, c, m_phi (x_o, x_o'), m_c (x_o, x_o')}, started from {1, 0, ...}.
+// `slope_part` gives d/dg of the same matrix (alpha = p_e (1 + g) is its only g).
+constexpr int kSlopeStates = 8;
+
+Matrix slope_system(const StageStateSpace& ss, double pe, double g, double ts, bool slope_part) {
+  Matrix m = Matrix::Zero(kSlopeStates, kSlopeStates);
+  const double alpha = slope_part ? -pe : pe * (1.0 + g);  // d(-alpha)/dg = -p_e
+  if (slope_part) {
+    m(1, 1) = alpha;
+    m(2, 2) = 2.0 * alpha;
+    m(3, 3) = alpha;
+    return m * ts;
+  }
+  m(1, 0) = pe;
+  m(1, 1) = -alpha;
+  m(2, 1) = 2.0 * pe;
+  m(2, 2) = -2.0 * alpha;
+  m(3, 2) = pe;
+  m(3, 3) = -alpha;
+  for (const int base : {4, 6}) {  // the mechanics driven by phi (row 1) and by c (row 3)
+    const int input = base == 4 ? 1 : 3;
+    m(base, base + 1) = 1.0;
+    m(base + 1, input) = ss.a[2][0];
+    m(base + 1, base) = ss.a[2][1];
+    m(base + 1, base + 1) = ss.a[2][2];
+  }
+  return m * ts;
+}
+
+}  // namespace
+
 DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time_s, int sub_steps) {
   if (sub_steps < 1 || sub_steps > kMaxSubSteps)
     throw std::invalid_argument("sub_steps out of range");
   if (!(sample_time_s > 0.0)) throw std::invalid_argument("sample time must be positive");
   const StageStateSpace ss = state_space(physics);
-  // Columns 3 and 4 of the augmented matrix: the drive v and the hysteresis h.
-  Eigen::Matrix<double, 5, 5> augmented = Eigen::Matrix<double, 5, 5>::Zero();
+  DiscreteStageMatrices m{};
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) m.a[r][c] = ss.a[r][c];
+    m.b[r] = ss.b[r];
+  }
+  // Whole-sample ZOH, h = 0: one exponential of [[A, B], [0, 0]] T.
+  const double gain = physics.static_gain_m_per_v();
+  const double ts = sample_time_s;
+  Matrix augmented = Matrix::Zero(4, 4);
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) augmented(r, c) = ss.a[r][c];
     augmented(r, 3) = ss.b[r];
   }
-  augmented(2, 4) = -physics.force_per_volt_n_per_v / physics.mass_kg;
-  const double ts = sample_time_s / sub_steps;
-  const Eigen::Matrix<double, 5, 5> e = (augmented * ts).exp();
-
-  DiscreteStageMatrices m{};
+  const Matrix e = scaled_exp(augmented * ts, Eigen::Vector4d(1.0, gain, gain / ts, 1.0));
   for (std::size_t r = 0; r < 3; ++r) {
     const auto row = static_cast<Eigen::Index>(r);
     for (std::size_t c = 0; c < 3; ++c) m.phi[r][c] = e(row, static_cast<Eigen::Index>(c));
     m.gamma_v[r] = e(row, 3);
-    m.gamma_h[r] = e(row, 4);
   }
-  m.phi[0][1] = 0.0;
+  m.phi[0][1] = 0.0;  // the electrical pole does not see the mechanics
   m.phi[0][2] = 0.0;
-  m.gamma_h[0] = 0.0;
+
+  // q: the mechanics alone with v_p held, [[A_m, b_m], [0, 0]] T.
+  Matrix held = Matrix::Zero(3, 3);
+  held(0, 1) = 1.0;
+  held(1, 0) = ss.a[2][1];
+  held(1, 1) = ss.a[2][2];
+  held(1, 2) = ss.a[2][0];
+  const Matrix eh = scaled_exp(held * ts, Eigen::Vector3d(gain, gain / ts, 1.0));
+  m.mech_from_held_vp = {eh(0, 2), eh(1, 2)};
+
+  // The Taylor coefficients of exp((X + t Y)) in t, X at the centre slope and Y = half width
+  // times d/dg: the exponential of the block bidiagonal matrix with X on the diagonal and Y
+  // above it holds the j-th coefficient in its block (0, j) (the matrix represents X + t Y over
+  // the truncated power series in t).
+  const double pe = physics.electrical_pole_rad_s;
+  const Matrix x = slope_system(ss, pe, kSlopeCenter, sample_time_s, false);
+  const Matrix y = kSlopeHalfWidth * slope_system(ss, pe, 0.0, sample_time_s, true);
+  const int n = kSlopeStates;
+  Matrix block = Matrix::Zero(n * kSlopeTerms, n * kSlopeTerms);
+  for (int j = 0; j < kSlopeTerms; ++j) {
+    block.block(j * n, j * n, n, n) = x;
+    if (j + 1 < kSlopeTerms) block.block(j * n, (j + 1) * n, n, n) = y;
+  }
+  Eigen::VectorXd scale(n * kSlopeTerms);
+  for (int j = 0; j < kSlopeTerms; ++j) {
+    scale.segment(j * n, n) << 1.0, 1.0, 1.0, 1.0, gain, gain / ts, gain, gain / ts;
+  }
+  const Matrix series = scaled_exp(block, scale);
+  constexpr std::array<int, kSlopeLanes> kLaneRows = {1, 3, 4, 5, 6, 7};
+  for (int j = 0; j < kSlopeTerms; ++j) {
+    for (std::size_t lane = 0; lane < kLaneRows.size(); ++lane) {
+      m.slope_series[static_cast<std::size_t>(j)][lane] = series(kLaneRows[lane], j * n);
+    }
+  }
   m.sub_steps = sub_steps;
   m.sample_time_s = sample_time_s;
   return m;
@@ -41,19 +122,21 @@ DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time
 
 BoucWenParameters hysteresis_preset(const std::string& name) {
   BoucWenParameters p{};
-  // B = Gamma: NOTES §6's 0.0055 /V for a 0-150 V stage, rescaled to this stage's ~6.9 V
-  // full-stroke drive (the amplifier gain is folded into the DAC volts). A sets the width; the
-  // values below were chosen by the calibration in tests/sim/hysteresis_test.cpp, which
-  // measures the loop width of each preset through the simulated plant.
-  constexpr double kShape = 0.12;
+  // B = Gamma = 0.24 /V; A sets the width. With h ahead of the electrical pole, (31), the loop
+  // width saturates as A grows for a small B (B = Gamma = 0.12 /V, NOTES §6's 0.0055 /V for a
+  // 0-150 V stage rescaled to this stage's ~6.9 V drive, cannot reach 6 %: 5.85 % at A = 0.8),
+  // so B and Gamma are twice that. A was chosen by the calibration in
+  // tests/sim/hysteresis_test.cpp, which measures the loop width of each preset through the
+  // simulated plant.
+  constexpr double kShape = 0.24;
   if (name == "paper") {
     p.enabled = true;
-    p.a = 0.231;
+    p.a = 0.215;
     p.b = kShape;
     p.gamma = kShape;
   } else if (name == "stress") {
     p.enabled = true;
-    p.a = 0.395;
+    p.a = 0.67;
     p.b = kShape;
     p.gamma = kShape;
   } else if (name == "linear") {
@@ -72,31 +155,43 @@ HysteresisCalibration calibrate_uncached(const BoucWenParameters& hysteresis,
   c.full_stroke_drive_v = stroke_m / physics.static_gain_m_per_v();
   if (!hysteresis.enabled) return c;
   // Quasi-static cycles 0 -> V -> 0 until the loop is periodic (rate independent: the path in v
-  // is all that matters). Record the range of v - h.
+  // is all that matters). At rest (31) gives v_p = v - h(v_p): each drive increment dv moves
+  // v_p by the root x of x + h(x) - h = dv, found by Newton (the left side rises with slope
+  // 1 + dh/dv_p >= 1). Record the range of v_p, which the mechanics follow statically.
   BoucWen bw(hysteresis, 0.0);
   constexpr int kCycles = 12;
   constexpr int kPointsPerSweep = 4000;
   const double dv = c.full_stroke_drive_v / kPointsPerSweep;
+  double vp = 0.0;
   double w_min = 0.0;
   double w_max = 0.0;
   for (int cycle = 0; cycle < kCycles; ++cycle) {
     w_min = 1e300;
     w_max = -1e300;
-    double v = 0.0;
     for (int dir = 0; dir < 2; ++dir) {
+      const double step = dir == 0 ? dv : -dv;
       for (int i = 0; i < kPointsPerSweep; ++i) {
-        const double step = dir == 0 ? dv : -dv;
-        v += step;
-        const double h = bw.advance(step);
-        const double w = v - h;
-        if (w < w_min) w_min = w;
-        if (w > w_max) w_max = w;
+        const double h0 = bw.h();
+        double x = step / (1.0 + hysteresis.a);
+        for (int iteration = 0; iteration < 8; ++iteration) {
+          BoucWen trial = bw;
+          const double h1 = trial.advance(x);
+          const double d = x < 0.0 ? -1.0 : 1.0;
+          const double s = h1 > 0.0 ? 1.0 : (h1 < 0.0 ? -1.0 : d);
+          const double slope = hysteresis.a - trial.rate(d, s) * h1;
+          x -= (x + (h1 - h0) - step) / (1.0 + slope);
+        }
+        bw.advance(x);
+        vp += x;
+        w_min = std::min(w_min, vp);
+        w_max = std::max(w_max, vp);
       }
     }
   }
   c.gain_compensation = c.full_stroke_drive_v / (w_max - w_min);
   c.h_at_zero_v = bw.h();
-  c.zero_offset_m = c.gain_compensation * physics.static_gain_m_per_v() * (0.0 - c.h_at_zero_v);
+  c.vp_at_zero_v = vp;
+  c.zero_offset_m = c.gain_compensation * physics.static_gain_m_per_v() * vp;
   return c;
 }
 
@@ -129,6 +224,14 @@ HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
   return value;
 }
 
+StageState rest_state(const HysteresisCalibration& c) {
+  StageState s{};
+  s.x[0] = c.vp_at_zero_v;
+  s.x[1] = c.zero_offset_m;
+  s.h = c.h_at_zero_v;
+  return s;
+}
+
 StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c) {
   StagePhysics p = physics;
   p.force_per_volt_n_per_v *= c.gain_compensation;
@@ -142,8 +245,7 @@ PlantSetup homed_identified_stage(const BoucWenParameters& hysteresis, double sa
   setup.matrices =
       discretize(calibrated_physics(kIdentifiedPhysics, cal), sample_time_s, sub_steps);
   setup.hysteresis = hysteresis;
-  setup.initial.h = cal.h_at_zero_v;
-  setup.initial.x[1] = cal.zero_offset_m;
+  setup.initial = rest_state(cal);
   setup.encoder.zero_offset_m = cal.zero_offset_m;
   return setup;
 }

@@ -1,13 +1,14 @@
-// The one-sample form (DS-1) of the stage step (discrete_stage.hpp) against the sub-step
-// recursion it unrolls, and the exact Bouc-Wen solution (bouc_wen.hpp) against itself split
-// into many small increments. Both pairs must agree to rounding: (DS-1) is an identity of the
-// recursion and (BW-1) has no step-size error.
+// The one-sample form (FS-1) of the stage step (discrete_stage.hpp) against the converged
+// sub-step path (RK4 of the same ODE), against the exact ZOH where the hysteresis is linear, and
+// the exact Bouc-Wen solution (bouc_wen.hpp) against itself split into many small increments.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "nanoservo/sim/noise.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
@@ -15,19 +16,11 @@
 namespace nanoservo::sim {
 namespace {
 
-struct Stages {
-  DiscreteStage fast;
-  DiscreteStage reference;
-};
-
-Stages stages(const std::string& preset) {
+DiscreteStage stage(const std::string& preset, int sub_steps) {
   const BoucWenParameters bw = hysteresis_preset(preset);
   const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-  StageState initial{};
-  initial.h = cal.h_at_zero_v;
-  initial.x[1] = cal.zero_offset_m;
-  const DiscreteStageMatrices m = discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, 4);
-  return {DiscreteStage(m, bw, initial), DiscreteStage(m, bw, initial)};
+  return DiscreteStage(discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, sub_steps), bw,
+                       rest_state(cal));
 }
 
 // Full-stroke 50 Hz drive with DAC-sized noise (0.3 mV RMS, what encoder noise through the
@@ -35,37 +28,84 @@ Stages stages(const std::string& preset) {
 double drive(int n, Xoshiro256& rng, bool steps) {
   const double t = n * 5e-5;
   const double square = (steps && t > 1.0 && n % 200 >= 100) ? 0.3 : 0.0;
-  return 3.41 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) + 3e-4 * rng.gaussian() +
+  return 3.05 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) + 3e-4 * rng.gaussian() +
          square;
 }
 
-TEST(DiscreteStage, OneSampleFormEqualsTheSubStepRecursion) {
+TEST(DiscreteStage, OneSampleFormMatchesTheConvergedSubStepPath) {
   for (const std::string preset : {"paper", "stress", "linear"}) {
     for (const bool steps : {false, true}) {
-      Stages s = stages(preset);
+      DiscreteStage fast = stage(preset, 4);
+      DiscreteStage reference = stage(preset, 16);
       Xoshiro256 rng(7);
       double worst_m = 0.0;
       double worst_h = 0.0;
       constexpr int kSamples = 40000;
       for (int n = 0; n < kSamples; ++n) {
         const double v = drive(n, rng, steps);
-        s.fast.step(v);
-        s.reference.sub_steps(v);
-        worst_m = std::max(worst_m, std::abs(s.fast.position_m() - s.reference.position_m()));
-        worst_h = std::max(worst_h, std::abs(s.fast.state().h - s.reference.state().h));
+        fast.step(v);
+        reference.sub_steps(v);
+        worst_m = std::max(worst_m, std::abs(fast.position_m() - reference.position_m()));
+        worst_h = std::max(worst_h, std::abs(fast.state().h - reference.state().h));
       }
-      const double fast_fraction = 1.0 - static_cast<double>(s.fast.sub_step_samples()) / kSamples;
+      const double fast_fraction = 1.0 - static_cast<double>(fast.sub_step_samples()) / kSamples;
       std::printf("%s%s: max |dy| %.3g m, max |dh| %.3g V, one-sample form in %.2f %% of samples\n",
                   preset.c_str(), steps ? " + steps" : "", worst_m, worst_h, 100.0 * fast_fraction);
-      // Rounding only. Positions are ~1e-4 m (ulp 1.4e-20 m) and the stable stage forgets a
-      // rounding difference. h (ulp 2.2e-16 V) is marginal, like an integrator: a difference
-      // persists, so over 40 000 samples they random-walk to ~sqrt(n) ulp = 4e-14 V.
-      EXPECT_LT(worst_m, 1e-16) << preset;
-      EXPECT_LT(worst_h, 1e-13) << preset;
+      // (FS-1) keeps the curvature of h to first order in k e; what it leaves out is of order
+      // g (k e)^2 e per sample (discrete_stage.hpp). RK4 in 16 sub-steps is converged far below
+      // that (sim.SubSteps.*). Measured: 2.5-8.6 pm; without the curvature term 0.5-1.6 nm, so
+      // 20 pm (1/60 of an encoder count) fails if the term is lost or wrong.
+      EXPECT_LT(worst_m, 2e-11) << preset;
+      EXPECT_LT(worst_h, 1e-6) << preset;
       // The fast form must actually carry the tracking motion: only the zero crossings of h
       // (two per period, a few samples each under noise) and the 0.3 V steps leave it.
-      EXPECT_GT(fast_fraction, steps ? 0.9 : 0.97) << preset;
+      if (preset != "linear") {
+        EXPECT_GT(fast_fraction, steps ? 0.9 : 0.97) << preset;
+      }
     }
+  }
+}
+
+// With B = Gamma = 0 the Bouc-Wen model is linear, h = h_0 + A (v_p - v_p,0), so (31) is a
+// linear stage whose electrical pole moves to p_e (1 + A): (FS-1) must then be that stage's
+// exact ZOH, for any slope in [0, 1] (the Taylor series in g, no curvature term).
+TEST(DiscreteStage, LinearHysteresisGivesTheExactZohOfTheMovedPole) {
+  const StagePhysics physics = kIdentifiedPhysics;
+  const DiscreteStageMatrices m = discretize(physics, 5e-5, 4);
+  for (const double slope : {0.0, 0.1, 0.215, 0.5, 0.77, 1.0}) {
+    BoucWenParameters p{};
+    p.enabled = true;
+    p.a = slope;
+    StageState s0{};
+    s0.x = {1.3, 2.0e-5, -3.0e-3};
+    s0.h = 0.4;
+    DiscreteStage fast(m, p, s0);
+    constexpr double kDrive = 4.2;
+    fast.step(kDrive);
+    ASSERT_EQ(fast.sub_step_samples(), 0) << slope;
+    // Exact: states {v_p, x, x', 1}; v_p' = p_e (v - h_0 + A v_p,0 - (1 + A) v_p).
+    const StageStateSpace ss = state_space(physics);
+    const double pe = physics.electrical_pole_rad_s;
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    a(0, 0) = -pe * (1.0 + slope);
+    a(0, 3) = pe * (kDrive - s0.h + slope * s0.x[0]);
+    a(1, 2) = 1.0;
+    a(2, 0) = ss.a[2][0];
+    a(2, 1) = ss.a[2][1];
+    a(2, 2) = ss.a[2][2];
+    // Exponentiated with the mechanics in units of order one (metres over the static gain,
+    // velocities times T): in SI the position rows would keep only ~1e-10 relative accuracy.
+    const double gain = physics.static_gain_m_per_v();
+    const Eigen::Vector4d scale(1.0, gain, gain / 5e-5, 1.0);
+    const Eigen::Matrix4d similar =
+        scale.cwiseInverse().asDiagonal() * (a * 5e-5) * scale.asDiagonal();
+    const Eigen::Vector4d x = scale.asDiagonal() * similar.exp() *
+                              scale.cwiseInverse().asDiagonal() *
+                              Eigen::Vector4d(s0.x[0], s0.x[1], s0.x[2], 1.0);
+    EXPECT_NEAR(fast.state().x[0], x(0), 1e-14) << slope;
+    EXPECT_NEAR(fast.state().x[1], x(1), 1e-19) << slope;  // 5e-16 of the 2e-5 m position
+    EXPECT_NEAR(fast.state().x[2], x(2), 1e-15) << slope;
+    EXPECT_NEAR(fast.state().h, s0.h + slope * (x(0) - s0.x[0]), 1e-14) << slope;
   }
 }
 

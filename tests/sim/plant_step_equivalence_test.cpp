@@ -4,8 +4,6 @@
 //   - Xoshiro256::gaussian (the lane sums folded by a multiplication) against xoshiro256** as
 //     published and the sum of its eight 16-bit fields taken one by one;
 //   - bouc_wen_math::phi1_small (the factors formed in pairs) against series<9, 1>;
-//   - DiscreteStage::step ((DS-1) on row pairs, along_small) against the scalar
-//     step it replaces, written out here;
 //   - EncoderModel's fault-free fast path against the injectors tested on every sample.
 #include <gtest/gtest.h>
 
@@ -97,120 +95,6 @@ TEST(PlantStepEquivalence, PairwisePhi1EqualsTheSeries) {
     check(x * 1e-6);  // the typical |k delta| of a tracking sample is 1e-3 .. 1e-6
   }
   EXPECT_EQ(mismatches, 0);
-}
-
-// The scalar step as it was before the row pairs: same scheme, one row at a time.
-class ScalarStage {
- public:
-  ScalarStage(const DiscreteStageMatrices& m, const BoucWenParameters& p, const StageState& s0)
-      : m_(m), map_(SampleMap::from(m)), state_(s0), bw_(p, s0.h), on_(p.enabled) {}
-
-  void step(double v) {
-    const double vp0 = state_.x[0];
-    const double h0 = state_.h;
-    const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
-    if (!on_ || delta == 0.0) {
-      whole_sample(v, h0, 0.0, 0.0, h0);
-      return;
-    }
-    const double d = delta < 0.0 ? -1.0 : 1.0;
-    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
-    const double k = bw_.rate(d, s);
-    const double x = -k * delta;
-    const double reach = x * map_.rho_n;
-    if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
-      const double h_end = bw_.along(h0, k, delta * map_.rho_n);
-      if (h0 == 0.0 || h_end * s >= 0.0) {
-        whole_sample(v, h0, (bw_.parameters().a - k * h0) * delta, x, h_end);
-        return;
-      }
-    }
-    bw_.reset(state_.h);
-    for (std::int32_t i = 0; i < m_.sub_steps; ++i) {
-      const double vp_start = state_.x[0];
-      const double vp_end = m_.phi[0][0] * vp_start + m_.gamma_v[0] * v;
-      const double h_start = state_.h;
-      const double h_end = bw_.advance(vp_end - vp_start);
-      const double h_mean = 0.5 * (h_start + h_end);
-      const double x1 = state_.x[1];
-      const double x2 = state_.x[2];
-      state_.x[1] = m_.phi[1][0] * vp_start + m_.phi[1][1] * x1 + m_.phi[1][2] * x2 +
-                    m_.gamma_v[1] * v + m_.gamma_h[1] * h_mean;
-      state_.x[2] = m_.phi[2][0] * vp_start + m_.phi[2][1] * x1 + m_.phi[2][2] * x2 +
-                    m_.gamma_v[2] * v + m_.gamma_h[2] * h_mean;
-      state_.x[0] = vp_end;
-      state_.h = h_end;
-    }
-  }
-  const StageState& state() const { return state_; }
-
- private:
-  void whole_sample(double v, double h0, double scale, double x, double h_end) {
-    double series1 = map_.moments[SampleMap::kSeriesTerms - 1][0];
-    double series2 = map_.moments[SampleMap::kSeriesTerms - 1][1];
-    for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
-      const auto jj = static_cast<std::size_t>(j);
-      series1 = series1 * x + map_.moments[jj][0];
-      series2 = series2 * x + map_.moments[jj][1];
-    }
-    const double vp0 = state_.x[0];
-    const double x1 = state_.x[1];
-    const double x2 = state_.x[2];
-    state_.x[1] = map_.p_x1[0] * x1 + map_.p_x2[0] * x2 + map_.q_p[0] * vp0 + map_.q_v[0] * v +
-                  map_.u[0] * h0 + scale * series1;
-    state_.x[2] = map_.p_x1[1] * x1 + map_.p_x2[1] * x2 + map_.q_p[1] * vp0 + map_.q_v[1] * v +
-                  map_.u[1] * h0 + scale * series2;
-    state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
-    state_.h = h_end;
-  }
-
-  DiscreteStageMatrices m_;
-  SampleMap map_;
-  StageState state_;
-  BoucWen bw_;
-  bool on_;
-};
-
-bool same_bits(const StageState& a, const StageState& b) {
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (std::bit_cast<std::uint64_t>(a.x[i]) != std::bit_cast<std::uint64_t>(b.x[i])) return false;
-  }
-  return std::bit_cast<std::uint64_t>(a.h) == std::bit_cast<std::uint64_t>(b.h);
-}
-
-TEST(PlantStepEquivalence, StageStepEqualsTheScalarStep) {
-  for (const std::string preset : {"paper", "stress", "linear"}) {
-    const BoucWenParameters bw = hysteresis_preset(preset);
-    const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-    StageState initial{};
-    initial.h = cal.h_at_zero_v;
-    initial.x[1] = cal.zero_offset_m;
-    const DiscreteStageMatrices m =
-        discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, 4);
-    DiscreteStage stage(m, bw, initial);
-    ScalarStage reference(m, bw, initial);
-    Xoshiro256 rng(11);
-    int first_mismatch = -1;
-    constexpr int kSamples = 40000;
-    for (int n = 0; n < kSamples && first_mismatch < 0; ++n) {
-      // Full-stroke 50 Hz with DAC-sized noise; from 1 s on, 0.3 V steps at 100 Hz (the
-      // sub-step path) and, every 50th sample, a held drive (delta = 0 after the electrical
-      // pole has settled is rare; a repeated v exercises the same branch inputs).
-      const double t = n * 5e-5;
-      const double square = (t > 1.0 && n % 200 >= 100) ? 0.3 : 0.0;
-      const double v = 3.41 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) +
-                       3e-4 * rng.gaussian() + square;
-      stage.step(v);
-      reference.step(v);
-      if (!same_bits(stage.state(), reference.state())) first_mismatch = n;
-    }
-    EXPECT_EQ(first_mismatch, -1) << preset;
-    // Both paths ran: the one-sample form and the sub-step recursion.
-    if (preset != "linear") {
-      EXPECT_GT(stage.sub_step_samples(), 100) << preset;
-      EXPECT_LT(stage.sub_step_samples(), kSamples / 5) << preset;
-    }
-  }
 }
 
 // The encoder as it was: both injectors tested on every sample.

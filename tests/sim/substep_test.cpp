@@ -1,6 +1,6 @@
-// The sub-steps of the stage step: with hysteresis on, h is held at its trapezoidal mean over
-// each sub-step, a second-order scheme; N = 4 (the default) must stay below the encoder
-// resolution of the N = 16 result on a harsh drive, and the error must fall as 1/N^2.
+// The sub-step path of the stage step (discrete_stage.hpp): RK4 of (31) with h exact along v_p.
+// It takes the samples (FS-1) leaves (steps, saturation edges, zero crossings of h), so it must
+// be converged at the default N = 4 sub-steps on a harsh drive, and its error must fall as 1/N^4.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,17 +15,15 @@ namespace {
 std::vector<double> trajectory(const std::string& preset, int sub_steps) {
   const BoucWenParameters bw = hysteresis_preset(preset);
   const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-  StageState initial{};
-  initial.h = cal.h_at_zero_v;
-  initial.x[1] = cal.zero_offset_m;
   DiscreteStage stage(discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, sub_steps), bw,
-                      initial);
+                      rest_state(cal));
   std::vector<double> y;
-  // Full-stroke 50 Hz drive, from 1 s on with 0.3 V square steps at 100 Hz on top.
-  for (int n = 0; n < 40000; ++n) {
+  // Every sample through the sub-step path: full-stroke 50 Hz, from 0.1 s on with 1 V square
+  // steps at 100 Hz on top (a 1 V step moves v_p by 0.2 V in the first sample).
+  for (int n = 0; n < 8000; ++n) {
     const double t = n * 5e-5;
-    const double square = (t > 1.0 && n % 200 >= 100) ? 0.3 : 0.0;
-    stage.step(3.43 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) + square);
+    const double square = (t > 0.1 && n % 200 >= 100) ? 1.0 : 0.0;
+    stage.sub_steps(3.05 * (1.0 - std::cos(2.0 * std::numbers::pi * 50.0 * t)) + square);
     y.push_back(stage.position_m());
   }
   return y;
@@ -37,16 +35,19 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
   return m;
 }
 
-TEST(SubSteps, FourSubStepsResolveTheHysteresisBelowTheEncoderResolution) {
+TEST(SubSteps, FourSubStepsAreConvergedFarBelowTheEncoderResolution) {
   for (const std::string preset : {"paper", "stress"}) {
     const std::vector<double> fine = trajectory(preset, 16);
+    const double e1 = max_difference(trajectory(preset, 1), fine);
     const double e2 = max_difference(trajectory(preset, 2), fine);
     const double e4 = max_difference(trajectory(preset, 4), fine);
-    std::printf("%s: |y(N=2) - y(N=16)| %.3f nm, |y(N=4) - y(N=16)| %.3f nm\n", preset.c_str(),
-                e2 * 1e9, e4 * 1e9);
-    EXPECT_LT(e4, 1.2e-9) << preset;  // one encoder count
-    // Second order: halving the sub-step quarters the error (N = 16 is not exact: ratio ~4.2).
-    EXPECT_NEAR(e2 / e4, 4.2, 0.5) << preset;
+    std::printf("%s: |y(N) - y(16)| N = 1: %.3g m, N = 2: %.3g m, N = 4: %.3g m\n", preset.c_str(),
+                e1, e2, e4);
+    // RK4 at p_e (1 + g) T / N = 0.08 per sub-step: the local error is ~0.08^5 / 120 of the
+    // increment; 1 pm is 1/1000 of an encoder count.
+    EXPECT_LT(e4, 1e-12) << preset;
+    // Fourth order: halving the sub-step divides the error by ~16.
+    EXPECT_NEAR(e2 / e4, 16.0, 5.0) << preset;
   }
 }
 

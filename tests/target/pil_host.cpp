@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
   sim::PlantSetup& setup = input->plant;
   setup.matrices = sim::discretize(physics, 1.0 / fs, scenario.stage.sub_steps);
   setup.hysteresis = hysteresis;
-  setup.initial.h = calibration.h_at_zero_v;
-  setup.initial.x[1] = calibration.zero_offset_m;
+  setup.initial = sim::rest_state(calibration);
   setup.dac.sigma1_v = scenario.actuator.sigma1_v;
   setup.dac.sigma2_v = scenario.actuator.sigma2_v;
   setup.encoder.resolution_m = scenario.sensor.resolution_nm * 1e-9;

@@ -235,7 +235,9 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
      << " rad/s, platform stiffness 80 N/µm / 4.8² = " << fixed(p.stiffness_n_per_m * 1e-6, 3)
      << " N/µm, effective mass " << fixed(p.mass_kg, 4) << " kg, damping "
      << fixed(p.damping_n_s_per_m, 1) << " N s/m, force constant "
-     << fixed(p.force_per_volt_n_per_v, 2) << " N/V. Bouc-Wen H(q) on the piezo voltage.\n\n";
+     << fixed(p.force_per_volt_n_per_v, 2)
+     << " N/V. Bouc-Wen H(q) of the piezo voltage, subtracted from the drive ahead of the "
+        "electrical pole as in (31).\n\n";
   md << "| preset | open-loop loop width (1 Hz, full stroke, measured) | gain compensation "
         "|\n|---|---|---|\n";
   for (const std::string preset : {"paper", "stress"}) {

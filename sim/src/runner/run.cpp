@@ -387,8 +387,7 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   PlantSetup setup;
   setup.matrices = discretize(physics, 1.0 / fs, scenario.stage.sub_steps);
   setup.hysteresis = hysteresis;
-  setup.initial.h = calibration.h_at_zero_v;
-  setup.initial.x[1] = calibration.zero_offset_m;  // at rest at 0 V on the loop: reads 0
+  setup.initial = sim::rest_state(calibration);  // at rest at 0 V on the loop: reads 0
   setup.dac.sigma1_v = scenario.actuator.sigma1_v;
   setup.dac.sigma2_v = scenario.actuator.sigma2_v;
   setup.encoder.resolution_m = scenario.sensor.resolution_nm * 1e-9;

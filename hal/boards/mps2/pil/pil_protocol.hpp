@@ -15,7 +15,7 @@
 namespace nanoservo::pil {
 
 inline constexpr std::uint32_t kMagic = 0x4C50534EU;  // "NSPL"
-inline constexpr std::uint32_t kVersion = 2;          // 2: test-signal injection fields
+inline constexpr std::uint32_t kVersion = 3;          // 2: test-signal injection, 3: the (31) stage
 inline constexpr std::size_t kMaxBlobBytes = 8192;
 
 struct RunParameters {
@@ -144,7 +144,12 @@ void transfer(Stream& s, Input& in) {
   for (auto& row : p.matrices.phi)
     for (auto& v : row) d(v);
   for (auto& v : p.matrices.gamma_v) d(v);
-  for (auto& v : p.matrices.gamma_h) d(v);
+  for (auto& v : p.matrices.mech_from_held_vp) d(v);
+  for (auto& term : p.matrices.slope_series)
+    for (auto& v : term) d(v);
+  for (auto& row : p.matrices.a)
+    for (auto& v : row) d(v);
+  for (auto& v : p.matrices.b) d(v);
   d(p.matrices.sub_steps);
   d(p.matrices.sample_time_s);
   d(p.hysteresis.enabled);

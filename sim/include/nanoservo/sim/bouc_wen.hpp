@@ -4,7 +4,8 @@
 //   dh = A dv - B |dv| h - Gamma dv |h|          (n = 1)
 //
 // v is the piezo voltage (proportional to the charge q through the piezo capacitance), h is in
-// volts; the mechanical part is driven by v - h. Being rate independent, the model is an ODE in
+// volts and is subtracted from the drive ahead of the electrical pole, as in (31)
+// (discrete_stage.hpp). Being rate independent, the model is an ODE in
 // v, not in t. For a fixed direction of motion d = sgn(dv) and a fixed sign s = sgn(h) it is
 // linear, dh/dv = A - k h with k = B d + Gamma s, so it is integrated exactly:
 //
@@ -79,7 +80,7 @@ constexpr double exp_by_halving(double x) {
 // series<9, 1>(x) (phi1 for |x| <= 1/16) with the eight factors x / (m + 1) formed two at a time
 // in DoublePair lanes (discrete_stage.hpp's vector type): the same products, so the same bits,
 // in four instead of eight multiplications. The running product and sum stay the scalar chain
-// of series(). The one-sample stage step (DS-1) calls this once per sample.
+// of series(). The one-sample stage step (FS-1) calls this once per sample.
 [[gnu::always_inline]] inline double phi1_small(double x) {
   static constexpr DoublePair kFactors[4] = {{kReciprocal[1], kReciprocal[2]},
                                              {kReciprocal[3], kReciprocal[4]},
@@ -140,7 +141,7 @@ class BoucWen {
     return p_.b * direction + p_.gamma * sign_of_h;
   }
 
-  // (BW-1): h after dv from h0, within one quadrant. Inlined: the one-sample step (DS-1) calls
+  // (BW-1): h after dv from h0, within one quadrant. Inlined: the one-sample step (FS-1) calls
   // it once per sample, where a call costs about a quarter of its arithmetic.
   [[nodiscard, gnu::always_inline]] constexpr double along(double h0, double k, double dv) const {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);

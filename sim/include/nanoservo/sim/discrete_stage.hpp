@@ -1,39 +1,43 @@
 #pragma once
-// The linear stage of (31) stepped exactly: ZOH of the continuous cascade over each sub-step,
-// with the hysteresis H(q) entering as a second, force-side input.
+// The stage of (31) stepped one sample at a time: the hysteresis H(q) enters with the drive,
+// ahead of the electrical pole, as in x''' + a2 x'' + a1 x' + a0 x = b0 u - b1 H(q):
 //
-//   states x = {v_p [V], x_o [m], x_o' [m/s]}
-//   dx/dt = A x + b_v v + b_h h        b_h = -(kappa/m) e_3: the mechanics see v_p - h
+//   states x = {v_p [V], x_o [m], x_o' [m/s]}, q proportional to v_p, h = H(v_p) in volts
+//   dv_p/dt = p_e (v - h - v_p)                   (the amplifier charges the piezo through R)
+//   m x_o'' + c x_o' + k x_o = kappa v_p          (the mechanics see the piezo voltage)
 //
-// The scheme (Phi, gamma_v, gamma_h of one sub-step T/N from the matrix exponential, computed on
-// the host at set-up by plant_setup.hpp and passed in). Per sub-step i = 0 .. N-1:
-//   1. v_p at the end of the sub-step (the electrical part does not depend on the mechanics),
-//   2. h along the increment of v_p (Bouc-Wen, rate independent, solved exactly: bouc_wen.hpp),
-//   3. x <- Phi x + gamma_v v + gamma_h (h_i + h_{i+1})/2.
-// With hysteresis off, step 3 with h = 0 is the exact ZOH equivalent of G, whatever N is.
-// With hysteresis on, holding the trapezoidal mean of h over a sub-step is second-order
-// accurate in T/N; N = 4 sub-steps of 12.5 us resolve the 801 Hz electrical pole.
+// Within a sample v is held. Then z = v - h - v_p obeys z' = -p_e (1 + dh/dv_p) z with
+// dh/dv_p >= 0, so z keeps its sign: v_p moves monotonically, in one direction d. In one
+// quadrant of the Bouc-Wen model (d and s = sgn h fixed) h is the closed form (BW-1) of the
+// increment e = v_p - v_p,0:
+//   h = h_0 + g e phi1(-k e) = h_0 + g e - (g k / 2) e^2 + O(k^2 e^3),   g = A - k h_0,
+// so with w = v - v_p,0 - h_0 (the drive left over at the start of the sample)
+//   e' = p_e w - alpha e + p_e (g k / 2) e^2 + O(k^2 e^3),                alpha = p_e (1 + g).
+// Its solution to first order in k e, exactly in g (FS-1):
+//   e(T)  = w phi_T(g) + (g k / 2) w^2 c_T(g)
+//   m(T)  = P m_0 + q v_p,0 + w m_phi(g) + (g k / 2) w^2 m_c(g)          m = {x_o, x_o'}
+// where phi' = p_e - alpha phi, c' = p_e phi^2 - alpha c (phi(0) = c(0) = 0) and m_phi, m_c are
+// the mechanics' responses to phi and c. For each g this is a linear system (phi^2 is a state
+// too: (phi^2)' = 2 p_e phi - 2 alpha phi^2), so phi_T, c_T, m_phi, m_c are entries of one matrix
+// exponential; their dependence on g is analytic and plant_setup.cpp stores its Taylor series in
+// t = (g - kSlopeCenter) / kSlopeHalfWidth, kSlopeTerms terms, from a block matrix exponential.
+// Over g in [0, 1] the first term left out is below (p_e T / 2)^12 / 12! = 3e-20 (T = 50 us).
+// Then h_end = (BW-1) of e(T), exactly as the Bouc-Wen solution of the path v_p took.
+// With hysteresis off (h = 0, g = k = 0) the stage is linear and steps by its exact ZOH matrices.
 //
-// The same scheme, one sample at a time (SampleMap, built once from the sub-step matrices).
-// Within a sample v is held, so v_p moves monotonically: v_p,i - v_p,0 = rho_i delta with
-// delta = v_p,1 - v_p,0 and rho_i = 1 + phi_00 + ... + phi_00^(i-1). h stays in one quadrant of
-// the Bouc-Wen model unless it crosses zero, so by (BW-1)
-//   h_i = h_0 + (A - k h_0) delta rho_i phi1(-k delta rho_i),
-// and unrolling step 3 over the sample (linear in the inputs) gives, for the mechanics m = x_{1,2},
-//   m_N = P m_0 + q_p v_p,0 + q_v v + U h_0 + (A - k h_0) delta sum_j M_j (-k delta)^j     (DS-1)
-// with P = Phi_m^N, U = sum_i W_i, W_i = Phi_m^(N-1-i) gamma_h,m, the trapezoid weights
-// V_0 = W_0/2, V_i = (W_(i-1) + W_i)/2, V_N = W_(N-1)/2, and the moments
-// M_j = sum_(i=1..N) V_i rho_i^(j+1) / (j+1)!. The series is cut after kSeriesTerms terms; it
-// is used while |k delta rho_N| <= kSeriesReach, where the first term left out is below
-// kSeriesReach^kSeriesTerms / (kSeriesTerms+1)! = 1.3e-14 of the increment of h over the sample.
-// That increment is at most (A + k|h|) |delta| rho_N < 0.06 V there (stress preset, |h| < 1 V),
-// so the cut is < 1e-15 V, a few roundings of h itself, while the encoder resolves 8e-5 V. The 50
-// Hz full-stroke motion moves v_p by at most 0.054 V per sample (reach 0.013), so tracking runs
-// take this path (test sim.DiscreteStage.*). Larger increments (steps, saturation edges, faults)
-// and a zero crossing of h take the sub-step loop, which computes the same scheme term by term.
-// Both differ by rounding only: (DS-1) is an algebraic identity of the sub-step recursion, not an
-// approximation of it. Heap-free, exception-free and libm-free: the MCU runs the same code
-// (processor in the loop).
+// What (FS-1) leaves out: the terms of order g k^2 e^3 in e' (the cubic of (BW-1) and the
+// product of the first two orders), whose effect on e(T) is below
+// p_e T g (k e)^2 |e| (1/6 + g/2) / 4 per sample: < 3e-6 V of v_p at the kSeriesReach
+// |k e| <= 0.04 for the stress preset (g <= 0.67) and a 0.08 V increment. Against the converged
+// sub-step path the position differs by at most 8.5 pm (2.5 pm on the paper preset) on a noisy
+// full-stroke 50 Hz drive with steps; without the curvature term it would be 0.5-1.6 nm.
+// Samples beyond that reach (steps, saturation edges, faults), with a zero crossing of h (k
+// changes within the sample) or with g outside [0, 1] take the sub-step path: classical RK4 of
+// the same ODE in N sub-steps with h evaluated exactly along v_p (BW-1, split at its zero
+// crossing), fourth order, 0.4-0.6 pm from N = 16 at the default N = 4
+// (tests sim.DiscreteStage.*, sim.SubSteps.*).
+//
+// Heap-free, exception-free and libm-free: the MCU runs the same code (processor in the loop).
 #include <array>
 #include <cstdint>
 
@@ -43,11 +47,24 @@ namespace nanoservo::sim {
 
 inline constexpr std::int32_t kMaxSubSteps = 16;
 
+// The Taylor series of (FS-1) in the hysteresis slope g.
+inline constexpr int kSlopeTerms = 12;
+inline constexpr double kSlopeCenter = 0.5;  // g in [0, 1]
+inline constexpr double kSlopeHalfWidth = 0.5;
+// Lanes of one series term: {phi_T, c_T}, {m_phi x_o, m_phi x_o'}, {m_c x_o, m_c x_o'}.
+inline constexpr int kSlopeLanes = 6;
+
 struct DiscreteStageMatrices {
-  std::array<std::array<double, 3>, 3> phi{};  // one sub-step
+  // One whole sample with h = 0: the exact ZOH equivalent of G (hysteresis off).
+  std::array<std::array<double, 3>, 3> phi{};
   std::array<double, 3> gamma_v{};
-  std::array<double, 3> gamma_h{};
-  std::int32_t sub_steps = 1;
+  // (FS-1): the mechanics after one sample with v_p held at 1 V (q), and the series in t.
+  std::array<double, 2> mech_from_held_vp{};
+  std::array<std::array<double, kSlopeLanes>, kSlopeTerms> slope_series{};
+  // The continuous cascade for the sub-step path: dx/dt = a x + b (v - h).
+  std::array<std::array<double, 3>, 3> a{};
+  std::array<double, 3> b{};
+  std::int32_t sub_steps = 4;  // RK4 sub-steps of the sub-step path
   double sample_time_s = 5.0e-5;
 };
 
@@ -56,84 +73,25 @@ struct StageState {
   double h = 0.0;             // hysteresis, volts
 };
 
-// One whole sample of the sub-step scheme, (DS-1).
-struct SampleMap {
-  static constexpr int kSeriesTerms = 6;
-  static constexpr double kSeriesReach = 0.02;
+// (FS-1) as paired lanes (DoublePair, bouc_wen.hpp), built once from the matrices.
+struct SlopeMap {
+  static constexpr double kSeriesReach = 0.04;
 
-  double vp_from_vp = 0.0;  // v_p,N = vp_from_vp v_p,0 + vp_from_v v
-  double vp_from_v = 0.0;
-  double rho_n = 0.0;
-  // The mechanics coefficients of (DS-1) as (x_o, x_o') row pairs, lane 0 the x_o row and
-  // lane 1 the x_o' row (DoublePair, bouc_wen.hpp), so the step updates both rows at once:
-  // P's columns for x_o and x_o', q_p, q_v, U and the moments M_j.
-  DoublePair p_x1{};
+  DoublePair p_x1{};  // P's columns for x_o and x_o'
   DoublePair p_x2{};
-  DoublePair q_p{};
-  DoublePair q_v{};
-  DoublePair u{};
-  DoublePair moments[kSeriesTerms]{};
+  DoublePair q{};
+  DoublePair series[kSlopeTerms][3]{};
 
-  static constexpr SampleMap from(const DiscreteStageMatrices& m) {
-    SampleMap s;
-    const auto n = m.sub_steps;
-    // Mechanics after the remaining sub-steps, for an input that enters in sub-step `first`
-    // (v_p,0 and v through the electrical state; a unit h mean in sub-step `first` alone).
-    struct Mech {
-      double x1 = 0.0, x2 = 0.0;
-    };
-    auto run = [&](double x1, double x2, double vp, double v, int h_at) {
-      Mech r{x1, x2};
-      for (int i = 0; i < n; ++i) {
-        const double h_mean = i == h_at ? 1.0 : 0.0;
-        const double a = m.phi[1][0] * vp + m.phi[1][1] * r.x1 + m.phi[1][2] * r.x2 +
-                         m.gamma_v[1] * v + m.gamma_h[1] * h_mean;
-        const double b = m.phi[2][0] * vp + m.phi[2][1] * r.x1 + m.phi[2][2] * r.x2 +
-                         m.gamma_v[2] * v + m.gamma_h[2] * h_mean;
-        vp = m.phi[0][0] * vp + m.gamma_v[0] * v;
-        r = {a, b};
-      }
-      return r;
-    };
-    const Mech from_x1 = run(1.0, 0.0, 0.0, 0.0, -1);
-    const Mech from_x2 = run(0.0, 1.0, 0.0, 0.0, -1);
-    const Mech from_vp = run(0.0, 0.0, 1.0, 0.0, -1);
-    const Mech from_v = run(0.0, 0.0, 0.0, 1.0, -1);
-    s.p_x1 = DoublePair{from_x1.x1, from_x1.x2};
-    s.p_x2 = DoublePair{from_x2.x1, from_x2.x2};
-    s.q_p = DoublePair{from_vp.x1, from_vp.x2};
-    s.q_v = DoublePair{from_v.x1, from_v.x2};
-    std::array<Mech, kMaxSubSteps> w{};
-    for (int i = 0; i < n; ++i) w[static_cast<std::size_t>(i)] = run(0.0, 0.0, 0.0, 0.0, i);
-    double vp_from_vp = 1.0;
-    double vp_from_v = 0.0;
-    for (int i = 0; i < n; ++i) {
-      vp_from_vp *= m.phi[0][0];
-      vp_from_v = m.phi[0][0] * vp_from_v + m.gamma_v[0];
-    }
-    s.vp_from_vp = vp_from_vp;
-    s.vp_from_v = vp_from_v;
-    double rho = 0.0;
-    double power = 1.0;  // phi_00^(i-1)
-    for (int i = 1; i <= n; ++i) {
-      rho += power;
-      power *= m.phi[0][0];
-      const auto prev = static_cast<std::size_t>(i - 1);
-      const Mech vi =
-          i < n ? Mech{0.5 * (w[prev].x1 + w[prev + 1].x1), 0.5 * (w[prev].x2 + w[prev + 1].x2)}
-                : Mech{0.5 * w[prev].x1, 0.5 * w[prev].x2};
-      double rho_power = rho;  // rho_i^(j+1) / (j+1)!
-      for (int j = 0; j < kSeriesTerms; ++j) {
-        const auto jj = static_cast<std::size_t>(j);
-        s.moments[jj][0] += vi.x1 * rho_power;
-        s.moments[jj][1] += vi.x2 * rho_power;
-        rho_power *= rho / static_cast<double>(j + 2);
-      }
-    }
-    s.rho_n = rho;
-    for (int i = 0; i < n; ++i) {
-      s.u[0] += w[static_cast<std::size_t>(i)].x1;
-      s.u[1] += w[static_cast<std::size_t>(i)].x2;
+  static constexpr SlopeMap from(const DiscreteStageMatrices& m) {
+    SlopeMap s;
+    s.p_x1 = DoublePair{m.phi[1][1], m.phi[2][1]};
+    s.p_x2 = DoublePair{m.phi[1][2], m.phi[2][2]};
+    s.q = DoublePair{m.mech_from_held_vp[0], m.mech_from_held_vp[1]};
+    for (std::size_t j = 0; j < kSlopeTerms; ++j) {
+      const auto& c = m.slope_series[j];
+      s.series[j][0] = DoublePair{c[0], c[1]};
+      s.series[j][1] = DoublePair{c[2], c[3]};
+      s.series[j][2] = DoublePair{c[4], c[5]};
     }
     return s;
   }
@@ -145,94 +103,133 @@ class DiscreteStage {
   constexpr DiscreteStage(const DiscreteStageMatrices& m, const BoucWenParameters& hysteresis,
                           const StageState& initial)
       : m_(m),
-        map_(SampleMap::from(m)),
+        map_(SlopeMap::from(m)),
         state_(initial),
         hysteresis_(hysteresis, initial.h),
         hysteresis_on_(hysteresis.enabled) {}
 
   // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
-  // plant's sample, with the rare sub-step path kept out of line, so the (DS-1) path is one
-  // straight sequence in the simulation loop.
+  // plant's sample, with the rare sub-step path kept out of line, so (FS-1) is one straight
+  // sequence in the simulation loop.
   [[gnu::always_inline]] void step(double v) {
-    const double vp0 = state_.x[0];
-    const double h0 = state_.h;
-    const double delta = (m_.phi[0][0] * vp0 + m_.gamma_v[0] * v) - vp0;
-    if (!hysteresis_on_ || delta == 0.0) {
-      whole_sample(v, h0, 0.0, 0.0, h0);
+    if (!hysteresis_on_) {
+      linear_sample(v);
       return;
     }
-    // d and s by predicted branches, not a data-dependent table index: a selected k would put
-    // the compare of h_0 on the loop-carried chain h_0 -> k -> phi1 -> h_end (BM_PlantSample
-    // measured 20 -> 25 ns with a table, at 7 fewer instructions).
-    const double d = delta < 0.0 ? -1.0 : 1.0;
+    const double vp0 = state_.x[0];
+    const double h0 = state_.h;
+    const double w = (v - h0) - vp0;
+    // d and s by predicted branches, not a data-dependent table index, which would put a
+    // compare on the loop-carried chain h_0 -> k -> h_end.
+    const double d = w < 0.0 ? -1.0 : 1.0;
     const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
     const double k = hysteresis_.rate(d, s);
-    const double x = -k * delta;
-    const double reach = x * map_.rho_n;
-    if (reach <= SampleMap::kSeriesReach && reach >= -SampleMap::kSeriesReach) {
-      // |k delta rho_N| is |reach| to within two roundings, so <= 0.02 (1 + 2^-51) < 1/16:
-      // phi1 takes its 9-term series, which along_small evaluates without the range tests.
-      static_assert(SampleMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
-      const double h_end = hysteresis_.along_small(h0, k, delta * map_.rho_n);
-      if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant (DS-1)
-        whole_sample(v, h0, (hysteresis_.parameters().a - k * h0) * delta, x, h_end);
-        return;
+    const double g = hysteresis_.parameters().a - k * h0;
+    const double t = (g - kSlopeCenter) * (1.0 / kSlopeHalfWidth);
+    if (t <= 1.0 && t >= -1.0) {
+      DoublePair f[3];
+      slope_series(t, f);
+      const double curvature = 0.5 * g * k * (w * w);  // (g k / 2) w^2
+      const double e = w * f[0][0] + curvature * f[0][1];
+      const double reach = k * e;
+      if (reach <= SlopeMap::kSeriesReach && reach >= -SlopeMap::kSeriesReach) {
+        // |k e| <= 0.04 < 1/16: phi1 takes its 9-term series (along_small).
+        static_assert(SlopeMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
+        const double h_end = hysteresis_.along_small(h0, k, e);
+        if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant
+          const DoublePair m = map_.p_x1 * state_.x[1] + map_.p_x2 * state_.x[2] + map_.q * vp0 +
+                               w * f[1] + curvature * f[2];
+          state_.x[1] = m[0];
+          state_.x[2] = m[1];
+          state_.x[0] = vp0 + e;
+          state_.h = h_end;
+          return;
+        }
       }
     }
     ++sub_step_samples_;
     sub_steps(v);
   }
 
-  // The sub-step recursion term by term (header comment), for any increment.
+  // RK4 of the continuous ODE in matrices().sub_steps sub-steps, h exact along v_p (header
+  // comment): any increment, any quadrant change.
   [[gnu::noinline]] constexpr void sub_steps(double v) {
-    hysteresis_.reset(state_.h);
-    for (std::int32_t i = 0; i < m_.sub_steps; ++i) {
-      const double vp_start = state_.x[0];
-      const double vp_end = m_.phi[0][0] * vp_start + m_.gamma_v[0] * v;
-      const double h_start = state_.h;
-      const double h_end = hysteresis_.advance(vp_end - vp_start);
-      const double h_mean = 0.5 * (h_start + h_end);
-      const double x1 = state_.x[1];
-      const double x2 = state_.x[2];
-      // Row 0 is the electrical pole alone (structural zeros elsewhere): vp_end above.
-      state_.x[1] = m_.phi[1][0] * vp_start + m_.phi[1][1] * x1 + m_.phi[1][2] * x2 +
-                    m_.gamma_v[1] * v + m_.gamma_h[1] * h_mean;
-      state_.x[2] = m_.phi[2][0] * vp_start + m_.phi[2][1] * x1 + m_.phi[2][2] * x2 +
-                    m_.gamma_v[2] * v + m_.gamma_h[2] * h_mean;
-      state_.x[0] = vp_end;
-      state_.h = h_end;
+    if (!hysteresis_on_) {
+      linear_sample(v);
+      return;
     }
+    const double vp_start = state_.x[0];
+    const double h_start = state_.h;
+    const auto h_at = [&](double vp) {
+      BoucWen along(hysteresis_.parameters(), h_start);
+      return along.advance(vp - vp_start);
+    };
+    const auto& a = m_.a;
+    const auto& b = m_.b;
+    struct Rate {
+      double vp, x1, x2;
+    };
+    const auto rate = [&](double vp, double x1, double x2) {
+      return Rate{a[0][0] * vp + b[0] * (v - h_at(vp)), x2,
+                  a[2][0] * vp + a[2][1] * x1 + a[2][2] * x2};
+    };
+    const double dt = m_.sample_time_s / static_cast<double>(m_.sub_steps);
+    double vp = vp_start;
+    double x1 = state_.x[1];
+    double x2 = state_.x[2];
+    for (std::int32_t i = 0; i < m_.sub_steps; ++i) {
+      const Rate k1 = rate(vp, x1, x2);
+      const Rate k2 = rate(vp + 0.5 * dt * k1.vp, x1 + 0.5 * dt * k1.x1, x2 + 0.5 * dt * k1.x2);
+      const Rate k3 = rate(vp + 0.5 * dt * k2.vp, x1 + 0.5 * dt * k2.x1, x2 + 0.5 * dt * k2.x2);
+      const Rate k4 = rate(vp + dt * k3.vp, x1 + dt * k3.x1, x2 + dt * k3.x2);
+      vp += dt / 6.0 * (k1.vp + 2.0 * k2.vp + 2.0 * k3.vp + k4.vp);
+      x1 += dt / 6.0 * (k1.x1 + 2.0 * k2.x1 + 2.0 * k3.x1 + k4.x1);
+      x2 += dt / 6.0 * (k1.x2 + 2.0 * k2.x2 + 2.0 * k3.x2 + k4.x2);
+    }
+    state_.x = {vp, x1, x2};
+    state_.h = h_at(vp);
   }
 
   [[nodiscard]] constexpr double position_m() const { return state_.x[1]; }
   [[nodiscard]] constexpr const StageState& state() const { return state_; }
   [[nodiscard]] constexpr const DiscreteStageMatrices& matrices() const { return m_; }
-  [[nodiscard]] constexpr const SampleMap& sample_map() const { return map_; }
-  // Samples that took the sub-step recursion instead of (DS-1).
+  // Samples that took the sub-step path instead of (FS-1).
   [[nodiscard]] constexpr std::int64_t sub_step_samples() const { return sub_step_samples_; }
 
  private:
-  // (DS-1), with scale = (A - k h_0) delta and x = -k delta (0 and 0 without hysteresis motion).
-  // Both mechanics rows at once, lane 0 x_o and lane 1 x_o' (DoublePair): each lane performs
-  // the scalar row's operations in the scalar row's order, Horner's rule for the series and
-  // then P m_0 + q_p v_p,0 + q_v v + U h_0 + scale series added left to right.
-  void whole_sample(double v, double h0, double scale, double x, double h_end) {
-    const SampleMap& r = map_;
-    DoublePair series = r.moments[SampleMap::kSeriesTerms - 1];
-    for (int j = SampleMap::kSeriesTerms - 2; j >= 0; --j) {
-      series = series * x + r.moments[static_cast<std::size_t>(j)];
+  // The exact ZOH of the linear cascade (h = 0).
+  constexpr void linear_sample(double v) {
+    const auto& p = m_.phi;
+    const auto& x = state_.x;
+    state_.x = {p[0][0] * x[0] + m_.gamma_v[0] * v,
+                p[1][0] * x[0] + p[1][1] * x[1] + p[1][2] * x[2] + m_.gamma_v[1] * v,
+                p[2][0] * x[0] + p[2][1] * x[1] + p[2][2] * x[2] + m_.gamma_v[2] * v};
+  }
+
+  // The three lane pairs of (FS-1) at t by Estrin's scheme: the powers t^2, t^4, t^8 run
+  // beside the pairwise sums, so the chain from g is 5 multiply-add levels, not 11.
+  [[gnu::always_inline]] void slope_series(double t, DoublePair (&out)[3]) const {
+    const double t2 = t * t;
+    const double t4 = t2 * t2;
+    const double t8 = t4 * t4;
+    static_assert(kSlopeTerms == 12);
+    for (std::size_t lane = 0; lane < 3; ++lane) {
+      const auto c = [&](std::size_t j) { return map_.series[j][lane]; };
+      const DoublePair a0 = c(0) + c(1) * t;
+      const DoublePair a1 = c(2) + c(3) * t;
+      const DoublePair a2 = c(4) + c(5) * t;
+      const DoublePair a3 = c(6) + c(7) * t;
+      const DoublePair a4 = c(8) + c(9) * t;
+      const DoublePair a5 = c(10) + c(11) * t;
+      const DoublePair b0 = a0 + a1 * t2;
+      const DoublePair b1 = a2 + a3 * t2;
+      const DoublePair b2 = a4 + a5 * t2;
+      out[lane] = (b0 + b1 * t4) + b2 * t8;
     }
-    const double vp0 = state_.x[0];
-    const DoublePair m = r.p_x1 * state_.x[1] + r.p_x2 * state_.x[2] + r.q_p * vp0 + r.q_v * v +
-                         r.u * h0 + scale * series;
-    state_.x[1] = m[0];
-    state_.x[2] = m[1];
-    state_.x[0] = map_.vp_from_vp * vp0 + map_.vp_from_v * v;
-    state_.h = h_end;
   }
 
   DiscreteStageMatrices m_{};
-  SampleMap map_{};
+  SlopeMap map_{};
   StageState state_{};
   BoucWen hysteresis_{};
   bool hysteresis_on_ = false;

@@ -31,12 +31,16 @@ BoucWenParameters hysteresis_preset(const std::string& name);  // throws std::in
 struct HysteresisCalibration {
   double gain_compensation = 1.0;
   double h_at_zero_v = 0.0;          // h on the descending branch at 0 V (steady loop)
+  double vp_at_zero_v = 0.0;         // the piezo voltage there, -h by (31) at rest
   double zero_offset_m = 0.0;        // physical rest position at 0 V, read as encoder count 0
   double full_stroke_drive_v = 0.0;  // stroke / G(0)
 };
 
 HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
                                            const StagePhysics& physics, double stroke_m = kStrokeM);
+
+// The stage at rest at 0 V on the periodic loop: v_p = -h, x_o = zero_offset_m, still.
+StageState rest_state(const HysteresisCalibration& c);
 
 // The stage physics with the calibration applied (force constant scaled).
 StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c);

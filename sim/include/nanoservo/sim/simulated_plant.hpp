@@ -1,6 +1,7 @@
 #pragma once
 // One sample of the whole simulated plant: DAC code -> interference + saturation -> ZOH drive
-// of the stage (linear part exact, Bouc-Wen H(q) on the piezo voltage) -> output disturbance ->
+// of the stage ((31): Bouc-Wen H(q) of the piezo voltage subtracted ahead of the electrical
+// pole, exact linear part) -> output disturbance ->
 // encoder. Everything is precomputed on the host (plant_setup.hpp); this part is heap-free,
 // exception-free and libm-free so the MCU runs it unchanged.
 #include <cstdint>

@@ -8,8 +8,11 @@
 // through its output resistance: one real pole) followed by the mechanical part (platform
 // mass, flexure stiffness, damping: one second-order mode), both referred to the platform:
 //
-//   electrical   dv_p/dt = p_e (v - v_p)                    v_p: piezo voltage, unity DC gain
+//   electrical   dv_p/dt = p_e (v - h - v_p)                v_p: piezo voltage, unity DC gain
 //   mechanical   m x'' + c x' + k x = kappa v_p             kappa: force per volt at the platform
+//
+// h = H(q) is the hysteresis (bouc_wen.hpp), zero for the linear model: (31)'s b1 H(q) enters
+// with the drive, b1 = b0 H / k_amp, so G below is the stage with H = 0.
 //
 //   G(s) = p_e kappa / ((s + p_e)(m s^2 + c s + k))
 //   a2 = p_e + c/m,   a1 = k/m + p_e c/m,   a0 = p_e k/m,   b0 = p_e kappa/m.
