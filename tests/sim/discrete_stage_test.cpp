@@ -102,10 +102,14 @@ TEST(DiscreteStage, LinearHysteresisGivesTheExactZohOfTheMovedPole) {
     const Eigen::Vector4d x = scale.asDiagonal() * similar.exp() *
                               scale.cwiseInverse().asDiagonal() *
                               Eigen::Vector4d(s0.x[0], s0.x[1], s0.x[2], 1.0);
-    EXPECT_NEAR(fast.state().x[0], x(0), 1e-14) << slope;
-    EXPECT_NEAR(fast.state().x[1], x(1), 1e-19) << slope;  // 5e-16 of the 2e-5 m position
+    // The series in g is cut after 8 terms: the first left out is 1.6e-12 of the increment
+    // (discrete_stage.hpp), plus a few roundings.
+    const double increment = x(0) - s0.x[0];
+    const double cut = 1.6e-12 * std::abs(increment) + 1e-15;
+    EXPECT_NEAR(fast.state().x[0], x(0), cut) << slope;
+    EXPECT_NEAR(fast.state().x[1], x(1), 1e-19) << slope;  // 5e-15 of the 2e-5 m position
     EXPECT_NEAR(fast.state().x[2], x(2), 1e-15) << slope;
-    EXPECT_NEAR(fast.state().h, s0.h + slope * (x(0) - s0.x[0]), 1e-14) << slope;
+    EXPECT_NEAR(fast.state().h, s0.h + slope * increment, cut) << slope;
   }
 }
 
@@ -122,6 +126,24 @@ TEST(DiscreteStage, ExactHysteresisIsSplitInvariantAcrossAZeroCrossing) {
   for (int i = 0; i < 10000; ++i) many.advance(-6.0e-4);
   EXPECT_LT(one.h(), 0.0);
   EXPECT_NEAR(one.h(), many.h(), 1e-13);
+}
+
+// The sub-step path evaluates h along a precomputed sweep (quadrant and zero crossing found
+// once); it must be the Bouc-Wen solution itself: advance() from a fresh copy, to rounding.
+TEST(DiscreteStage, SweepEqualsAFreshAdvance) {
+  const BoucWenParameters p = hysteresis_preset("stress");
+  const BoucWen bw(p);
+  for (const double h0 : {-0.5, -0.01, 0.0, 0.01, 0.5}) {
+    for (const double reach : {-3.0, -0.2, 0.2, 3.0}) {
+      const BoucWen::Sweep sweep = bw.sweep(h0, reach);
+      for (int i = 0; i <= 100; ++i) {
+        const double dv = reach * i / 100.0;
+        BoucWen fresh(p, h0);
+        EXPECT_NEAR(bw.at(sweep, dv), fresh.advance(dv), 1e-14)
+            << "h0 " << h0 << " reach " << reach << " dv " << dv;
+      }
+    }
+  }
 }
 
 TEST(DiscreteStage, ExactHysteresisSolvesTheOdeInEachQuadrant) {

@@ -77,26 +77,22 @@ constexpr double exp_by_halving(double x) {
   return y;
 }
 
-// series<9, 1>(x) (phi1 for |x| <= 1/16) with the eight factors x / (m + 1) formed two at a time
-// in DoublePair lanes (discrete_stage.hpp's vector type): the same products, so the same bits,
-// in four instead of eight multiplications. The running product and sum stay the scalar chain
-// of series(). The one-sample stage step (FS-1) calls this once per sample.
-[[gnu::always_inline]] inline double phi1_small(double x) {
-  static constexpr DoublePair kFactors[4] = {{kReciprocal[1], kReciprocal[2]},
-                                             {kReciprocal[3], kReciprocal[4]},
-                                             {kReciprocal[5], kReciprocal[6]},
-                                             {kReciprocal[7], kReciprocal[8]}};
-  const DoublePair xx = {x, x};
-  double term = 1.0;
-  double sum = 1.0;
-  for (const DoublePair& pair : kFactors) {
-    const DoublePair f = xx * pair;
-    term *= f[0];
-    sum += term;
-    term *= f[1];
-    sum += term;
-  }
-  return sum;
+// phi1 for |x| <= 1/16 by its 9-term series (as series<9, 1>) in Estrin's order: the powers
+// x^2, x^4, x^8 beside the pairwise sums, 4 multiply-add levels instead of 8 dependent products.
+// The one-sample stage step (FS-1) has this on its loop-carried chain h -> h_end. It differs from
+// series<9, 1> by rounding only (test sim.PlantStepEquivalence.EstrinPhi1MatchesTheSeries).
+[[gnu::always_inline]] constexpr double phi1_small(double x) {
+  constexpr double c0 = 1.0, c1 = 1.0 / 2.0, c2 = c1 / 3.0, c3 = c2 / 4.0, c4 = c3 / 5.0,
+                   c5 = c4 / 6.0, c6 = c5 / 7.0, c7 = c6 / 8.0, c8 = c7 / 9.0;
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  const double p01 = c0 + c1 * x;
+  const double p23 = c2 + c3 * x;
+  const double p45 = c4 + c5 * x;
+  const double p67 = c6 + c7 * x;
+  const double q0 = p01 + p23 * x2;
+  const double q1 = p45 + p67 * x2;
+  return (q0 + q1 * x4) + c8 * (x4 * x4);
 }
 
 // phi1(x) = (e^x - 1) / x, with phi1(0) = 1; the series keeps full precision near 0. The first
@@ -132,6 +128,36 @@ class BoucWen {
     return h_;
   }
 
+  // h along one monotone sweep of v from h0, up to an increment `reach` (the sub-step
+  // path of the stage evaluates it a dozen times per sample): the quadrant, and where h crosses
+  // zero, are found once. at() then equals BoucWen(p, h0).advance(dv) for dv between 0 and reach.
+  struct Sweep {
+    double h0 = 0.0;
+    double k_before = 0.0;
+    double k_after = 0.0;
+    double to_zero = 0.0;  // the increment at which h = 0
+    bool crosses = false;
+  };
+  [[nodiscard]] constexpr Sweep sweep(double h0, double reach) const {
+    Sweep w{};
+    w.h0 = h0;
+    const double d = reach < 0.0 ? -1.0 : 1.0;
+    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
+    w.k_before = rate(d, s);
+    w.k_after = rate(d, d);
+    if (!p_.enabled || reach == 0.0 || h0 == 0.0) return w;
+    if (along(h0, w.k_before, reach) * s < 0.0) {
+      w.crosses = true;
+      w.to_zero = crossing(h0, w.k_before, reach);
+    }
+    return w;
+  }
+  [[nodiscard]] constexpr double at(const Sweep& w, double dv) const {
+    if (!p_.enabled) return w.h0;
+    if (!w.crosses || abs(dv) < abs(w.to_zero)) return along(w.h0, w.k_before, dv);
+    return along(0.0, w.k_after, dv - w.to_zero);
+  }
+
   [[nodiscard]] constexpr double h() const { return h_; }
   constexpr void reset(double h0) { h_ = h0; }
   [[nodiscard]] constexpr const BoucWenParameters& parameters() const { return p_; }
@@ -147,8 +173,8 @@ class BoucWen {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);
   }
 
-  // along() for |k dv| <= 1/16, where phi1 is the 9-term series: the same bits without phi1's
-  // range tests, and its factors formed in pairs (phi1_small).
+  // along() for |k dv| <= 1/16, where phi1 is the 9-term series, without phi1's range tests
+  // and in Estrin's order (phi1_small).
   [[nodiscard, gnu::always_inline]] double along_small(double h0, double k, double dv) const {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1_small(-k * dv);
   }

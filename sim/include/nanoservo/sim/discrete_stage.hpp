@@ -21,7 +21,8 @@
 // too: (phi^2)' = 2 p_e phi - 2 alpha phi^2), so phi_T, c_T, m_phi, m_c are entries of one matrix
 // exponential; their dependence on g is analytic and plant_setup.cpp stores its Taylor series in
 // t = (g - kSlopeCenter) / kSlopeHalfWidth, kSlopeTerms terms, from a block matrix exponential.
-// Over g in [0, 1] the first term left out is below (p_e T / 2)^12 / 12! = 3e-20 (T = 50 us).
+// Over g in [0, 1] the first term left out is below (p_e T / 2)^8 / 8! = 1.6e-12 of the
+// increment (T = 50 us): 1e-18 m, six orders below what the curvature cut leaves (below).
 // Then h_end = (BW-1) of e(T), exactly as the Bouc-Wen solution of the path v_p took.
 // With hysteresis off (h = 0, g = k = 0) the stage is linear and steps by its exact ZOH matrices.
 //
@@ -48,7 +49,7 @@ namespace nanoservo::sim {
 inline constexpr std::int32_t kMaxSubSteps = 16;
 
 // The Taylor series of (FS-1) in the hysteresis slope g.
-inline constexpr int kSlopeTerms = 12;
+inline constexpr int kSlopeTerms = 8;
 inline constexpr double kSlopeCenter = 0.5;  // g in [0, 1]
 inline constexpr double kSlopeHalfWidth = 0.5;
 // Lanes of one series term: {phi_T, c_T}, {m_phi x_o, m_phi x_o'}, {m_c x_o, m_c x_o'}.
@@ -106,7 +107,8 @@ class DiscreteStage {
         map_(SlopeMap::from(m)),
         state_(initial),
         hysteresis_(hysteresis, initial.h),
-        hysteresis_on_(hysteresis.enabled) {}
+        hysteresis_on_(hysteresis.enabled),
+        slope_at_a_((hysteresis.a - kSlopeCenter) * (1.0 / kSlopeHalfWidth)) {}
 
   // Advances one sample period with the drive voltage v held (ZOH). Always inlined into the
   // plant's sample, with the rare sub-step path kept out of line, so (FS-1) is one straight
@@ -125,7 +127,8 @@ class DiscreteStage {
     const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
     const double k = hysteresis_.rate(d, s);
     const double g = hysteresis_.parameters().a - k * h0;
-    const double t = (g - kSlopeCenter) * (1.0 / kSlopeHalfWidth);
+    // t = (g - kSlopeCenter) / kSlopeHalfWidth with one product on the chain from h_0.
+    const double t = slope_at_a_ - (k * (1.0 / kSlopeHalfWidth)) * h0;
     if (t <= 1.0 && t >= -1.0) {
       DoublePair f[3];
       slope_series(t, f);
@@ -133,9 +136,9 @@ class DiscreteStage {
       const double e = w * f[0][0] + curvature * f[0][1];
       const double reach = k * e;
       if (reach <= SlopeMap::kSeriesReach && reach >= -SlopeMap::kSeriesReach) {
-        // |k e| <= 0.04 < 1/16: phi1 takes its 9-term series (along_small).
+        // |k e| <= 0.04 < 1/16: phi1 takes its 9-term series (phi1_small), (BW-1).
         static_assert(SlopeMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
-        const double h_end = hysteresis_.along_small(h0, k, e);
+        const double h_end = h0 + (g * e) * bouc_wen_math::phi1_small(-reach);
         if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant
           const DoublePair m = map_.p_x1 * state_.x[1] + map_.p_x2 * state_.x[2] + map_.q * vp0 +
                                w * f[1] + curvature * f[2];
@@ -159,11 +162,10 @@ class DiscreteStage {
       return;
     }
     const double vp_start = state_.x[0];
-    const double h_start = state_.h;
-    const auto h_at = [&](double vp) {
-      BoucWen along(hysteresis_.parameters(), h_start);
-      return along.advance(vp - vp_start);
-    };
+    // v_p moves towards v - h and h with it (dh/dv_p >= 0), so |v_p - v_p,0| <= |w| within the
+    // sample: the sweep covers it.
+    const BoucWen::Sweep sweep = hysteresis_.sweep(state_.h, (v - state_.h) - vp_start);
+    const auto h_at = [&](double vp) { return hysteresis_.at(sweep, vp - vp_start); };
     const auto& a = m_.a;
     const auto& b = m_.b;
     struct Rate {
@@ -206,25 +208,19 @@ class DiscreteStage {
                 p[2][0] * x[0] + p[2][1] * x[1] + p[2][2] * x[2] + m_.gamma_v[2] * v};
   }
 
-  // The three lane pairs of (FS-1) at t by Estrin's scheme: the powers t^2, t^4, t^8 run
-  // beside the pairwise sums, so the chain from g is 5 multiply-add levels, not 11.
+  // The three lane pairs of (FS-1) at t by Estrin's scheme: the powers t^2, t^4 run beside the
+  // pairwise sums, so the chain from t is 3 multiply-add levels, not 7.
   [[gnu::always_inline]] void slope_series(double t, DoublePair (&out)[3]) const {
     const double t2 = t * t;
     const double t4 = t2 * t2;
-    const double t8 = t4 * t4;
-    static_assert(kSlopeTerms == 12);
+    static_assert(kSlopeTerms == 8);
     for (std::size_t lane = 0; lane < 3; ++lane) {
       const auto c = [&](std::size_t j) { return map_.series[j][lane]; };
       const DoublePair a0 = c(0) + c(1) * t;
       const DoublePair a1 = c(2) + c(3) * t;
       const DoublePair a2 = c(4) + c(5) * t;
       const DoublePair a3 = c(6) + c(7) * t;
-      const DoublePair a4 = c(8) + c(9) * t;
-      const DoublePair a5 = c(10) + c(11) * t;
-      const DoublePair b0 = a0 + a1 * t2;
-      const DoublePair b1 = a2 + a3 * t2;
-      const DoublePair b2 = a4 + a5 * t2;
-      out[lane] = (b0 + b1 * t4) + b2 * t8;
+      out[lane] = (a0 + a1 * t2) + (a2 + a3 * t2) * t4;
     }
   }
 
@@ -233,6 +229,7 @@ class DiscreteStage {
   StageState state_{};
   BoucWen hysteresis_{};
   bool hysteresis_on_ = false;
+  double slope_at_a_ = 0.0;  // t at g = A
   std::int64_t sub_step_samples_ = 0;
 };
 
