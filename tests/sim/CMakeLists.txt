@@ -19,9 +19,10 @@ target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flag
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons
-# are in the issue notes: table1-5hz Q31 e_m 27.4 nm vs f32 24.3 nm (a max statistic set at
+# are in the issue notes: table1-5hz Q31 e_m 17.8 nm vs f32 26.0 nm (a max statistic set at
 # the reference minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise
-# seeds 1-8 f32 gives 24-40 nm and Q31 24-37 nm, mean Q31/f32 0.96, sim/README.md), and without
+# seeds 1-8 f32 gives 13.1-29.6 nm and Q31 15.6-29.3 nm, medians over 64 seeds 19.45 and
+# 19.35 nm, sim/README.md), and without
 # antiwindup the table2 loop settles into a bounded orbit
 # instead of diverging (Fig. 17 not reproduced). The 5 Hz Q31 accumulator-saturation fault at
 # t = 10 ms is fixed (realize).

@@ -7,11 +7,12 @@
 // The question was whether the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges
 // (no divergence at sigma2 = 6.75 V) is a property of the shipped design's larger margin. It is
 // not: the paper's loop shape also settles into a bounded orbit at 6.75 V. Its smaller margin
-// shows as a larger orbit and as divergence at a shallower saturation. Measured, f32, 2 s runs:
-//   sigma2 6.75 V  `none`: paper shape bounded 7.09 um, shipped bounded 4.32 um
-//   f32 `none` diverges at sigma2 <= 6.71 V (paper shape, bounded at 6.72 V) and <= 6.675 V
-//   (shipped, bounded at 6.68 V)
-//   table1-50hz robust: paper shape e_m 512.8 nm, L2 204.8 nm (shipped 332.2 nm, 134.7 nm)
+// shows as a larger orbit and as divergence at a shallower saturation. Measured on the (31)
+// stage, f32, 2 s runs:
+//   sigma2 6.75 V  `none`: paper shape bounded 6.37 um, shipped bounded 4.11 um
+//   f32 `none` diverges at sigma2 <= 6.695 V (paper shape, bounded at 6.70 V) and <= 6.665 V
+//   (shipped, bounded at 6.67 V)
+//   table1-50hz robust: paper shape e_m 451.2 nm, L2 175.7 nm (shipped 289.7 nm, 122.0 nm)
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -65,10 +66,9 @@ Metrics run(const std::string& scenario_name, const std::string& controller, con
   ASSERT_TRUE(have_controllers()) << "paper_50hz or paper_50hz_paper_shape is not built in"
 
 // At the scenario's sigma2 = 6.75 V the paper's loop shape without antiwindup does not
-// reproduce Fig. 17 either: a bounded orbit (7.09 um, 2.8 times inside the 20 um limit; a 20 s
-// run gives 7.07-7.14 um in every 1 s bin, trend +1.7 nm), larger than the shipped loop's
-// 4.32 um because of the smaller margin. Robust AW keeps the same loop within Table II's e_m
-// bound of 1.6 um (measured 1.43 um).
+// reproduce Fig. 17 either: a bounded orbit (6.37 um, 3.1 times inside the 20 um limit), larger
+// than the shipped loop's 4.11 um because of the smaller margin. Robust AW keeps the same loop
+// within Table II's e_m bound of 1.6 um (measured 1.43 um).
 TEST(PaperLoopShape, WithoutAntiwindupStaysBoundedAtTheScenarioDepth) {
   REQUIRE_CONTROLLERS();
   const Metrics paper = run("table2-saturation", kPaperShape, "none", "f32");
@@ -84,14 +84,14 @@ TEST(PaperLoopShape, WithoutAntiwindupStaysBoundedAtTheScenarioDepth) {
 }
 
 // The divergence of Fig. 17 sets in at a shallower saturation with the paper's loop shape. At
-// sigma2 = 6.695 V, the middle of the measured gap between the two onsets (paper shape diverges
-// at 6.71 V, shipped bounded at 6.68 V; 0.015 V on either side), the paper-shape loop without
-// antiwindup winds up at the first saturated crest until the supervisor's encoder-jump limit
-// stops it (0.273 s), while the shipped loop stays on a bounded orbit (10.58 um; 20 s: 10.56-
-// 10.59 um, trend +3.7 nm). Robust AW keeps the paper-shape loop bounded there (2.80 um).
+// sigma2 = 6.6825 V, the middle of the measured window where the two differ (shipped bounded
+// from 6.67 V, paper shape diverging up to 6.695 V; 0.0125 V on either side), the paper-shape
+// loop without antiwindup winds up at the first saturated crest until the supervisor's
+// encoder-jump limit stops it (0.273 s), while the shipped loop stays on a bounded orbit
+// (11.05 um). Robust AW keeps the paper-shape loop bounded there (3.05 um).
 TEST(PaperLoopShape, DivergesAtAShallowerSaturationThanTheShippedLoop) {
   REQUIRE_CONTROLLERS();
-  constexpr double kSigma2V = 6.695;
+  constexpr double kSigma2V = 6.6825;
   const Metrics paper = run("table2-saturation", kPaperShape, "none", "f32", kSigma2V);
   EXPECT_TRUE(paper.diverged);
   EXPECT_FALSE(paper.fault.empty());  // the supervisor caught the oscillation
@@ -104,16 +104,16 @@ TEST(PaperLoopShape, DivergesAtAShallowerSaturationThanTheShippedLoop) {
   EXPECT_LT(robust.e_m_nm, 0.5 * kDivergenceLimitNm);
 }
 
-// NOTES §8: with the one-sample delay the paper's loop shape misses issue 5's Table I bounds
+// NOTES §8: with the one-sample delay the paper's loop shape misses issue 5's Table I L2 bound
 // (reference loop 444 nm / 166 nm), which is why the project ships a better K. Measured here
-// 512.8 nm / 204.8 nm in both formats, 14 % and 28 % beyond the bounds (e_m <= 450 nm,
-// L2 <= 160 nm); the shipped design meets them (TrackingTargets).
+// 451.2 / 175.7 nm (f32) and 450.9 / 175.4 nm (Q31): L2 10 % beyond its 160 nm bound. e_m sits
+// on its 450 nm bound (0.2 % beyond), inside what the noise seed moves it, so only L2 is
+// asserted. The shipped design meets both (TrackingTargets).
 TEST(PaperLoopShape, MissesTableOneAt50Hz) {
   REQUIRE_CONTROLLERS();
   for (const std::string numeric : {"f32", "q31"}) {
     const Metrics m = run("table1-50hz", kPaperShape, "robust", numeric);
     EXPECT_FALSE(m.diverged) << numeric;
-    EXPECT_GT(m.e_m_nm, 450.0) << numeric;
     EXPECT_GT(m.l2_nm, 160.0) << numeric;
   }
 }

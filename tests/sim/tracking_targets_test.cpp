@@ -183,9 +183,11 @@ TEST(TrackingTargets, TableOneAt5HzRobust) {
 // the Q31 table (it latched a saturation fault at t = 10 ms until session 2) while this stays
 // a known shortfall. e_m here is the largest of five reference minima, where the encoder-driven
 // DAC noise clips at σ1 = 0 V (the mechanism Fig12At5HzWithTheEncoder* asserts); which minimum
-// gets the worst clip pattern differs between the formats. Same noise seed in both: over seeds
-// 1-8, f32 gives 24-40 nm and Q31 24-37 nm (mean Q31/f32 0.96, Q31 higher for four seeds,
-// lower for four), so no format is worse; the rule on one max sample fails either way.
+// gets the worst clip pattern differs between the formats. On the (31) stage seed 1 gives f32
+// 26.0 nm and Q31 17.8 nm (31.7 % below; on the stage before it, 24.3 and 27.4 nm, 12.8 %
+// above). Same noise seed in both: over seeds 1-8, f32 gives 13.1-29.6 nm and Q31 15.6-29.3 nm
+// (Q31 higher for four seeds, lower for four), so no format is worse; the rule on one max
+// sample fails either way.
 TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32) {
   RUN_OR_SKIP(o, "table1-5hz", "robust");
   expect_q31_close(o);
@@ -218,11 +220,12 @@ TEST(TrackingTargets, TableOneAt5HzEmMovesMoreThanTenPercentUnderPicometreRefere
 }
 
 // Issue 5's rule applied to the statistic a single run samples: table1-5hz over 64 noise seeds
-// (the same seed in both formats). With per-run e_m spreading about 17 % (standard deviation
-// over seeds), the medians of 64 runs carry a standard error of about 1.25 * 17 % / 8 = 2.7 %
-// each, so their difference resolves the 10 % rule at about 2.7 sigma; the means likewise.
-// This test was written after seeds 1-32 had been measured (median Q31/f32 1.018, mean 0.996);
-// the single-seed test above stays a known shortfall.
+// (the same seed in both formats). With per-run e_m spreading about 23 % on the (31) stage
+// (standard deviation over seeds; 17 % on the stage before it), the medians of 64 runs carry a
+// standard error of about 1.25 * 23 % / 8 = 3.6 % each, so their difference resolves the 10 %
+// rule at about 2 sigma; the means likewise. Measured: medians Q31 19.35 / f32 19.45 nm, means
+// 19.94 / 19.56 nm. This test was written after seeds 1-32 had been measured on the earlier
+// stage (median Q31/f32 1.018, mean 0.996); the single-seed test above stays a known shortfall.
 TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32OverNoiseSeeds) {
   constexpr int kSeeds = 64;
   std::vector<double> f32;
