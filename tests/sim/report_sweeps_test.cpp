@@ -1,15 +1,18 @@
 // The report's Fig. 14 / Fig. 19 sections (issue 5): the linear robustness certificate computed
 // from the shipped controllers' realized coefficients must agree with the design tool's grid
-// (design.json robustness figures), every case it calls unstable must fail in the simulation,
-// and the sections must carry it next to the simulated indices.
+// (design.json robustness figures), it must predict the simulation (case by case on the
+// `linear` stage; on the hysteretic `paper` stage for the cases unstable at every frozen
+// hysteresis slope), and the sections must carry it next to the simulated indices.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <string>
 
 #include "controller_source.hpp"
+#include "nanoservo/sim/plant_setup.hpp"
 #include "report_linear_loop.hpp"
 #include "report_sweeps.hpp"
 #include "run.hpp"
@@ -105,11 +108,16 @@ TEST(LinearCertificate, Q31AndF32RealizationsGiveTheSameLoop) {
   }
 }
 
-// No antiwindup scheme acts on a loop with ũ = 0: with the paper-weight design, every perturbed
-// case the linear loop calls unstable must fail (diverge or fault) in the simulation in both
-// antiwindup modes, and there must be such cases (the loads of 125 g and more; r0.90 is still
-// barely stable).
-TEST(LinearCertificate, PaperDesignLinearlyUnstableCasesFailInTheSimulation) {
+// No antiwindup scheme acts on a loop with ũ = 0. On the `linear` stage preset (no hysteresis,
+// gain compensation 1) the simulated stage is the certificate's G, so the certificate and the
+// simulation must agree case by case: every case the linear loop calls unstable fails (diverges
+// or faults) in both antiwindup modes, and every case it calls stable holds (the saturation at
+// sigma2 = 6.75 V is shallow enough for both modes, which the runs confirm). There must be such
+// unstable cases: the loads of 125 g and more (r0.90 is still barely stable, -4.75 rad/s).
+// Measured (f32): 125 g (+28.07 rad/s) faults at 0.199 s, 150 g (+81.87) at 0.079 s, 175 g at
+// 0.057 s, 200 g at 0.045-0.051 s; every stable case holds (r0.90: robust 1294.4 nm,
+// W-P 1734.5 nm).
+TEST(LinearCertificate, PaperDesignOnTheLinearStageFailsExactlyWhereTheLinearLoopIsUnstable) {
   CONTROLLER_OR_SKIP(paper, "paper_50hz");
   int unstable_cases = 0;
   for (const std::string name : {"fig19-load", "fig14-parameters"}) {
@@ -120,21 +128,88 @@ TEST(LinearCertificate, PaperDesignLinearlyUnstableCasesFailInTheSimulation) {
       if (c.load_g >= 125.0) {
         EXPECT_FALSE(linear.stable) << name << " " << c.label;
       }
-      if (linear.stable) continue;
-      ++unstable_cases;
+      if (!linear.stable) ++unstable_cases;
+      for (const std::string aw : {"robust", "wp"}) {
+        RunRequest request;
+        request.aw = aw;
+        request.stage_preset = "linear";
+        request.keep_trace = false;
+        const Metrics m = run_case(s, c, request, paper).metrics;
+        EXPECT_EQ(report::failed(m), !linear.stable)
+            << name << " " << c.label << " " << aw << ": linear loop max Re "
+            << linear.max_real_rad_s << " rad/s, run e_m " << m.e_m_nm << " nm, "
+            << (m.diverged ? m.divergence : "not diverged") << ", fault '" << m.fault << "'";
+      }
+    }
+  }
+  EXPECT_GE(unstable_cases, 4);  // 125, 150, 175, 200 g at least
+}
+
+// The linear loop of the `paper` stage around its orbit. With h ahead of the electrical pole
+// (31), v_p' = p_e (u - h - v_p), and the Bouc-Wen slope g = dh/dv_p frozen, a perturbation
+// obeys dv_p' = p_e (du - (1 + g) dv_p): the electrical pole moves to p_e (1 + g) and the static
+// gain to comp / (1 + g), comp the calibration's gain compensation (force constant scaled,
+// plant_setup). Over the orbit g spans [0, A] (B = Gamma: g = A exactly on every branch after a
+// reversal until h crosses zero, 36 % of the samples in the 125 g runs, mean g 0.126). The slope
+// changes at the 50 Hz orbit's pace, 8 times slower than the ~410 Hz mode that goes unstable,
+// so frozen slopes describe that mode; this is a heuristic (the loop is time-varying and also
+// clips ~10 % of each period), not a certificate of the nonlinear loop.
+StagePhysics frozen_slope_stage(StagePhysics stage, double gain_compensation, double slope) {
+  stage.force_per_volt_n_per_v *= gain_compensation / (1.0 + slope);
+  stage.electrical_pole_rad_s *= 1.0 + slope;
+  return stage;
+}
+
+// On the `paper` stage the certificate's G is only one point of that band. A case whose frozen
+// loop is unstable at every slope in [0, A] has no stable phase to ride on, so it must fail in
+// both antiwindup modes; there must be such cases (150, 175, 200 g). Cases stable at some slope
+// are not asserted either way. Measured (f32, paper_50hz, max Re at g = 0 / g = A, rad/s):
+//   125 g: +10.22 / -0.84, stable only near g = A (+0.60 at 0.9 A). G itself gives +28.07.
+//     Scaling only the force constant over [comp / (1 + A), comp] = [0.929, 1.128] gives
+//     +33.42 / +10.22: the gain band alone does not explain it (more gain stabilizes here, from
+//     1.185 G on); the faster electrical pole does. The simulation holds: robust 1192.1 nm /
+//     442.6 nm / 0.069 V, W-P 1479.5 nm / 672.4 nm / 0.090 V (20 s: 1.18-1.20 um and
+//     1.47-1.48 um in every 0.5 s bin).
+//   150 g: +66.60 / +50.81, 175 g: +116.64 / +96.82, 200 g: +161.28 / +138.06: all fail
+//     (position outside travel at 0.057-0.101 s, 200 g encoder jump at 0.050-0.051 s).
+//   100 g and below, r0.90 (-20.10 / -33.37) and the damping cases: stable at every slope.
+TEST(LinearCertificate, PaperDesignOnThePaperStageFailsWhereTheLoopIsUnstableAtEverySlope) {
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  const BoucWenParameters hysteresis = hysteresis_preset("paper");
+  const double comp = calibrate_hysteresis(hysteresis, kIdentifiedPhysics).gain_compensation;
+  constexpr int kSlopes = 10;  // [0, A] in tenths
+  int unstable_over_band = 0;
+  for (const std::string name : {"fig19-load", "fig14-parameters"}) {
+    const Scenario s = load_scenario(name);
+    ASSERT_EQ(s.stage.preset, "paper") << name;
+    const LinearLoopSetup setup = linear_loop_setup(s, "f32");
+    for (const CaseSpec& c : s.cases) {
+      bool stable_at_some_slope = false;
+      double least_real = HUGE_VAL;
+      for (int i = 0; i <= kSlopes; ++i) {
+        const double slope = hysteresis.a * i / kSlopes;
+        const LinearLoopCheck frozen =
+            check_linear_loop(paper, frozen_slope_stage(case_physics(c), comp, slope), setup);
+        stable_at_some_slope = stable_at_some_slope || frozen.stable;
+        least_real = std::min(least_real, frozen.max_real_rad_s);
+      }
+      std::printf("%s %s: least max Re over g in [0, A] %+.2f rad/s\n", name.c_str(),
+                  c.label.c_str(), least_real);
+      if (stable_at_some_slope) continue;
+      ++unstable_over_band;
       for (const std::string aw : {"robust", "wp"}) {
         RunRequest request;
         request.aw = aw;
         request.keep_trace = false;
         const Metrics m = run_case(s, c, request, paper).metrics;
         EXPECT_TRUE(report::failed(m))
-            << name << " " << c.label << " " << aw << ": linear loop unstable (max Re "
-            << linear.max_real_rad_s << " rad/s) but the run neither diverged nor faulted, e_m "
-            << m.e_m_nm << " nm";
+            << name << " " << c.label << " " << aw << ": frozen-slope loop unstable at every "
+            << "slope (least max Re " << least_real << " rad/s) but the run neither diverged nor "
+            << "faulted, e_m " << m.e_m_nm << " nm";
       }
     }
   }
-  EXPECT_GE(unstable_cases, 4);  // 125, 150, 175, 200 g at least
+  EXPECT_GE(unstable_over_band, 3);  // 150, 175, 200 g at least
 }
 
 // The table row of `label` and antiwindup mode `aw`, or "".
