@@ -35,23 +35,6 @@ AntiwindupMode parse_mode(const std::string& aw) {
   throw ScenarioError("--aw '" + aw + "': expected none, wp or robust");
 }
 
-// The reference r(t) = env(t) (A sin(2 pi f t + phi) + offset), env a raised-cosine start ramp.
-class Reference {
- public:
-  Reference(const ReferenceSpec& spec, double fs) : spec_(spec), fs_(fs) {}
-  double at(std::int64_t n) const {
-    const double t = static_cast<double>(n) / fs_;
-    const double envelope =
-        t < spec_.ramp_s ? 0.5 * (1.0 - std::cos(std::numbers::pi * t / spec_.ramp_s)) : 1.0;
-    const double phase = 2.0 * std::numbers::pi * spec_.frequency_hz * t + spec_.phase_rad;
-    return envelope * (spec_.amplitude_um * std::sin(phase) + spec_.offset_um);
-  }
-
- private:
-  ReferenceSpec spec_;
-  double fs_;
-};
-
 // The scenario's [interference] as the firmware's test-signal injection (ServoApp owns the
 // generator, TrackingController adds d ahead of its saturation block, as the paper's model
 // does): off unless enabled. start_s counts from the first tracking sample, as the reference.

@@ -21,7 +21,7 @@ struct ReferenceSpec {
   double offset_um = 50.0;
   double frequency_hz = 50.0;
   double phase_rad = 1.5707963267948966;  // r = 50 sin(2 pi f t + pi/2) + 50 (Tables I, II)
-  double ramp_s = 0.25;                   // raised-cosine start of amplitude and offset
+  double ramp_s = 0.25;                   // linear start of amplitude and offset (firmware)
 };
 
 struct StageSpec {
