@@ -4,7 +4,8 @@
 // ulp where the order of the operations differs.
 //   - Xoshiro256::gaussian (the lane sums folded by a multiplication) against xoshiro256** as
 //     published and the sum of its eight 16-bit fields taken one by one;
-//   - EncoderModel's fault-free fast path against the injectors tested on every sample.
+//   - EncoderModel's fault-free fast path against the injectors tested on every sample;
+//   - phi1_small (bouc_wen.hpp) against the series and against its scalar Estrin form.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -99,6 +100,39 @@ TEST(PlantStepEquivalence, EstrinPhi1MatchesTheSeries) {
   }
   EXPECT_LE(worst, 4.0 * 2.220446049250313e-16);
   EXPECT_EQ(bouc_wen_math::phi1_small(0.0), 1.0);
+}
+
+// phi1_small as plain scalar Estrin, the form before its pairwise sums ran as lane pairs. The
+// pairs perform the same operations on the same values, so the two agree bit for bit, and
+// the stage step (FS-1) that calls phi1_small gives the same h.
+double scalar_estrin_phi1(double x) {
+  constexpr double c0 = 1.0, c1 = 1.0 / 2.0, c2 = c1 / 3.0, c3 = c2 / 4.0, c4 = c3 / 5.0,
+                   c5 = c4 / 6.0, c6 = c5 / 7.0, c7 = c6 / 8.0, c8 = c7 / 9.0;
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  const double q0 = (c0 + c1 * x) + (c2 + c3 * x) * x2;
+  const double q1 = (c4 + c5 * x) + (c6 + c7 * x) * x2;
+  return (q0 + q1 * x4) + c8 * (x4 * x4);
+}
+
+TEST(PlantStepEquivalence, PairedPhi1EqualsScalarEstrin) {
+  Xoshiro256 rng(5);
+  int mismatches = 0;
+  auto check = [&](double x) {
+    if (std::bit_cast<std::uint64_t>(bouc_wen_math::phi1_small(x)) !=
+        std::bit_cast<std::uint64_t>(scalar_estrin_phi1(x))) {
+      ++mismatches;
+    }
+  };
+  for (const double x : {0.0, -0.0, 0.0625, -0.0625, 1e-300, -1e-300, 4.9e-324, 0.04, -0.04}) {
+    check(x);
+  }
+  for (int i = 0; i < 1'000'000; ++i) {
+    const double x = (rng.uniform() - 0.5) * 0.125;  // [-1/16, 1/16)
+    check(x);
+    check(x * 1e-6);
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 // The encoder as it was: both injectors tested on every sample.

@@ -79,20 +79,21 @@ constexpr double exp_by_halving(double x) {
 
 // phi1 for |x| <= 1/16 by its 9-term series (as series<9, 1>) in Estrin's order: the powers
 // x^2, x^4, x^8 beside the pairwise sums, 4 multiply-add levels instead of 8 dependent products.
-// The one-sample stage step (FS-1) has this on its loop-carried chain h -> h_end. It differs from
-// series<9, 1> by rounding only (test sim.PlantStepEquivalence.EstrinPhi1MatchesTheSeries).
+// The one-sample stage step (FS-1) has this on its loop-carried chain h -> h_end. The pairwise
+// sums run as lane pairs, {c0 + c1 x, c4 + c5 x} and {c2 + c3 x, c6 + c7 x}, then
+// {q0, q1} = first + second x^2: the same operations on the same values as the scalar order,
+// in half the instructions and registers (without the pairs GCC spilled x^4 in the stage
+// step). It differs from series<9, 1> by rounding only (test
+// sim.PlantStepEquivalence.EstrinPhi1MatchesTheSeries).
 [[gnu::always_inline]] constexpr double phi1_small(double x) {
   constexpr double c0 = 1.0, c1 = 1.0 / 2.0, c2 = c1 / 3.0, c3 = c2 / 4.0, c4 = c3 / 5.0,
                    c5 = c4 / 6.0, c6 = c5 / 7.0, c7 = c6 / 8.0, c8 = c7 / 9.0;
   const double x2 = x * x;
   const double x4 = x2 * x2;
-  const double p01 = c0 + c1 * x;
-  const double p23 = c2 + c3 * x;
-  const double p45 = c4 + c5 * x;
-  const double p67 = c6 + c7 * x;
-  const double q0 = p01 + p23 * x2;
-  const double q1 = p45 + p67 * x2;
-  return (q0 + q1 * x4) + c8 * (x4 * x4);
+  const DoublePair p01_p45 = DoublePair{c0, c4} + DoublePair{c1, c5} * x;
+  const DoublePair p23_p67 = DoublePair{c2, c6} + DoublePair{c3, c7} * x;
+  const DoublePair q = p01_p45 + p23_p67 * x2;  // {q0, q1}
+  return (q[0] + q[1] * x4) + c8 * (x4 * x4);
 }
 
 // phi1(x) = (e^x - 1) / x, with phi1(0) = 1; the series keeps full precision near 0. The first

@@ -48,6 +48,16 @@ namespace nanoservo::sim {
 
 inline constexpr std::int32_t kMaxSubSteps = 16;
 
+namespace detail {
+// Marks an arm of a choice between doubles as a branch. GCC turns such a choice into a select
+// (on x86-64 cmpltsd, andpd, andnpd, orpd), which makes the chosen value wait for the test's
+// operand; an arm with a volatile (empty) asm is not if-converted, so the choice stays a
+// branch, which the predictor resolves ahead of the data. No instruction.
+[[gnu::always_inline]] inline void keep_as_branch() {
+  asm volatile("");
+}
+}  // namespace detail
+
 // The Taylor series of (FS-1) in the hysteresis slope g.
 inline constexpr int kSlopeTerms = 8;
 inline constexpr double kSlopeCenter = 0.5;  // g in [0, 1]
@@ -121,27 +131,39 @@ class DiscreteStage {
     const double vp0 = state_.x[0];
     const double h0 = state_.h;
     const double w = (v - h0) - vp0;
-    // d and s by predicted branches, not a data-dependent table index, which would put a
-    // compare on the loop-carried chain h_0 -> k -> h_end.
+    // d and s by predicted branches, not a data-dependent table index or select, which would
+    // put a compare on the loop-carried chain h_0 -> k -> t -> e -> h_end.
     const double d = w < 0.0 ? -1.0 : 1.0;
-    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
+    double s = d;  // h_0 = 0: h leaves zero in the direction of motion (bouc_wen.hpp)
+    if (h0 > 0.0) {
+      detail::keep_as_branch();
+      s = 1.0;
+    } else if (h0 < 0.0) {
+      detail::keep_as_branch();
+      s = -1.0;
+    }
     const double k = hysteresis_.rate(d, s);
     const double g = hysteresis_.parameters().a - k * h0;
     // t = (g - kSlopeCenter) / kSlopeHalfWidth with one product on the chain from h_0.
     const double t = slope_at_a_ - (k * (1.0 / kSlopeHalfWidth)) * h0;
     if (t <= 1.0 && t >= -1.0) {
-      DoublePair f[3];
-      slope_series(t, f);
+      // Only the lane {phi_T, c_T} is on the chain h_0 -> e -> h_end; the mechanics lanes are
+      // evaluated once the sample is known to stay on (FS-1), from the same powers of t.
+      const SlopePowers powers{t, t * t, (t * t) * (t * t)};
+      const DoublePair f0 = slope_lane(0, powers);
       const double curvature = 0.5 * g * k * (w * w);  // (g k / 2) w^2
-      const double e = w * f[0][0] + curvature * f[0][1];
+      const double e = w * f0[0] + curvature * f0[1];
       const double reach = k * e;
       if (reach <= SlopeMap::kSeriesReach && reach >= -SlopeMap::kSeriesReach) {
         // |k e| <= 0.04 < 1/16: phi1 takes its 9-term series (phi1_small), (BW-1).
         static_assert(SlopeMap::kSeriesReach * (1.0 + 1e-15) < 0.0625);
         const double h_end = h0 + (g * e) * bouc_wen_math::phi1_small(-reach);
-        if (h0 == 0.0 || h_end * s >= 0.0) {  // no zero crossing: one quadrant
+        // No zero crossing: one quadrant. From h_0 = 0 (s = d) it needs no test of its own:
+        // w, the curvature term (g k / 2) w^2 c_T with k = (B + Gamma) d, and so e and
+        // h_end = A e phi1 all have the sign d.
+        if (h_end * s >= 0.0) {
           const DoublePair m = map_.p_x1 * state_.x[1] + map_.p_x2 * state_.x[2] + map_.q * vp0 +
-                               w * f[1] + curvature * f[2];
+                               w * slope_lane(1, powers) + curvature * slope_lane(2, powers);
           state_.x[1] = m[0];
           state_.x[2] = m[1];
           state_.x[0] = vp0 + e;
@@ -208,20 +230,22 @@ class DiscreteStage {
                 p[2][0] * x[0] + p[2][1] * x[1] + p[2][2] * x[2] + m_.gamma_v[2] * v};
   }
 
-  // The three lane pairs of (FS-1) at t by Estrin's scheme: the powers t^2, t^4 run beside the
-  // pairwise sums, so the chain from t is 3 multiply-add levels, not 7.
-  [[gnu::always_inline]] void slope_series(double t, DoublePair (&out)[3]) const {
-    const double t2 = t * t;
-    const double t4 = t2 * t2;
+  // t, t^2 and t^4 for Estrin's scheme, shared by the three lanes.
+  struct SlopePowers {
+    double t, t2, t4;
+  };
+
+  // One lane pair of (FS-1) at t by Estrin's scheme: the powers t^2, t^4 run beside the
+  // pairwise sums, so the chain from t is 3 multiply-add levels, not 7. The coefficients are
+  // read where they are used (memory operands), not copied ahead of the branches.
+  [[gnu::always_inline]] DoublePair slope_lane(std::size_t lane, const SlopePowers& p) const {
     static_assert(kSlopeTerms == 8);
-    for (std::size_t lane = 0; lane < 3; ++lane) {
-      const auto c = [&](std::size_t j) { return map_.series[j][lane]; };
-      const DoublePair a0 = c(0) + c(1) * t;
-      const DoublePair a1 = c(2) + c(3) * t;
-      const DoublePair a2 = c(4) + c(5) * t;
-      const DoublePair a3 = c(6) + c(7) * t;
-      out[lane] = (a0 + a1 * t2) + (a2 + a3 * t2) * t4;
-    }
+    const auto& c = map_.series;
+    const DoublePair a0 = c[0][lane] + c[1][lane] * p.t;
+    const DoublePair a1 = c[2][lane] + c[3][lane] * p.t;
+    const DoublePair a2 = c[4][lane] + c[5][lane] * p.t;
+    const DoublePair a3 = c[6][lane] + c[7][lane] * p.t;
+    return (a0 + a1 * p.t2) + (a2 + a3 * p.t2) * p.t4;
   }
 
   DiscreteStageMatrices m_{};
