@@ -1,6 +1,7 @@
 #pragma once
 // The closed loop the throughput benchmark and the profiling driver measure: the paper stage
-// (Bouc-Wen on, 4 sub-steps, DAC, encoder with noise) behind SimBoard, and ServoApp with the
+// of (31) (Bouc-Wen on, the one-sample form (FS-1) with 4 RK4 sub-steps on its sub-step path,
+// DAC, encoder with noise) behind SimBoard, and ServoApp with the
 // generated paper_50hz design tracking 50 +- 50 um at 50 Hz (or the firmware kernels'
 // representative 12-section controller when this build has no generated design).
 #include <cmath>

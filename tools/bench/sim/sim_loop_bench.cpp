@@ -22,8 +22,15 @@
 namespace nanoservo::sim {
 namespace {
 
-// The plant alone: one sample of stage (4 sub-steps with Bouc-Wen), DAC and encoder with noise,
-// driven by the open-loop 50 Hz full-stroke command (one period of DAC codes).
+double sub_step_share(const SimulatedPlant& plant, const benchmark::State& state) {
+  return static_cast<double>(plant.stage().sub_step_samples()) /
+         static_cast<double>(state.iterations());
+}
+
+// The plant alone: one sample of the stage of (31) with Bouc-Wen hysteresis (the one-sample
+// form (FS-1), the RK4 sub-step path in the samples where h crosses zero; discrete_stage.hpp),
+// DAC and encoder with noise, driven by the open-loop 50 Hz full-stroke command (one period of
+// DAC codes). sub_step_share is the fraction of the samples that took the sub-step path.
 void BM_PlantSample(benchmark::State& state) {
   SimulatedPlant plant(bench::paper_stage());
   const std::vector<std::uint32_t> codes = bench::full_stroke_50hz_codes();
@@ -35,13 +42,15 @@ void BM_PlantSample(benchmark::State& state) {
     i = i + 1 == codes.size() ? 0 : i + 1;
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["sub_step_share"] = sub_step_share(plant, state);
 }
 BENCHMARK(BM_PlantSample);
 
 // The drive of the first version of this benchmark: the code alternating by 100 LSB (1 mV)
 // every sample. After about 27 s of it Bouc-Wen ratchets h into an orbit around zero where h
-// changes sign in every sample, so each sample takes the sub-step path of the stage
-// (discrete_stage.hpp). Kept to show that worst case; no closed loop behaves like it.
+// changes sign in every sample (measured with the plant before (31)), so each sample took the
+// sub-step path of the stage (discrete_stage.hpp). With the stage of (31) 62 % of the samples
+// do (sub_step_share). Kept to show that worst case; no closed loop behaves like it.
 void BM_PlantSampleAlternating(benchmark::State& state) {
   SimulatedPlant plant(bench::paper_stage());
   std::uint32_t code = 300000;
@@ -52,6 +61,7 @@ void BM_PlantSampleAlternating(benchmark::State& state) {
     code = code == 300000 ? 300100 : 300000;
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["sub_step_share"] = sub_step_share(plant, state);
 }
 BENCHMARK(BM_PlantSampleAlternating);
 

@@ -49,8 +49,11 @@ class SimulatedPlant {
     return encoder_.sample(position_m_, n_);
   }
 
-  // Holds the DAC code over [nT, (n+1)T) and advances to the next instant.
-  void advance(std::uint32_t dac_code) {
+  // Holds the DAC code over [nT, (n+1)T) and advances to the next instant. Always inlined:
+  // GCC kept it an out-of-line call from SimBoard, and inlined the closed loop executes 7-8
+  // fewer instructions per sample (call, frame, reloads); the stage's rare sub-step path stays
+  // out of line (discrete_stage.hpp).
+  [[gnu::always_inline]] void advance(std::uint32_t dac_code) {
     last_.interference_v = interference_.next(n_);
     last_.drive_v = actuator_.drive(dac_code, last_.interference_v);
     last_.position_m = position_m_;
