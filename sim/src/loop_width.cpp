@@ -72,6 +72,15 @@ LoopWidthMeasurement measure_open_loop_width(const std::string& preset, double d
   m.width_fraction = gap / (m.output_max_m - m.output_min_m);
   m.drive_peak_v = peak;
   m.gain_compensation = cal.gain_compensation;
+  constexpr std::size_t kPlotStride = 10;
+  for (std::size_t i = 0; i < v_up.size(); i += kPlotStride) {
+    m.ascending_drive_v.push_back(v_up[i]);
+    m.ascending_output_m.push_back(y_up[i]);
+  }
+  for (std::size_t i = 0; i < v_down.size(); i += kPlotStride) {
+    m.descending_drive_v.push_back(v_down[i]);
+    m.descending_output_m.push_back(y_down[i]);
+  }
   return m;
 }
 

@@ -2,6 +2,7 @@
 // quasi-static 1 Hz full-stroke drive (issue 5: paper 6 % +- 0.5 %, stress 12 % +- 1 %).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "nanoservo/sim/bouc_wen.hpp"
@@ -29,6 +30,29 @@ TEST(Hysteresis, StressPresetLoopWidth) {
               m.gain_compensation);
   RecordProperty("width_percent", std::to_string(100.0 * m.width_fraction));
   EXPECT_NEAR(m.width_fraction, 0.12, 0.01);
+}
+
+// The branches report.md plots (stage-hysteresis.png): every 10th sample of the measured
+// period, the drive rising on one and falling on the other, spanning the stroke, the descending
+// branch above the ascending one (h lags the drive).
+TEST(Hysteresis, PlottedBranchesSpanTheLoop) {
+  const LoopWidthMeasurement m = measure_open_loop_width("paper");
+  ASSERT_EQ(m.ascending_drive_v.size(), m.ascending_output_m.size());
+  ASSERT_EQ(m.descending_drive_v.size(), m.descending_output_m.size());
+  // 10 000 samples per half period of 1 Hz at 20 kHz, less the one-sample shift, every 10th.
+  EXPECT_EQ(m.ascending_drive_v.size(), 1000U);
+  EXPECT_EQ(m.descending_drive_v.size(), 1000U);
+  EXPECT_TRUE(std::is_sorted(m.ascending_drive_v.begin(), m.ascending_drive_v.end()));
+  EXPECT_TRUE(std::is_sorted(m.descending_drive_v.rbegin(), m.descending_drive_v.rend()));
+  const auto [lo, hi] =
+      std::minmax_element(m.ascending_output_m.begin(), m.ascending_output_m.end());
+  EXPECT_NEAR(*lo, m.output_min_m, 0.1e-6);
+  EXPECT_NEAR(*hi, m.output_max_m, 0.3e-6);  // the crest falls between plotted samples
+  // Mid-drive the descending branch lies above the ascending one by about the loop width.
+  const std::size_t mid = m.ascending_drive_v.size() / 2;
+  const double rising = m.ascending_output_m[mid];
+  const double falling = m.descending_output_m[m.descending_drive_v.size() - 1 - mid];
+  EXPECT_GT(falling - rising, 0.5 * m.width_fraction * (m.output_max_m - m.output_min_m));
 }
 
 TEST(Hysteresis, LinearStageHasOnlyItsPhaseLag) {

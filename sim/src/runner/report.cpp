@@ -240,12 +240,31 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
         "electrical pole as in (31).\n\n";
   md << "| preset | open-loop loop width (1 Hz, full stroke, measured) | gain compensation "
         "|\n|---|---|---|\n";
+  plot::Figure loops;
+  loops.title = "Open-loop hysteresis of the stage presets: 1 Hz full-stroke drive (3rd period)";
+  loops.x.label = "drive u (V)";
+  loops.y.label = "position from rest (µm)";
   for (const std::string preset : {"paper", "stress"}) {
     const LoopWidthMeasurement w = measure_open_loop_width(preset);
     md << "| " << preset << " | " << fixed(100.0 * w.width_fraction, 2) << " % | "
        << fixed(w.gain_compensation, 4) << " |\n";
+    const auto micrometres = [](std::vector<double> y) {
+      for (double& v : y) v *= 1e6;
+      return y;
+    };
+    const std::string color = preset == "paper" ? "#1f77b4" : "#d62728";
+    loops.series.push_back(plot::series(preset + " (ascending)", w.ascending_drive_v,
+                                        micrometres(w.ascending_output_m), plot::Style::kLines,
+                                        color));
+    loops.series.push_back(plot::series(preset + " (descending)", w.descending_drive_v,
+                                        micrometres(w.descending_output_m), plot::Style::kDashed,
+                                        color));
   }
   md << "\n";
+  if (options.plots) {
+    plot::write_png(loops, dir / "stage-hysteresis.png");
+    md << "![open-loop hysteresis of the presets](stage-hysteresis.png)\n\n";
+  }
 
   md << "## Fig. 12: simulation without saturation (hysteresis off)\n\n"
      << "| scenario | paper | f32 e_m | q31 e_m | f32 L2 | q31 L2 | target | stress f32 e_m | "

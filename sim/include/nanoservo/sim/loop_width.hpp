@@ -4,6 +4,7 @@
 // vertical gap between the descending and ascending branches at equal drive, as a fraction
 // of the output range.
 #include <string>
+#include <vector>
 
 namespace nanoservo::sim {
 
@@ -13,6 +14,10 @@ struct LoopWidthMeasurement {
   double output_max_m = 0.0;
   double drive_peak_v = 0.0;
   double gain_compensation = 1.0;
+  // The measured period's branches, every 10th sample, for plotting: drive (V) against the
+  // output from its rest position (m).
+  std::vector<double> ascending_drive_v, ascending_output_m;
+  std::vector<double> descending_drive_v, descending_output_m;
 };
 
 LoopWidthMeasurement measure_open_loop_width(const std::string& preset, double drive_hz = 1.0);
