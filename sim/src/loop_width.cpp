@@ -30,8 +30,8 @@ LoopWidthMeasurement measure_open_loop_width(const std::string& preset, double d
   constexpr double kSampleTime = 5.0e-5;
   const BoucWenParameters bw = hysteresis_preset(preset);
   const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-  const StagePhysics physics = calibrated_physics(kIdentifiedPhysics, cal);
-  DiscreteStage stage(discretize(physics, kSampleTime, 4), bw, rest_state(cal));
+  const PlantSetup setup = homed_identified_stage(bw, kSampleTime, 4);
+  DiscreteStage stage(setup.matrices, bw, setup.initial);
 
   const double peak = cal.full_stroke_drive_v;
   const auto samples_per_period = static_cast<long>(std::lround(1.0 / (drive_hz * kSampleTime)));

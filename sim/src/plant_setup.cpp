@@ -25,18 +25,11 @@ Matrix scaled_exp(const Matrix& m, const Eigen::VectorXd& scale) {
 
 // The linear system behind (FS-1) for a fixed hysteresis slope g (discrete_stage.hpp), times T:
 // states {1, phi, phi^2, c, m_phi (x_o, x_o'), m_c (x_o, x_o')}, started from {1, 0, ...}.
-// `slope_part` gives d/dg of the same matrix (alpha = p_e (1 + g) is its only g).
 constexpr int kSlopeStates = 8;
 
-Matrix slope_system(const StageStateSpace& ss, double pe, double g, double ts, bool slope_part) {
+Matrix slope_system(const StageStateSpace& ss, double pe, double g, double ts) {
   Matrix m = Matrix::Zero(kSlopeStates, kSlopeStates);
-  const double alpha = slope_part ? -pe : pe * (1.0 + g);  // d(-alpha)/dg = -p_e
-  if (slope_part) {
-    m(1, 1) = alpha;
-    m(2, 2) = 2.0 * alpha;
-    m(3, 3) = alpha;
-    return m * ts;
-  }
+  const double alpha = pe * (1.0 + g);
   m(1, 0) = pe;
   m(1, 1) = -alpha;
   m(2, 1) = 2.0 * pe;
@@ -50,6 +43,15 @@ Matrix slope_system(const StageStateSpace& ss, double pe, double g, double ts, b
     m(base + 1, base) = ss.a[2][1];
     m(base + 1, base + 1) = ss.a[2][2];
   }
+  return m * ts;
+}
+
+// d/dg of slope_system: alpha = p_e (1 + g) is its only g.
+Matrix slope_system_derivative(double pe, double ts) {
+  Matrix m = Matrix::Zero(kSlopeStates, kSlopeStates);
+  m(1, 1) = -pe;
+  m(2, 2) = -2.0 * pe;
+  m(3, 3) = -pe;
   return m * ts;
 }
 
@@ -96,8 +98,8 @@ DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time
   // above it holds the j-th coefficient in its block (0, j) (the matrix represents X + t Y over
   // the truncated power series in t).
   const double pe = physics.electrical_pole_rad_s;
-  const Matrix x = slope_system(ss, pe, kSlopeCenter, sample_time_s, false);
-  const Matrix y = kSlopeHalfWidth * slope_system(ss, pe, 0.0, sample_time_s, true);
+  const Matrix x = slope_system(ss, pe, kSlopeCenter, sample_time_s);
+  const Matrix y = kSlopeHalfWidth * slope_system_derivative(pe, sample_time_s);
   const int n = kSlopeStates;
   Matrix block = Matrix::Zero(n * kSlopeTerms, n * kSlopeTerms);
   for (int j = 0; j < kSlopeTerms; ++j) {
@@ -176,10 +178,7 @@ HysteresisCalibration calibrate_uncached(const BoucWenParameters& hysteresis,
         for (int iteration = 0; iteration < 8; ++iteration) {
           BoucWen trial = bw;
           const double h1 = trial.advance(x);
-          const double d = x < 0.0 ? -1.0 : 1.0;
-          const double s = h1 > 0.0 ? 1.0 : (h1 < 0.0 ? -1.0 : d);
-          const double slope = hysteresis.a - trial.rate(d, s) * h1;
-          x -= (x + (h1 - h0) - step) / (1.0 + slope);
+          x -= (x + (h1 - h0) - step) / (1.0 + trial.slope(h1, x < 0.0 ? -1.0 : 1.0));
         }
         bw.advance(x);
         vp += x;

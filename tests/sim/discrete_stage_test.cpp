@@ -18,9 +18,8 @@ namespace {
 
 DiscreteStage stage(const std::string& preset, int sub_steps) {
   const BoucWenParameters bw = hysteresis_preset(preset);
-  const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-  return DiscreteStage(discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, sub_steps), bw,
-                       rest_state(cal));
+  const PlantSetup setup = homed_identified_stage(bw, 5e-5, sub_steps);
+  return DiscreteStage(setup.matrices, bw, setup.initial);
 }
 
 // Full-stroke 50 Hz drive with DAC-sized noise (0.3 mV RMS, what encoder noise through the

@@ -14,9 +14,8 @@ namespace {
 
 std::vector<double> trajectory(const std::string& preset, int sub_steps) {
   const BoucWenParameters bw = hysteresis_preset(preset);
-  const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
-  DiscreteStage stage(discretize(calibrated_physics(kIdentifiedPhysics, cal), 5e-5, sub_steps), bw,
-                      rest_state(cal));
+  const PlantSetup setup = homed_identified_stage(bw, 5e-5, sub_steps);
+  DiscreteStage stage(setup.matrices, bw, setup.initial);
   std::vector<double> y;
   // Every sample through the sub-step path: full-stroke 50 Hz, from 0.1 s on with 1 V square
   // steps at 100 Hz on top (a 1 V step moves v_p by 0.2 V in the first sample).

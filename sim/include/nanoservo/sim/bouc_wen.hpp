@@ -116,7 +116,7 @@ class BoucWen {
   constexpr double advance(double dv) {
     if (!p_.enabled || dv == 0.0) return h_;
     const double d = dv < 0.0 ? -1.0 : 1.0;
-    const double s = h_ > 0.0 ? 1.0 : (h_ < 0.0 ? -1.0 : d);
+    const double s = quadrant_sign(h_, d);
     const double k = rate(d, s);
     const double h_end = along(h_, k, dv);
     if (h_ == 0.0 || h_end * s >= 0.0) {
@@ -143,7 +143,7 @@ class BoucWen {
     Sweep w{};
     w.h0 = h0;
     const double d = reach < 0.0 ? -1.0 : 1.0;
-    const double s = h0 > 0.0 ? 1.0 : (h0 < 0.0 ? -1.0 : d);
+    const double s = quadrant_sign(h0, d);
     w.k_before = rate(d, s);
     w.k_after = rate(d, d);
     if (!p_.enabled || reach == 0.0 || h0 == 0.0) return w;
@@ -160,8 +160,18 @@ class BoucWen {
   }
 
   [[nodiscard]] constexpr double h() const { return h_; }
-  constexpr void reset(double h0) { h_ = h0; }
   [[nodiscard]] constexpr const BoucWenParameters& parameters() const { return p_; }
+
+  // dh/dv = A - k h at h, moving in `direction` (the slope the quadrant gives there).
+  [[nodiscard]] constexpr double slope(double h, double direction) const {
+    return p_.a - rate(direction, quadrant_sign(h, direction)) * h;
+  }
+
+  // The s of k = B d + Gamma s: sgn h, and at h = 0 the direction of motion d, since h leaves
+  // zero that way (dh/dv = A > 0 there).
+  [[nodiscard]] static constexpr double quadrant_sign(double h, double direction) {
+    return h > 0.0 ? 1.0 : (h < 0.0 ? -1.0 : direction);
+  }
 
   // k = B d + Gamma s of dh/dv = A - k h (header comment).
   [[nodiscard]] constexpr double rate(double direction, double sign_of_h) const {
@@ -172,12 +182,6 @@ class BoucWen {
   // it once per sample, where a call costs about a quarter of its arithmetic.
   [[nodiscard, gnu::always_inline]] constexpr double along(double h0, double k, double dv) const {
     return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1(-k * dv);
-  }
-
-  // along() for |k dv| <= 1/16, where phi1 is the 9-term series, without phi1's range tests
-  // and in Estrin's order (phi1_small).
-  [[nodiscard, gnu::always_inline]] double along_small(double h0, double k, double dv) const {
-    return h0 + (p_.a - k * h0) * dv * bouc_wen_math::phi1_small(-k * dv);
   }
 
  private:

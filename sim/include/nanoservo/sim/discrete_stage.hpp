@@ -116,7 +116,7 @@ class DiscreteStage {
       : m_(m),
         map_(SlopeMap::from(m)),
         state_(initial),
-        hysteresis_(hysteresis, initial.h),
+        hysteresis_(hysteresis),
         hysteresis_on_(hysteresis.enabled),
         slope_at_a_((hysteresis.a - kSlopeCenter) * (1.0 / kSlopeHalfWidth)) {}
 
@@ -251,7 +251,7 @@ class DiscreteStage {
   DiscreteStageMatrices m_{};
   SlopeMap map_{};
   StageState state_{};
-  BoucWen hysteresis_{};
+  BoucWen hysteresis_{};  // the model's functions (rate, sweep); h itself lives in state_
   bool hysteresis_on_ = false;
   double slope_at_a_ = 0.0;  // t at g = A
   std::int64_t sub_step_samples_ = 0;
