@@ -150,7 +150,8 @@ TEST(LinearCertificate, PaperDesignOnTheLinearStageFailsExactlyWhereTheLinearLoo
 // obeys dv_p' = p_e (du - (1 + g) dv_p): the electrical pole moves to p_e (1 + g) and the static
 // gain to comp / (1 + g), comp the calibration's gain compensation (force constant scaled,
 // plant_setup). Over the orbit g spans [0, A] (B = Gamma: g = A exactly on every branch after a
-// reversal until h crosses zero, 36 % of the samples in the 125 g runs, mean g 0.126). The slope
+// reversal until h crosses zero: 36 % of the samples in the 125 g runs, mean g 0.126, counted
+// from the runs' traces by a scratch program that is not in the tree). The slope
 // changes at the 50 Hz orbit's pace, 8 times slower than the ~410 Hz mode that goes unstable,
 // so frozen slopes describe that mode; this is a heuristic (the loop is time-varying and also
 // clips ~10 % of each period), not a certificate of the nonlinear loop.
@@ -168,8 +169,8 @@ StagePhysics frozen_slope_stage(StagePhysics stage, double gain_compensation, do
 //     Scaling only the force constant over [comp / (1 + A), comp] = [0.929, 1.128] gives
 //     +33.42 / +10.22: the gain band alone does not explain it (more gain stabilizes here, from
 //     1.185 G on); the faster electrical pole does. The simulation holds: robust 1192.1 nm /
-//     442.6 nm / 0.069 V, W-P 1479.5 nm / 672.4 nm / 0.090 V (20 s: 1.18-1.20 um and
-//     1.47-1.48 um in every 0.5 s bin).
+//     442.6 nm / 0.069 V, W-P 1479.5 nm / 672.4 nm / 0.090 V (20 s, scratch program: 1.18-1.20
+//     um and 1.47-1.48 um in every 0.5 s bin). The per-slope figures print with this test.
 //   150 g: +66.60 / +50.81, 175 g: +116.64 / +96.82, 200 g: +161.28 / +138.06: all fail
 //     (position outside travel at 0.057-0.101 s, 200 g encoder jump at 0.050-0.051 s).
 //   100 g and below, r0.90 (-20.10 / -33.37) and the damping cases: stable at every slope.
@@ -186,15 +187,19 @@ TEST(LinearCertificate, PaperDesignOnThePaperStageFailsWhereTheLoopIsUnstableAtE
     for (const CaseSpec& c : s.cases) {
       bool stable_at_some_slope = false;
       double least_real = HUGE_VAL;
+      double at_zero = 0.0;
+      double at_a = 0.0;
       for (int i = 0; i <= kSlopes; ++i) {
         const double slope = hysteresis.a * i / kSlopes;
         const LinearLoopCheck frozen =
             check_linear_loop(paper, frozen_slope_stage(case_physics(c), comp, slope), setup);
         stable_at_some_slope = stable_at_some_slope || frozen.stable;
         least_real = std::min(least_real, frozen.max_real_rad_s);
+        if (i == 0) at_zero = frozen.max_real_rad_s;
+        if (i == kSlopes) at_a = frozen.max_real_rad_s;
       }
-      std::printf("%s %s: least max Re over g in [0, A] %+.2f rad/s\n", name.c_str(),
-                  c.label.c_str(), least_real);
+      std::printf("%s %s: max Re %+.2f rad/s at g = 0, %+.2f at g = A, least %+.2f\n", name.c_str(),
+                  c.label.c_str(), at_zero, at_a, least_real);
       if (stable_at_some_slope) continue;
       ++unstable_over_band;
       for (const std::string aw : {"robust", "wp"}) {
