@@ -267,13 +267,19 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
                 " at t = " + std::to_string(static_cast<double>(n) / fs) + " s";
     }
     if (out_of_travel || error_too_large) {
-      m.diverged = true;
-      m.divergence =
-          (out_of_travel ? "position " + std::to_string(y_true) + " um outside [-10, 110] um"
-                         : "|e| = " + std::to_string(std::abs(e)) + " um > 20 um") +
-          " at t = " + std::to_string(static_cast<double>(n) / fs) + " s";
-      ++n;
-      break;
+      const bool stop = out_of_travel || request.stop_at_error_limit;
+      if (!m.diverged || stop) {  // the first crossing, and what ends the run
+        const std::string reason =
+            (out_of_travel ? "position " + std::to_string(y_true) + " um outside [-10, 110] um"
+                           : "|e| = " + std::to_string(std::abs(e)) + " um > 20 um") +
+            " at t = " + std::to_string(static_cast<double>(n) / fs) + " s";
+        m.divergence = m.diverged ? m.divergence + "; then " + reason : reason;
+        m.diverged = true;
+      }
+      if (stop) {
+        ++n;
+        break;
+      }
     }
   }
   const auto stop = std::chrono::steady_clock::now();

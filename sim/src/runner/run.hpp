@@ -25,6 +25,11 @@ struct RunRequest {
   // "Fig. 17"). The runner's own divergence checks (|e| > 20 um after t0, position outside
   // [-10, 110] um) still apply.
   std::optional<supervisor::SupervisorConfig> supervisor;
+  // false: |e| > 20 um after t0 still makes the run diverged (the first crossing in
+  // Metrics::divergence), but the run goes on, so the indices measure the whole window and show
+  // how large an orbit beyond the limit is (with `supervisor` widened: report_depth_sweep.hpp).
+  // Leaving the position range always ends the run.
+  bool stop_at_error_limit = true;
 };
 
 // Indices over [t0, t0 + T_f]. The tracking error is e = r - y with y the true stage position
