@@ -11,6 +11,7 @@
 #include "nanoservo/sim/loop_width.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 #include "outputs.hpp"
+#include "report_depth_sweep.hpp"
 #include "report_loop_shape.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
@@ -366,6 +367,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
         runs, options.controller_dir ? options.controller_dir->string() + "/controller.bin"
                                      : "generated " + load_scenario(t2).controller);
   }
+  md << report::depth_sweep_section(dir, options);
 
   // Figs. 14 and 19 with the paper-weight design and with the robust design, each with the
   // linear certificate of its controller, then the conclusion on the paper's claim.
