@@ -150,6 +150,7 @@ plot::Figure depth_figure(const std::string& title, const DepthSweep& sweep) {
   f.y.label = "e_m (nm)";
   f.y.log_scale = true;
   f.legend_position = "top right";
+  f.y.min = 1e2;  // below every e_m of the sweep (the unsaturated runs: ~290 nm)
   f.y.max = 1e6;  // room for the legend above the failed runs
   f.reference_lines = {
       {plot::ReferenceLine::Orientation::kHorizontal, kDivergenceLimitNm, "red"},
@@ -159,34 +160,33 @@ plot::Figure depth_figure(const std::string& title, const DepthSweep& sweep) {
 }
 
 // The series as a line through its bounded runs (gaps where it fails) and its failed runs as
-// separate markers: a triangle where the supervisor latched a fault, a cross otherwise.
-void add_series(plot::Figure& f, const DepthSeries& s, const std::string& color, int point_type) {
-  std::vector<double> x, y, fault_x, fault_y, diverged_x, diverged_y;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+// markers on the divergence limit: what a failed run reaches after it stopped (or nothing, when
+// it stopped before t0) is no orbit size. A triangle where the supervisor latched a fault, a
+// cross otherwise; f32 filled / upright, Q31 open / turned.
+void add_series(plot::Figure& f, const DepthSeries& s, const std::string& color,
+                double line_width = 1.5) {
+  const bool f32 = s.numeric == "f32";
+  std::vector<double> x, y, fault_x, diverged_x;
   for (const DepthPoint& p : s.points) {
-    const double e_m = std::max(p.e_m_nm, 1.0);  // a log axis
     x.push_back(p.sigma2_v);
-    y.push_back(p.bounded ? e_m : nan);
-    if (p.bounded) continue;
-    (p.supervisor_fault ? fault_x : diverged_x).push_back(p.sigma2_v);
-    (p.supervisor_fault ? fault_y : diverged_y).push_back(e_m);
+    y.push_back(p.bounded ? p.e_m_nm : std::numeric_limits<double>::quiet_NaN());
+    if (!p.bounded) (p.supervisor_fault ? fault_x : diverged_x).push_back(p.sigma2_v);
   }
   plot::Series line = plot::series(series_name(s), x, y, plot::Style::kLinesPoints, color);
-  line.point_type = point_type;
+  line.point_type = f32 ? 7 : 6;  // filled / open circle
+  line.line_width = line_width;
   f.series.push_back(line);
-  if (!fault_x.empty()) {
-    plot::Series m = plot::series(series_name(s) + ": supervisor fault", fault_x, fault_y,
+  const auto markers = [&](const std::vector<double>& at, const std::string& what, int type) {
+    if (at.empty()) return;
+    plot::Series m = plot::series(series_name(s) + ": " + what, at,
+                                  std::vector<double>(at.size(), kDivergenceLimitNm),
                                   plot::Style::kPoints, color);
-    m.point_type = point_type == 7 ? 9 : 8;  // filled / open triangle
+    m.point_type = type;
+    m.line_width = 2.0;
     f.series.push_back(m);
-  }
-  if (!diverged_x.empty()) {
-    plot::Series m = plot::series(series_name(s) + (s.widened ? ": unbounded" : ": diverged"),
-                                  diverged_x, diverged_y, plot::Style::kPoints, color);
-    m.point_type = 2;  // cross
-    m.line_width = 2.5;
-    f.series.push_back(m);
-  }
+  };
+  markers(fault_x, "supervisor fault", f32 ? 9 : 10);  // triangle up filled / down open
+  markers(diverged_x, s.widened ? "unbounded" : "diverged", f32 ? 2 : 1);  // cross / plus
 }
 
 std::string mode_color(const std::string& aw) {
@@ -204,12 +204,13 @@ void write_depth_figure(const DepthSweep& sweep, const std::filesystem::path& pn
       "none f32 with the supervisor's jump/travel limits widened, beside the shipped supervisor",
       sweep);
   for (const DepthSeries& s : sweep.series) {
-    if (s.widened) add_series(widened, s, "#9467bd", 7);
-  }
-  for (const DepthSeries& s : sweep.series) {  // drawn over the widened line where they agree
     if (s.widened) continue;
-    add_series(modes, s, mode_color(s.aw), s.numeric == "f32" ? 7 : 6);  // filled / open circle
-    if (s.aw == "none" && s.numeric == "f32") add_series(widened, s, mode_color(s.aw), 7);
+    add_series(modes, s, mode_color(s.aw));
+    // Broad under the widened line, which follows it exactly where nothing trips.
+    if (s.aw == "none" && s.numeric == "f32") add_series(widened, s, mode_color(s.aw), 4.0);
+  }
+  for (const DepthSeries& s : sweep.series) {
+    if (s.widened) add_series(widened, s, "#9467bd");
   }
   plot::Page page;
   page.width_px = 1300;
@@ -376,18 +377,19 @@ std::string depth_sweep_markdown(const DepthSweep& sweep, const std::string& fig
         "position outside [−10, 110] µm) nor latches a supervisor fault. The last line repeats "
         "`none` f32 with the supervisor's encoder-jump and travel limits out of reach and the "
         "run going on past |e| > 20 µm: there *bounded* means that the stage stays inside "
-        "[−10, 110] µm and that the largest |e| over the window's second half is within "
+        "[−10, 110] µm and that the largest |e| over the window's second half exceeds the first "
+        "half's by at most "
      << fixed(100.0 * kOrbitGrowthTolerance, 0)
-     << " % of the first half's, whatever the orbit's size. Each run's metrics.json is under "
+     << " %, whatever the orbit's size. Each run's metrics.json is under "
         "depth-sweep/; all of them in ["
      << table << "](" << table << ").\n\n";
   if (!figure.empty()) {
     md << "![saturation-depth sweep](" << figure
-       << ")\n\nLines join the bounded runs; a run that fails is a marker at the e_m it reached "
-          "before it stopped (a triangle where the supervisor latched a fault, else a cross), "
-          "which after the supervisor's ramp to safe is the distance to a resting stage, not an "
-          "orbit. Dotted lines: the 20 µm divergence limit, the scenario's σ2 and the crest "
-          "demand.\n\n";
+       << ")\n\nLines join the bounded runs. A run that fails is a marker on the 20 µm limit "
+          "line (a triangle where the supervisor latched a fault, else a cross), not at its e_m: "
+          "after the supervisor's ramp to safe that is the distance to a resting stage, and a "
+          "run that stops before t0 has none. Dotted lines: the 20 µm divergence limit, the "
+          "scenario's σ2 and the crest demand.\n\n";
   }
   md << "| line | deepest bounded σ2, scanning down from " << volts(shallowest)
      << " | first failing σ2 | how it fails | bounded points deeper |\n|---|---|---|---|---|\n";
