@@ -81,15 +81,15 @@ std::vector<TraceRow> synthetic_trace(double growth_per_s) {
   return trace;
 }
 
-TEST(DepthSweep, EnvelopeGrowthSeparatesAFlatOrbitFromAGrowingOne) {
-  EXPECT_NEAR(envelope_growth(synthetic_trace(0.0), 1.0, 1.0), 0.0, 1e-6);
-  // 4 % per second: the second half's peak (t -> 2 s) against the first half's (t -> 1.5 s).
-  EXPECT_NEAR(envelope_growth(synthetic_trace(0.04), 1.0, 1.0), 1.04 / 1.02 - 1.0, 1e-4);
-  EXPECT_GT(envelope_growth(synthetic_trace(0.04), 1.0, 1.0), kOrbitGrowthTolerance);
+TEST(DepthSweep, EnvelopeGrowthIsTheSecondHalfPeakAgainstTheFirst) {
+  EXPECT_NEAR(envelope_growth_nm(synthetic_trace(0.0), 1.0, 1.0), 0.0, 1e-6);
+  // 4 % per second on 4 um: the second half's peak (t -> 2 s, 4.16 um) against the first
+  // half's (t -> 1.5 s, 4.08 um).
+  EXPECT_NEAR(envelope_growth_nm(synthetic_trace(0.04), 1.0, 1.0), 80.0, 0.1);
   // A trace that stops before the second half cannot show growth.
   std::vector<TraceRow> short_trace = synthetic_trace(0.04);
   short_trace.resize(25000);  // to 1.25 s
-  EXPECT_EQ(envelope_growth(short_trace, 1.0, 1.0), 0.0);
+  EXPECT_EQ(envelope_growth_nm(short_trace, 1.0, 1.0), 0.0);
 }
 
 TEST(DepthSweep, VerdictNamesTheSupervisorFaultAndTheEarlyEnd) {
@@ -112,9 +112,13 @@ TEST(DepthSweep, VerdictNamesTheSupervisorFaultAndTheEarlyEnd) {
   r.metrics.fault.clear();
   r.trace = synthetic_trace(0.0);
   EXPECT_TRUE(judge_depth_run(6.6, r, true).bounded);
-  // ...unless its envelope grows, or it left the position range before the window's end.
+  // ...unless its envelope grows (80 nm: more than 1 % of e_m 4160 nm and the 50 nm noise; a
+  // tenth of that growth is not), or it left the position range before the window's end.
+  r.metrics.e_m_nm = 4160.0;
   r.trace = synthetic_trace(0.04);
   EXPECT_FALSE(judge_depth_run(6.6, r, true).bounded);
+  r.trace = synthetic_trace(0.004);
+  EXPECT_TRUE(judge_depth_run(6.6, r, true).bounded);
   r.trace = synthetic_trace(0.0);
   r.metrics.simulated_s = 1.5;
   r.metrics.divergence = "position 111 um outside [-10, 110] um at t = 1.5 s";
@@ -127,7 +131,8 @@ TEST(DepthSweep, VerdictNamesTheSupervisorFaultAndTheEarlyEnd) {
 // controller (f32, paper stage, 2 s). Measured: `none` is bounded from 6.85 V down to 6.67 V
 // (12.49 um) and from 6.66 V on the supervisor latches "encoder jump" at the first clipped crest
 // (0.2732 s) at every grid point; with the supervisor's limits widened the same loop keeps a
-// non-growing orbit (envelope growth within +-0.3 % between the window's halves) down to 6.48 V
+// non-growing orbit (envelope growth between the window's halves -0.26 % to +0.92 %, at most
+// 8.4 nm) down to 6.48 V
 // (44.5 um) and leaves the position range at the first crest from 6.47 V (by 4 nm there:
 // -10.0038 um; 6.46 V: -10.37 um).
 TEST(DepthSweep, WithoutAntiwindupTheOnsetIsTheSupervisorStoppingABoundedOrbit) {

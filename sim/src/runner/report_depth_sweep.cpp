@@ -262,7 +262,7 @@ supervisor::SupervisorConfig widened_supervisor() {
   return out;
 }
 
-double envelope_growth(const std::vector<TraceRow>& trace, double t0_s, double tf_s) {
+double envelope_growth_nm(const std::vector<TraceRow>& trace, double t0_s, double tf_s) {
   const double middle = t0_s + 0.5 * tf_s;
   double first = 0.0, second = 0.0;
   bool reached_second = false;
@@ -272,7 +272,7 @@ double envelope_growth(const std::vector<TraceRow>& trace, double t0_s, double t
     half = std::max(half, std::abs(row.e));
     reached_second = reached_second || row.t >= middle;
   }
-  return reached_second && first > 0.0 ? second / first - 1.0 : 0.0;
+  return reached_second ? (second - first) * 1e3 : 0.0;
 }
 
 DepthPoint judge_depth_run(double sigma2_v, const RunResult& result, bool widened) {
@@ -292,13 +292,13 @@ DepthPoint judge_depth_run(double sigma2_v, const RunResult& result, bool widene
   }
   // Widened: the run went on past |e| > 20 µm; only leaving the range ends it.
   const bool ended_early = m.simulated_s + 1e-6 < result.t0_s + result.tf_s;
-  const double growth = envelope_growth(result.trace, result.t0_s, result.tf_s);
+  const double growth_nm = envelope_growth_nm(result.trace, result.t0_s, result.tf_s);
   if (p.supervisor_fault) {
     p.reason = "supervisor: " + m.fault;
   } else if (ended_early || m.nonfinite) {
     p.reason = m.divergence;
-  } else if (growth > kOrbitGrowthTolerance) {
-    p.reason = "envelope grows by " + fixed(100.0 * growth, 1) + " % over the window";
+  } else if (growth_nm > std::max(kOrbitGrowthTolerance * m.e_m_nm, kOrbitGrowthNoiseNm)) {
+    p.reason = "envelope grows by " + fixed(growth_nm, 0) + " nm over the window";
   }
   p.bounded = p.reason.empty();
   return p;
@@ -379,8 +379,8 @@ std::string depth_sweep_markdown(const DepthSweep& sweep, const std::string& fig
         "run going on past |e| > 20 µm: there *bounded* means that the stage stays inside "
         "[−10, 110] µm and that the largest |e| over the window's second half exceeds the first "
         "half's by at most "
-     << fixed(100.0 * kOrbitGrowthTolerance, 0)
-     << " %, whatever the orbit's size. Each run's metrics.json is under "
+     << fixed(100.0 * kOrbitGrowthTolerance, 0) << " % of e_m or " << fixed(kOrbitGrowthNoiseNm, 0)
+     << " nm (the envelope's noise), whatever the orbit's size. Each run's metrics.json is under "
         "depth-sweep/; all of them in ["
      << table << "](" << table << ").\n\n";
   if (!figure.empty()) {

@@ -33,7 +33,7 @@ struct DepthSeries {
   std::string numeric;
   // The supervisor's jump and travel limits out of reach (widened_supervisor) and the run going
   // on past |e| > 20 µm: "bounded" then means the stage stays inside [−10, 110] µm and the
-  // error envelope does not grow over the window (orbit_grows), whatever its size.
+  // error envelope does not grow over the window (envelope_growth_nm), whatever its size.
   bool widened = false;
   std::vector<DepthPoint> points;  // σ2 ascending: the deepest saturation first
 };
@@ -53,12 +53,16 @@ struct DepthBracket {
 // The firmware's supervisor defaults with the encoder-jump and travel limits out of reach.
 [[nodiscard]] supervisor::SupervisorConfig widened_supervisor();
 
-// Relative growth of the error envelope over the window [t0, t0 + tf]: max |e| over its second
-// half against its first half, minus 1. 0 for a trace that does not cover both halves.
-[[nodiscard]] double envelope_growth(const std::vector<TraceRow>& trace, double t0_s, double tf_s);
-// Growth beyond this counts as an orbit that grows. The orbit's envelope is a maximum over noisy
-// samples: at σ2 = 6.75 V it spreads by 0.4 % between 1 s bins (saturation_event_test.cpp).
-inline constexpr double kOrbitGrowthTolerance = 0.01;
+// Growth of the error envelope over the window [t0, t0 + tf]: max |e| over its second half
+// minus max |e| over its first half, nm. 0 for a trace that does not cover both halves.
+[[nodiscard]] double envelope_growth_nm(const std::vector<TraceRow>& trace, double t0_s,
+                                        double tf_s);
+// An orbit grows when its envelope grows by more than both of these. The envelope is a maximum
+// over noisy samples: in 0.5 s bins of 5 s runs (`none`, f32, widened) it wanders by up to 0.5 %
+// at 6.79 V (913-921 nm) and 4 % at 6.80 V (387-401 nm), by 15-26 nm at every depth measured
+// (6.48, 6.60, 6.78-6.80 V), without a trend.
+inline constexpr double kOrbitGrowthTolerance = 0.01;  // of the window's e_m
+inline constexpr double kOrbitGrowthNoiseNm = 50.0;
 
 // The verdict on one run of a series.
 [[nodiscard]] DepthPoint judge_depth_run(double sigma2_v, const RunResult& result, bool widened);
