@@ -78,6 +78,12 @@ nlohmann::json metrics_json(const Scenario& scenario, const RunResult& r) {
   j["u_min_v"] = m.u_min_v;
   j["u_max_v"] = m.u_max_v;
   j["saturated_fraction"] = m.saturated_fraction;
+  j["window_samples"] = m.window_samples;
+  j["clipped_low_samples"] = m.clipped_low_samples;
+  j["clipped_high_samples"] = m.clipped_high_samples;
+  j["e_m_t_s"] = m.e_m_t_s;
+  j["e_m_r_um"] = m.e_m_r_um;
+  j["e_m_signed_nm"] = m.e_m_signed_nm;
   j["q31_saturation_count"] = m.q31_saturations;
   j["nonfinite"] = m.nonfinite;
   j["supervisor_fault"] = m.fault;

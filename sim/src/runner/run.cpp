@@ -209,6 +209,12 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   double sum_e2 = 0.0;
   std::int64_t window_samples = 0;
   std::int64_t saturated = 0;
+  // Where e_m was reached and the samples clipped at sigma1 go straight into the result: they
+  // are written in rarely taken branches and never read in the loop, so they hold no register.
+  m.e_m_t_s = 0.0;
+  m.e_m_r_um = 0.0;
+  m.e_m_signed_nm = 0.0;
+  m.clipped_low_samples = 0;
   if (request.keep_trace) result.trace.reserve(static_cast<std::size_t>(total));
   // The metrics need only r, y and u of the controller's signals; the trace needs all of them.
   // F32 signals are in um and V already: the unit factor is 1 and x * 1.0 = x, so the F32 loop
@@ -240,13 +246,24 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
     const double e = r - y_true;
     const bool in_window = n >= first && n <= last;
     if (in_window) {
-      e_m_nm = std::max(e_m_nm, std::abs(e) * 1e3);
+      // The same comparison as std::max(e_m_nm, |e|): the first sample of the largest |e|.
+      // The branch is taken a few times after t0, then almost never.
+      const double abs_e_nm = std::abs(e) * 1e3;
+      if (e_m_nm < abs_e_nm) {
+        e_m_nm = abs_e_nm;
+        m.e_m_t_s = static_cast<double>(n) / fs;  // as the trace's t
+        m.e_m_r_um = r;
+        m.e_m_signed_nm = e * 1e3;
+      }
       measured_e_m_nm = std::max(measured_e_m_nm, std::abs(r - y) * 1e3);
       sum_e2 += e * e;
       ++window_samples;
       const double excursion = std::max({u - sigma2, sigma1 - u, 0.0});
       sat_u_m_v = std::max(sat_u_m_v, excursion);
-      if (excursion > 0.0) ++saturated;
+      if (excursion > 0.0) {
+        ++saturated;
+        if (u < sigma1) ++m.clipped_low_samples;  // else u > sigma2 (sigma1 < sigma2)
+      }
       u_min_v = std::min(u_min_v, u);
       u_max_v = std::max(u_max_v, u);
     }
@@ -290,6 +307,8 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   m.saturated_fraction = window_samples > 0
                              ? static_cast<double>(saturated) / static_cast<double>(window_samples)
                              : 0.0;
+  m.window_samples = window_samples;
+  m.clipped_high_samples = saturated - m.clipped_low_samples;
   m.u_min_v = window_samples > 0 ? u_min_v : 0.0;
   m.u_max_v = window_samples > 0 ? u_max_v : 0.0;
   m.q31_saturations = servo.controller().saturation_count();

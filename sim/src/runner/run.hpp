@@ -45,7 +45,17 @@ struct Metrics {
   double u_min_v = 0.0;  // over the window
   double u_max_v = 0.0;
   double saturated_fraction = 0.0;  // share of window samples with u outside the bounds
-  double measured_e_m_nm = 0.0;     // max |r - y_measured| (encoder incl. noise)
+  // Where e_m was reached: the first window sample with the largest |e| (its time as in the
+  // trace's t, r there, and e with its sign), so a report can tell where the extreme sits
+  // (e.g. at the reference minimum, where u clips at sigma1) without the trace.
+  double e_m_t_s = 0.0;
+  double e_m_r_um = 0.0;
+  double e_m_signed_nm = 0.0;
+  std::int64_t window_samples = 0;
+  // Window samples with u below sigma1 and above sigma2 (together the saturated_fraction's).
+  std::int64_t clipped_low_samples = 0;
+  std::int64_t clipped_high_samples = 0;
+  double measured_e_m_nm = 0.0;  // max |r - y_measured| (encoder incl. noise)
   std::uint32_t q31_saturations = 0;
   bool nonfinite = false;
   std::string fault;  // the supervisor's latched fault and when, empty if none
