@@ -11,6 +11,7 @@
 #include "nanoservo/sim/loop_width.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
 #include "outputs.hpp"
+#include "report_format_rule.hpp"
 #include "report_loop_shape.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
@@ -80,6 +81,55 @@ std::string ordering_paragraph(const std::map<Key, Entry>& runs, const std::stri
       "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
       "differs from the model (NOTES §8). In Table II that difference is the Bouc-Wen "
       "hysteresis alone; the parameter and load sweeps below widen it.";
+  return out;
+}
+
+// "31 / 0, 4.9 mV": window samples with u below sigma1 / above sigma2, and sat[u]_m.
+std::string clipping_cell(const std::map<Key, Entry>& runs, const Key& key) {
+  const Metrics* m = report::find_metrics(runs, key);
+  if (m == nullptr) return "–";
+  return std::to_string(m->clipped_low_samples) + " / " + std::to_string(m->clipped_high_samples) +
+         ", " + fixed(m->sat_u_m_v * 1e3, 1) + " mV";
+}
+
+// Table I is the paper's tracking "without saturation": say, from the runs, where u clipped
+// anyway (which run, how many window samples, at which bound, and r at its e_m sample).
+std::string table1_clipping_sentence(const std::map<Key, Entry>& runs,
+                                     const std::vector<std::string>& scenarios) {
+  std::vector<std::string> clipped;
+  for (const std::string& name : scenarios) {
+    for (const std::string stage : {"paper", "stress"}) {
+      for (const std::string numeric : {"f32", "q31"}) {
+        const auto it = runs.find({name, "nominal", "robust", numeric, stage});
+        if (it == runs.end()) continue;
+        const Metrics& m = it->second.result.metrics;
+        const StageInfo& st = it->second.result.stage;
+        if (m.clipped_low_samples + m.clipped_high_samples == 0) continue;
+        std::string bounds;
+        if (m.clipped_low_samples > 0) {
+          bounds =
+              std::to_string(m.clipped_low_samples) + " below σ1 = " + fixed(st.sigma1_v, 2) + " V";
+        }
+        if (m.clipped_high_samples > 0) {
+          bounds += (bounds.empty() ? "" : " and ") + std::to_string(m.clipped_high_samples) +
+                    " above σ2 = " + fixed(st.sigma2_v, 2) + " V";
+        }
+        clipped.push_back(name + " " + numeric + " (" + stage + " stage): " + bounds + " of " +
+                          std::to_string(m.window_samples) + " window samples, sat[u]_m " +
+                          fixed(m.sat_u_m_v * 1e3, 1) + " mV, its e_m at r = " +
+                          fixed(m.e_m_r_um, 3) + " µm (t = " + fixed(m.e_m_t_s, 5) + " s)");
+      }
+    }
+  }
+  if (clipped.empty()) return "";
+  std::string out =
+      "\nThe table is the paper's tracking without saturation, but u left [σ1, σ2] in " +
+      std::to_string(clipped.size()) + " of its runs: ";
+  for (std::size_t i = 0; i < clipped.size(); ++i) out += (i ? "; " : "") + clipped[i];
+  out +=
+      ". Why the encoder's noise clips the command at the reference minimum, and what it does to "
+      "e_m: sim/README.md, \"Fig. 12: an ideal sensor; the 1.2 nm encoder clips the 5 Hz command "
+      "at σ1\" and \"table1-5hz: Q31 e_m against f32\".\n";
   return out;
 }
 
@@ -290,8 +340,9 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   md << "\n## Table I: tracking without saturation (robust AW)\n\n"
      << "| f | paper e_m | paper L2[e] | sim f32 e_m | sim f32 L2 | sim q31 e_m | sim q31 L2 | "
         "stress f32 e_m | stress f32 L2 | stress q31 e_m | stress q31 L2 | targets (paper stage) "
-        "|\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| f32 clipped σ1 / σ2, sat[u]_m | q31 clipped σ1 / σ2, sat[u]_m | stress f32 clipped "
+        "σ1 / σ2, sat[u]_m | stress q31 clipped σ1 / σ2, sat[u]_m |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::pair<std::string, std::string> table1[] = {{"table1-50hz", "231.8 nm | 141.1 nm"},
                                                         {"table1-5hz", "163.9 nm | 82.4 nm"}};
   for (const auto& [name, paper] : table1) {
@@ -303,20 +354,25 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
        << cell(runs, f, "e_m") << " | " << cell(runs, f, "l2") << " | " << cell(runs, q, "e_m")
        << " | " << cell(runs, q, "l2") << " | " << cell(runs, sf, "e_m") << " | "
        << cell(runs, sf, "l2") << " | " << cell(runs, sq, "e_m") << " | " << cell(runs, sq, "l2")
-       << " | " << verdicts(runs, f) << " / " << verdicts(runs, q) << " |\n";
+       << " | " << verdicts(runs, f) << " / " << verdicts(runs, q) << " | "
+       << clipping_cell(runs, f) << " | " << clipping_cell(runs, q) << " | "
+       << clipping_cell(runs, sf) << " | " << clipping_cell(runs, sq) << " |\n";
   }
+  md << "\nThe clipped columns count the window samples with u below σ1 and above σ2.\n"
+     << table1_clipping_sentence(runs, {"table1-50hz", "table1-5hz"});
   md << "\nThe paper's adaptive internal model [20] (660.6 / 447.3 nm at 50 Hz, 211.9 / 140.8 nm "
         "at "
-        "5 Hz) is not implemented here. Other modes on the paper stage (no saturation, so the "
-        "antiwindup path is idle):\n\n| scenario | aw | f32 e_m | f32 L2 | q31 e_m | q31 L2 "
-        "|\n|---|---|---|---|---|---|\n";
+        "5 Hz) is not implemented here. Other modes on the paper stage (the antiwindup path acts "
+        "only on the clipped samples):\n\n| scenario | aw | f32 e_m | f32 L2 | q31 e_m | q31 L2 "
+        "| f32 clipped σ1 / σ2, sat[u]_m | q31 clipped σ1 / σ2, sat[u]_m "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, paper] : table1) {
     for (const std::string aw : {"wp", "none"}) {
       const Key f{name, "nominal", aw, "f32", "paper"};
       const Key q{name, "nominal", aw, "q31", "paper"};
       md << "| " << name << " | " << aw << " | " << cell(runs, f, "e_m") << " | "
          << cell(runs, f, "l2") << " | " << cell(runs, q, "e_m") << " | " << cell(runs, q, "l2")
-         << " |\n";
+         << " | " << clipping_cell(runs, f) << " | " << clipping_cell(runs, q) << " |\n";
     }
   }
 
@@ -366,6 +422,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
         runs, options.controller_dir ? options.controller_dir->string() + "/controller.bin"
                                      : "generated " + load_scenario(t2).controller);
   }
+  md << report::format_rule_markdown(runs);
 
   // Figs. 14 and 19 with the paper-weight design and with the robust design, each with the
   // linear certificate of its controller, then the conclusion on the paper's claim.

@@ -415,6 +415,8 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   result.numeric = request.numeric;
   result.t0_s = scenario.t0_s;
   result.tf_s = scenario.tf_s;
+  result.reference_min_um = scenario.reference.offset_um - scenario.reference.amplitude_um;
+  result.reference_max_um = scenario.reference.offset_um + scenario.reference.amplitude_um;
   result.controller_origin = controllers.origin;
   result.stage.preset = preset;
   result.stage.load_g = spec.load_g;

@@ -87,6 +87,8 @@ struct RunResult {
   std::string numeric;
   double t0_s = 0.0;
   double tf_s = 0.0;
+  double reference_min_um = 0.0;  // the sine's range after its ramp: offset -+ amplitude
+  double reference_max_um = 0.0;
   Metrics metrics;
   StageInfo stage;
   std::string controller_origin;
