@@ -20,6 +20,8 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  # Fig. 17 beside the paper's loop shape (report_loop_shape.cpp): the comparison
                  # runs, their table rows and the verdict sentence drawn from them.
                  "## Fig. 17 beside the paper's loop shape"
+                 # The saturation-depth sweep (report_depth_sweep.cpp) and its verdict at 6.75 V.
+                 "## Fig. 17: saturation-depth sweep" "**Fig. 17 at the scenario's σ2 = 6.75 V.**"
                  "| table2-saturation none | e_m |" "| table1-50hz robust | L2[e] |"
                  "V (f32).** The report's controller ")
   string(FIND "${report}" "${expected}" at)

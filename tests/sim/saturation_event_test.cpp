@@ -38,11 +38,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include "controller_source.hpp"
+#include "report_depth_sweep.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 
@@ -58,15 +58,6 @@ double encoder_jump_limit_mm_per_s(double sample_rate_hz) {
   const supervisor::SupervisorConfig defaults;
   return static_cast<double>(defaults.max_encoder_step_counts) *
          supervisor::SupervisorConfig::kDefaultCountNm * 1e-9 * sample_rate_hz * 1e3;
-}
-
-// Jump and travel limits out of reach, everything else the firmware's defaults.
-supervisor::SupervisorConfig widened_supervisor() {
-  supervisor::SupervisorConfig c;
-  c.max_encoder_step_counts = std::numeric_limits<std::uint32_t>::max();
-  c.travel_min_counts = std::numeric_limits<std::int32_t>::min() + 1;
-  c.travel_max_counts = std::numeric_limits<std::int32_t>::max();
-  return c;
 }
 
 struct Event {
@@ -85,7 +76,7 @@ RunResult run_event(const std::string& aw, const Event& event, bool widened = fa
     request.interference = true;
     scenario.interference.amplitude_v = event.interference_v;
   }
-  if (widened) request.supervisor = widened_supervisor();
+  if (widened) request.supervisor = report::widened_supervisor();
   RunResult r = run_case(scenario, scenario_cases(scenario).front(), request,
                          builtin_controller(scenario.controller));
   std::printf("ramp %.4f s, pulse %.2f V, aw=%s%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n",
