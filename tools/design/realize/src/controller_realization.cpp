@@ -183,9 +183,11 @@ Lemma2 lemma2_residual(const RealizationInput& in, const RealizationOptions& o, 
   return r;
 }
 
-// Largest closed-loop pole radius of the unquantized loop (exact δ-form sections).
-double designed_closed_loop_radius(const RealizationInput& in,
-                                   const std::array<BlockPlan, 5>& plans) {
+// The unquantized loop: the sections of K (plans[0]) and of the internal model (plans[1]) as
+// exact δ-form elements, then the computation delay and the ZOH plant (µm). The first
+// `plans[0].sections.size() + plans[1].sections.size()` elements are the sections.
+std::vector<DeltaElement> exact_loop_chain(const RealizationInput& in,
+                                           const std::array<BlockPlan, 5>& plans) {
   std::vector<DeltaElement> chain;
   for (std::size_t b = 0; b < 2; ++b) {
     for (const SectionPlan& s : plans[b].sections) {
@@ -197,10 +199,19 @@ double designed_closed_loop_radius(const RealizationInput& in,
   }
   for (int d = 0; d < in.computation_delay_samples; ++d) chain.push_back(delay_element());
   chain.push_back(from_state_space(in.plant, kMicro));
+  return chain;
+}
+
+double max_pole_radius(const Eigen::MatrixXd& a_delta) {
   double radius = 0.0;
-  for (Complex p : delta_poles(interconnect(chain, true).a_delta))
-    radius = std::max(radius, std::abs(p));
+  for (Complex p : delta_poles(a_delta)) radius = std::max(radius, std::abs(p));
   return radius;
+}
+
+// Largest closed-loop pole radius of the unquantized loop (exact δ-form sections).
+double designed_closed_loop_radius(const RealizationInput& in,
+                                   const std::array<BlockPlan, 5>& plans) {
+  return max_pole_radius(interconnect(exact_loop_chain(in, plans), true).a_delta);
 }
 
 // Scaling rule (b): ||T_n||_1 from a perturbation n added to the measurement (µm) to every
@@ -209,21 +220,10 @@ double designed_closed_loop_radius(const RealizationInput& in,
 // until the slowest mode has decayed by e^-40). +inf for every node if the loop is unstable.
 std::array<std::vector<double>, 2> closed_loop_measurement_l1(
     const RealizationInput& in, const std::array<BlockPlan, 5>& plans) {
-  std::vector<DeltaElement> chain;
-  for (std::size_t b = 0; b < 2; ++b) {
-    for (const SectionPlan& s : plans[b].sections) {
-      const bool first_order =
-          s.poles.size() <= 1 && s.zeros.size() + static_cast<std::size_t>(s.delays) <= 1;
-      chain.push_back(section_state_space(
-          section_coefficients(s, first_order ? SectionKind::kDelta1 : SectionKind::kDelta2)));
-    }
-  }
-  const std::size_t nodes = chain.size();
-  for (int d = 0; d < in.computation_delay_samples; ++d) chain.push_back(delay_element());
-  chain.push_back(from_state_space(in.plant, kMicro));
+  const std::vector<DeltaElement> chain = exact_loop_chain(in, plans);
+  const std::size_t nodes = plans[0].sections.size() + plans[1].sections.size();
   const DeltaLoop loop = interconnect(chain, true);
-  double radius = 0.0;
-  for (Complex p : delta_poles(loop.a_delta)) radius = std::max(radius, std::abs(p));
+  const double radius = max_pole_radius(loop.a_delta);
   std::array<std::vector<double>, 2> out;
   out[0].assign(plans[0].sections.size(), std::numeric_limits<double>::infinity());
   out[1].assign(plans[1].sections.size(), std::numeric_limits<double>::infinity());
@@ -299,9 +299,7 @@ void verify_format(ControllerRealization& out, const RealizationOptions& o, Form
   for (int d = 0; d < in.computation_delay_samples; ++d) chain.push_back(delay_element());
   chain.push_back(from_state_space(in.plant, kMicro));
   const DeltaLoop loop = interconnect(chain, true);
-  const std::vector<Complex> poles = delta_poles(loop.a_delta);
-  for (Complex p : poles)
-    v.closed_loop_max_radius = std::max(v.closed_loop_max_radius, std::abs(p));
+  v.closed_loop_max_radius = std::max(v.closed_loop_max_radius, max_pole_radius(loop.a_delta));
   v.stable = v.closed_loop_max_radius < 1.0;
   v.slowest_time_constant_s = v.stable
                                   ? -1.0 / (in.sample_rate_hz * std::log(v.closed_loop_max_radius))

@@ -100,6 +100,16 @@ Complex factor_at(Complex root, double omega) {
   return (Complex(1.0, 0.0) - root) + root * one_minus_e;
 }
 
+// k·Π(1 − q z^-1)/Π(1 − p z^-1)·z^-d at z = e^{jω}: the form both SectionPlan and CleanZpk hold.
+Complex evaluate_roots(double gain, const std::vector<Complex>& zeros,
+                       const std::vector<Complex>& poles, int delays, double omega) {
+  Complex h(gain, 0.0);
+  for (Complex q : zeros) h *= factor_at(q, omega);
+  for (Complex p : poles) h /= factor_at(p, omega);
+  if (delays != 0) h *= std::polar(1.0, -omega * delays);
+  return h;
+}
+
 }  // namespace
 
 CleanZpk clean_zpk(const lti::ZeroPoleGain& zpk, const char* block) {
@@ -327,11 +337,7 @@ double unit_circle_distance(const SectionPlan& section) {
 }
 
 Complex evaluate(const SectionPlan& section, double omega) {
-  Complex h(section.gain, 0.0);
-  for (Complex q : section.zeros) h *= factor_at(q, omega);
-  for (Complex p : section.poles) h /= factor_at(p, omega);
-  if (section.delays != 0) h *= std::polar(1.0, -omega * section.delays);
-  return h;
+  return evaluate_roots(section.gain, section.zeros, section.poles, section.delays, omega);
 }
 
 Complex evaluate(const BlockPlan& plan, double omega) {
@@ -341,11 +347,7 @@ Complex evaluate(const BlockPlan& plan, double omega) {
 }
 
 Complex evaluate(const CleanZpk& zpk, double omega) {
-  Complex h(zpk.gain, 0.0);
-  for (Complex q : zpk.zeros) h *= factor_at(q, omega);
-  for (Complex p : zpk.poles) h /= factor_at(p, omega);
-  if (zpk.delay != 0) h *= std::polar(1.0, -omega * zpk.delay);
-  return h;
+  return evaluate_roots(zpk.gain, zpk.zeros, zpk.poles, zpk.delay, omega);
 }
 
 }  // namespace nanoservo::design::realize
