@@ -40,13 +40,12 @@ struct FormatTraits<Q31> {
   using Prepared = PreparedSectionQ31;
 };
 
+// What both formats' cascades share: the sections, their configuration and their state.
+// Cascade<Format> adds the format's step.
 template <NumericFormat Format>
-class Cascade;
-
-template <>
-class Cascade<F32> {
+class CascadeSections {
  public:
-  using Coefficients = CascadeCoefficients<SectionF32>;
+  using Coefficients = CascadeCoefficients<typename FormatTraits<Format>::Section>;
 
   // Changes nothing unless every section is valid. Clears the state.
   constexpr QuantizeStatus configure(const Coefficients& c) {
@@ -54,19 +53,30 @@ class Cascade<F32> {
     if (status != QuantizeStatus::kOk) return status;
     count_ = c.section_count;
     for (std::size_t i = 0; i < kMaxSections; ++i) {
-      sections_[i] = i < count_ ? prepare(c.sections[i]) : PreparedSectionF32{};
+      sections_[i] = i < count_ ? prepare(c.sections[i]) : Prepared{};
     }
     return QuantizeStatus::kOk;
   }
 
   constexpr void reset() {
-    for (auto& s : sections_) {
-      s.s1 = 0.0F;
-      s.s2 = 0.0F;
-      s.r1 = 0.0F;
-    }
+    for (auto& s : sections_) clear_state(s);
   }
 
+  constexpr std::size_t section_count() const { return count_; }
+
+ protected:
+  using Prepared = typename FormatTraits<Format>::Prepared;
+
+  std::size_t count_ = 0;
+  std::array<Prepared, kMaxSections> sections_{};
+};
+
+template <NumericFormat Format>
+class Cascade;
+
+template <>
+class Cascade<F32> : public CascadeSections<F32> {
+ public:
   // Always inlined: the step calls four cascades, and a call costs as much as a section's
   // loop overhead on the MCU at -Os.
   [[gnu::always_inline]] inline float step(float x) {
@@ -74,36 +84,11 @@ class Cascade<F32> {
     for (PreparedSectionF32* s = sections_.data(); s != end; ++s) x = step_section(*s, x);
     return x;
   }
-
-  constexpr std::size_t section_count() const { return count_; }
-
- private:
-  std::size_t count_ = 0;
-  std::array<PreparedSectionF32, kMaxSections> sections_{};
 };
 
 template <>
-class Cascade<Q31> {
+class Cascade<Q31> : public CascadeSections<Q31> {
  public:
-  using Coefficients = CascadeCoefficients<SectionQ31>;
-
-  // Changes nothing unless every section is valid. Clears the state.
-  constexpr QuantizeStatus configure(const Coefficients& c) {
-    const QuantizeStatus status = validate(c);
-    if (status != QuantizeStatus::kOk) return status;
-    count_ = c.section_count;
-    for (std::size_t i = 0; i < kMaxSections; ++i) {
-      sections_[i] = i < count_ ? prepare(c.sections[i]) : PreparedSectionQ31{};
-    }
-    return QuantizeStatus::kOk;
-  }
-
-  constexpr void reset() {
-    for (auto& s : sections_) {
-      clear_state(s);
-    }
-  }
-
   // Each internal clamp (section output or δ state) adds one to `saturations`.
   std::int32_t step(std::int32_t x, std::uint32_t& saturations) {
     if constexpr (kHostWideWords) {
@@ -118,12 +103,6 @@ class Cascade<Q31> {
       return x;
     }
   }
-
-  constexpr std::size_t section_count() const { return count_; }
-
- private:
-  std::size_t count_ = 0;
-  std::array<PreparedSectionQ31, kMaxSections> sections_{};
 };
 
 }  // namespace nanoservo::numeric

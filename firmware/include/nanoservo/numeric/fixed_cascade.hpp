@@ -37,15 +37,7 @@ class FixedCascade {
   }
 
   constexpr void reset() {
-    for (auto& s : sections_) {
-      if constexpr (std::same_as<Format, F32>) {
-        s.s1 = 0.0F;
-        s.s2 = 0.0F;
-        s.r1 = 0.0F;
-      } else {
-        clear_state(s);
-      }
-    }
+    for (auto& s : sections_) clear_state(s);
   }
 
   [[gnu::always_inline]] inline float step(float x) requires std::same_as<Format, F32> {

@@ -82,6 +82,13 @@ constexpr PreparedSectionF32 prepare(const SectionF32& s) {
   return p;
 }
 
+// The zero state, as after prepare.
+constexpr void clear_state(PreparedSectionF32& s) {
+  s.s1 = 0.0F;
+  s.s2 = 0.0F;
+  s.r1 = 0.0F;
+}
+
 // The two values of g as two code paths, selected by the section kind (a coefficient, never
 // data). Each path performs exactly the operations of the uniform recursion above with its g
 // substituted (g*s = 0 or s exactly), so the results are bit-identical to it; the biquad path
