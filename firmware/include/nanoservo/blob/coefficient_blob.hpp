@@ -9,6 +9,7 @@
 // floats, sigma1 < sigma2, sample rate, Q31 full scales. It reports the first problem with its
 // location, and it writes the decoded controllers only into the caller's staging object;
 // CoefficientStore keeps the active set untouched unless the whole blob is valid.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -214,6 +215,27 @@ constexpr bool valid_kind(std::uint8_t kind) {
   return kind <= static_cast<std::uint8_t>(SectionKind::kDelta2);
 }
 
+// The checks both formats end with: a kDelta1 section uses c0..c2 only, so c3 and c4 (their
+// leading words, at start + 1 + 4·i) must be zero, and the kernel must accept the section.
+template <class Section, class Word>
+constexpr BlobError check_delta1_and_kernel(const Section& section,
+                                            const std::array<Word, kSectionCoefficients>& words,
+                                            std::size_t start, BlobLocation& where) {
+  if (section.kind == SectionKind::kDelta1) {
+    for (std::size_t i = 3; i < kSectionCoefficients; ++i) {
+      where.coefficient = static_cast<std::int8_t>(i);
+      where.offset = start + 1 + 4 * i;
+      if (words[i] != Word{0}) return BlobError::kUnusedCoefficientSet;
+    }
+  }
+  where.coefficient = -1;
+  where.offset = start;
+  if (numeric::validate(section) != numeric::QuantizeStatus::kOk) {
+    return BlobError::kKernelRejected;
+  }
+  return BlobError::kOk;
+}
+
 // Reads one section into `section` (may be a scratch object) and validates it.
 constexpr BlobError read_section(ByteReader& in, SectionF32& section, BlobLocation& where) {
   const std::size_t start = in.offset();
@@ -228,19 +250,7 @@ constexpr BlobError read_section(ByteReader& in, SectionF32& section, BlobLocati
     where.offset = start + 1 + 4 * i;
     if (!is_finite(section.c[i])) return BlobError::kNonFiniteFloat;
   }
-  if (section.kind == SectionKind::kDelta1) {
-    for (std::size_t i = 3; i < kSectionCoefficients; ++i) {
-      where.coefficient = static_cast<std::int8_t>(i);
-      where.offset = start + 1 + 4 * i;
-      if (section.c[i] != 0.0F) return BlobError::kUnusedCoefficientSet;
-    }
-  }
-  where.coefficient = -1;
-  where.offset = start;
-  if (numeric::validate(section) != numeric::QuantizeStatus::kOk) {
-    return BlobError::kKernelRejected;
-  }
-  return BlobError::kOk;
+  return check_delta1_and_kernel(section, section.c, start, where);
 }
 
 constexpr BlobError read_section(ByteReader& in, SectionQ31& section, BlobLocation& where) {
@@ -265,20 +275,7 @@ constexpr BlobError read_section(ByteReader& in, SectionQ31& section, BlobLocati
       return BlobError::kExponentOutOfRange;
     }
   }
-  if (section.kind == SectionKind::kDelta1) {
-    for (std::size_t i = 3; i < kSectionCoefficients; ++i) {
-      where.coefficient = static_cast<std::int8_t>(i);
-      where.offset = start + 1 + 4 * i;
-      if (section.mantissa[i] != 0) return BlobError::kUnusedCoefficientSet;
-    }
-  }
-  where.coefficient = -1;
-  where.offset = start;
-  if (numeric::validate(section) != numeric::QuantizeStatus::kOk) {
-    return BlobError::kKernelRejected;
-  }
-  where.coefficient = -1;
-  return BlobError::kOk;
+  return check_delta1_and_kernel(section, section.mantissa, start, where);
 }
 
 template <class Section>
