@@ -21,27 +21,11 @@ void SysTick_Handler() {
 }
 
 namespace {
-constexpr std::size_t kVectors = 15 + nanoservo::hal::stm32g4::kInterruptCount;
+constexpr std::size_t kInterrupts = nanoservo::hal::stm32g4::kInterruptCount;
+using VectorTable = nanoservo::board::VectorTable<kInterrupts>;
 
-struct VectorTable {
-  std::uint32_t* initial_stack;
-  std::array<ExceptionHandler, kVectors> handlers;
-};
-
-constexpr std::array<ExceptionHandler, kVectors> make_handlers() {
-  std::array<ExceptionHandler, kVectors> h{};
-  for (auto& entry : h) entry = Default_Handler;
-  h[0] = Reset_Handler;
-  h[1] = NMI_Handler;
-  h[2] = HardFault_Handler;
-  h[3] = MemManage_Handler;
-  h[4] = BusFault_Handler;
-  h[5] = UsageFault_Handler;
-  h[6] = h[7] = h[8] = h[9] = nullptr;
-  h[10] = SVC_Handler;
-  h[12] = nullptr;
-  h[13] = PendSV_Handler;
-  h[14] = SysTick_Handler;
+constexpr std::array<ExceptionHandler, 15 + kInterrupts> make_handlers() {
+  auto h = nanoservo::board::core_exception_handlers<kInterrupts>();
   h[15 + nanoservo::hal::stm32g4::kIrqTim6Dac] = TIM6_DAC_IRQHandler;
   return h;
 }
