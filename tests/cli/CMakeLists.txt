@@ -51,3 +51,17 @@ if(TARGET nanoservo_sim_command)
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sim-all -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_all_report.cmake)
 endif()
+
+# The other tool binaries built from tools/ take the same contract for their own arguments.
+function(nanoservo_tool_bad_input_test tool name expected)
+  add_test(NAME cli.bad_input.${name}
+    COMMAND ${expect} $<TARGET_FILE:${tool}> "${expected}" ${out}/${name} -- ${ARGN})
+endfunction()
+
+if(TARGET sim_loop_profile)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_unknown_what "q31-robustt"
+    q31-robustt 10)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_short_what "'q3'" q3 10)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_bad_count "'10k'" q31-robust-fixed 10k)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_zero_count "'0'" plant 0)
+endif()
