@@ -44,6 +44,15 @@ if(TARGET nanoservo_bench_target)
   nanoservo_bad_input(bench_unknown_flag "--frobnicate" bench --frobnicate --out OUT)
   nanoservo_bad_input(bench_missing_image "no-such-image.elf"
     bench --m4f-image ${fixtures}/no-such-image.elf --skip-host --out OUT)
+  # The message names the flag the user typed (it once said --cortex-m3-image).
+  nanoservo_bad_input(bench_missing_m3_image "--m3-image ${fixtures}/no-such-image.elf"
+    bench --m3-image ${fixtures}/no-such-image.elf --skip-host --out OUT)
+  # NaN passes every comparison: each number is checked as positive and finite.
+  nanoservo_bad_input(bench_nan_loop_rate "--loop-rate nan" bench --loop-rate nan --skip-host --out OUT)
+  nanoservo_bad_input(bench_infinite_clock "--clocks inf" bench --clocks 170 inf --skip-host --out OUT)
+  nanoservo_bad_input(bench_negative_host_time "--host-min-time"
+    bench --host-min-time -0.5 --out OUT)
+  nanoservo_bad_input(bench_wait_states "--flash-wait-states" bench --flash-wait-states 16 --skip-host --out OUT)
 endif()
 
 if(TARGET nanoservo_sim_command)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -58,18 +59,30 @@ std::string fixed(double v, int digits) {
 }
 
 void run(const Options& o) {
-  if (o.loop_rate_hz <= 0.0) throw UserError("--loop-rate: must be positive");
+  // !(x > 0) and isfinite also refuse NaN, which every comparison lets through.
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(o.loop_rate_hz)) {
+    throw UserError("--loop-rate " + fixed(o.loop_rate_hz, 1) + ": must be positive (Hz)");
+  }
   if (o.refill_cycles < 1 || o.refill_cycles > 3)
     throw UserError("--refill-cycles: the TRM range is 1..3");
+  if (o.flash_wait_states > 15)
+    throw UserError("--flash-wait-states: FLASH_ACR LATENCY holds 0..15");
   for (double c : o.clocks_mhz)
-    if (!(c > 0.0)) throw UserError("--clocks: every clock must be positive (MHz)");
+    if (!positive(c)) throw UserError("--clocks " + fixed(c, 1) + ": must be positive (MHz)");
+  if (!o.skip_host && !positive(o.host_min_time_s)) {
+    throw UserError("--host-min-time " + fixed(o.host_min_time_s, 3) + ": must be positive (s)");
+  }
   StagedOutputDir out(o.out);
   const bt::Tools tools{o.qemu, o.nm, o.objdump};
 
+  const std::vector<bt::ImageSpec> specs{
+      {"cortex-m4f", "mps2-an386", bt::Core::kCortexM4, o.m4f_image, "--m4f-image"},
+      {"cortex-m3", "mps2-an385", bt::Core::kCortexM3, o.m3_image, "--m3-image"}};
+  // Both images are checked before either runs, so a missing one fails at once.
+  for (const auto& spec : specs) bt::require_image(spec);
   std::vector<bt::ImageResult> images;
-  for (const auto& spec :
-       {bt::ImageSpec{"cortex-m4f", "mps2-an386", bt::Core::kCortexM4, o.m4f_image},
-        bt::ImageSpec{"cortex-m3", "mps2-an385", bt::Core::kCortexM3, o.m3_image}}) {
+  for (const auto& spec : specs) {
     const bt::CycleModel fast{spec.core, o.refill_cycles, 0};
     const bt::CycleModel miss{spec.core, o.refill_cycles, o.flash_wait_states};
     images.push_back(bt::run_image(spec, tools, fast, miss, out.staging()));

@@ -68,12 +68,17 @@ std::uint32_t code_bytes(const std::vector<std::uint32_t>& pcs,
 
 }  // namespace
 
+void require_image(const ImageSpec& spec) {
+  if (!fs::is_regular_file(spec.elf)) {
+    throw cli::UserError(spec.option + " " + spec.elf.string() +
+                         ": no such file (the host build makes the " + spec.target +
+                         " image when arm-none-eabi-g++ is installed: tools/bench/target)");
+  }
+}
+
 ImageResult run_image(const ImageSpec& spec, const Tools& tools, const CycleModel& fast,
                       const CycleModel& flash_miss, const fs::path& scratch) {
-  if (!fs::exists(spec.elf)) {
-    throw cli::UserError("--" + spec.target + "-image " + spec.elf.string() +
-                         ": no such file (build the cross images first: see tools/bench/target)");
-  }
+  require_image(spec);
   ImageResult result;
   result.spec = spec;
 

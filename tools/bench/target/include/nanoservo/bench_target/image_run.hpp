@@ -23,6 +23,7 @@ struct ImageSpec {
   std::string machine;  // "mps2-an386" or "mps2-an385"
   Core core = Core::kCortexM4;
   std::filesystem::path elf;
+  std::string option;  // the command-line flag that chose elf, for error messages
 };
 
 // One measured region, labelled from the console line the image printed for it.
@@ -48,6 +49,9 @@ struct ImageResult {
   std::uint64_t calibration_instructions = 0;
   std::set<std::string> unknown_mnemonics;
 };
+
+// Throws cli::UserError naming spec.option when spec.elf is not a file.
+void require_image(const ImageSpec& spec);
 
 // Throws cli::UserError (missing image or tool) or std::runtime_error (the run failed).
 ImageResult run_image(const ImageSpec& spec, const Tools& tools, const CycleModel& fast,
