@@ -25,6 +25,8 @@ if(TARGET nanoservo_design_cli)
     design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --frobnicate --out OUT)
   nanoservo_bad_input(design_missing_file "no-such-design.toml"
     design ${fixtures}/no-such-design.toml --out OUT)
+  # A directory opens as an empty stream: it must not read as a file with no tables.
+  nanoservo_bad_input(design_directory "is a directory" design ${fixtures} --out OUT)
   nanoservo_bad_input(design_malformed_toml "malformed.toml" design ${fixtures}/malformed.toml --out OUT)
   nanoservo_bad_input(design_negative_rate "rate_hz" design ${fixtures}/negative-rate.toml --out OUT)
   nanoservo_bad_input(design_sigma_order "sigma" design ${fixtures}/sigma-order.toml --out OUT)

@@ -24,7 +24,7 @@ struct DesignOptions {
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  if (!out) throw UserError("cannot write " + path.string());
 }
 
 void run(const DesignOptions& options) {
@@ -52,7 +52,7 @@ void run(const DesignOptions& options) {
     std::ofstream bin(out.path("controller.bin"), std::ios::binary);
     bin.write(reinterpret_cast<const char*>(blob.data()),
               static_cast<std::streamsize>(blob.size()));
-    if (!bin) throw std::runtime_error("cannot write controller.bin");
+    if (!bin) throw UserError("cannot write " + out.path("controller.bin").string());
   }
   if (options.plots) {
     progress("plots (gnuplot)");
@@ -84,10 +84,11 @@ void add_design_command(CLI::App& app) {
       "Validates the file, builds the internal-model units, checks the paper's printed K,\n"
       "designs the antiwindup filters (Popov, f(gamma, beta)), synthesizes the H-infinity\n"
       "stabilizer (or, if that fails in the discrete loop, falls back to the paper-shape K and\n"
-      "says so), analyzes the 20 kHz loop with ZOH plant and computation delay, certifies\n"
-      "robustness over the load/resonance set, realizes and quantizes the sections (float32,\n"
-      "Q31) and re-verifies them. Writes DIR/design.json, DIR/controller.hpp,\n"
-      "DIR/controller.bin and PNG plots. On any error nothing is written and the exit code is 2.");
+      "says so), analyzes the discrete loop at the file's sample rate with the ZOH plant and\n"
+      "the computation delay, certifies robustness over the load/resonance set, realizes and\n"
+      "quantizes the sections (float32, Q31) and re-verifies them. Writes DIR/design.json,\n"
+      "DIR/controller.hpp, DIR/controller.bin and PNG plots. On any error nothing is written\n"
+      "and the exit code is 2.");
   cmd->add_option("file", options->file, "design file, e.g. tools/designs/paper-50hz.toml")
       ->required();
   cmd->add_option("--out", options->out, "output directory (created or replaced as a whole)")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -343,6 +344,10 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
 }
 
 DesignSpec parse_design_file(const std::filesystem::path& file) {
+  // A directory opens as an empty stream on Linux and would read as a file with no tables.
+  if (std::filesystem::is_directory(file)) {
+    throw DesignInputError(file.string() + ": is a directory, not a design file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw DesignInputError(file.string() + ": cannot open design file");
   std::ostringstream text;
