@@ -20,7 +20,18 @@ endmacro()
 nanoservo_bad_input(unknown_subcommand "frobnicate" frobnicate)
 nanoservo_bad_input(unknown_top_flag "--frobnicate" --frobnicate)
 
+# Parse errors (CLI11's own codes 105-109) leave with the bad-input code 2, like every other
+# rejected input.
+function(nanoservo_bad_input_status_test name expected)
+  add_test(NAME cli.bad_input.${name}
+    COMMAND ${CMAKE_COMMAND} -E env EXPECT_STATUS=2
+            ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name} -- ${ARGN})
+endfunction()
+nanoservo_bad_input_status_test(unknown_flag_exits_2 "--frobnicate" --frobnicate)
+
 if(TARGET nanoservo_design_cli)
+  nanoservo_bad_input_status_test(design_missing_out_exits_2 "--out"
+    design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml)
   nanoservo_bad_input(design_unknown_flag "--frobnicate"
     design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --frobnicate --out OUT)
   nanoservo_bad_input(design_missing_file "no-such-design.toml"

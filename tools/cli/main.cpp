@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    // CLI11 prints the message (or the help) and has its own codes (105, 106, ...); every
+    // error leaves with the one bad-input code, 2, as the subcommands' --help says.
+    return app.exit(error) == 0 ? 0 : 2;
   } catch (const nanoservo::cli::UserError& error) {
     std::fprintf(stderr, "nanoservo: error: %s\n", error.what());
     return 2;
