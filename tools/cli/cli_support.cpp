@@ -1,8 +1,6 @@
 #include "cli_support.hpp"
 
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <system_error>
 
 namespace nanoservo::cli {
@@ -42,14 +40,6 @@ void StagedOutputDir::commit() {
   }
   fs::remove_all(staging_);
   committed_ = true;
-}
-
-std::string read_text_file(const fs::path& file, const std::string& what) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw UserError(what + " " + file.string() + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 }  // namespace nanoservo::cli

@@ -35,7 +35,4 @@ class StagedOutputDir {
   bool committed_ = false;
 };
 
-// Reads a whole text file or throws UserError naming it.
-std::string read_text_file(const std::filesystem::path& file, const std::string& what);
-
 }  // namespace nanoservo::cli

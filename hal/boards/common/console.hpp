@@ -1,7 +1,7 @@
 #pragma once
 // Minimal text output over the board console, without printf (which would pull in newlib's
-// heap-using stdio). Floats are printed as their exact bit pattern where results are compared
-// bit for bit, and in fixed-point decimal where a person reads them.
+// heap-using stdio). Where results are compared bit for bit the caller prints a float's bit
+// pattern with print_hex; print_fixed writes decimal where a person reads them.
 #include <cstdint>
 #include <cstring>
 
@@ -42,12 +42,6 @@ inline void print_hex(std::uint32_t value) {
     value >>= 4U;
   }
   console_write(out, 8);
-}
-
-inline void print_float_bits(float value) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  print_hex(bits);
 }
 
 // value with `decimals` fractional digits (|value| < 9.2e18 / 10^decimals).

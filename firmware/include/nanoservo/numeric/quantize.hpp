@@ -10,13 +10,13 @@
 // mantissa of a1 is a1 itself, not -a1 as in CMSIS; the kernel subtracts.
 //
 //   kBiquad  one common exponent = CMSIS postShift, the smallest e in [0, kBiquadMaxPostShift]
-//            for which all five mantissas round into range. The kernel (biquad_q31.hpp) sums
+//            for which all five mantissas round into range. The kernel (section_q31.hpp) sums
 //            products in a 64-bit accumulator whose unit is 2^(postShift - 60), so a1 ≈ -2
 //            needs postShift = 1 exactly as in CMSIS.
 //   kDelta1  per-coefficient exponents, each the smallest e in [kDeltaMinExponent,
 //   kDelta2  kDeltaMaxExponent] that holds the value: |mantissa| lands in [2^30, 2^31) whenever
 //            the value is not below 2^(kDeltaMinExponent - 1), so c0 = 2.5e-7 (e = -21) keeps
-//            31 significant bits. The kernel (delta_q31.hpp) keeps its state in 64-bit words
+//            31 significant bits. The kernel (section_q31.hpp) keeps its state in 64-bit words
 //            with unit 2^-58 and shifts every product right by a per-coefficient amount derived
 //            from the exponent (never left), so |value| < 2^kDeltaMaxExponent = 4 is a hard
 //            limit of the δ formats.

@@ -18,6 +18,8 @@ enum class FaultCode : std::uint8_t {
 
 inline constexpr std::uint8_t kFaultCodeCount = 8;
 
+// One bit per code in the supervisor's 16-bit fault mask (and the telemetry's).
+static_assert(kFaultCodeCount <= 16, "fault_bit() needs a wider mask");
 constexpr std::uint16_t fault_bit(FaultCode code) {
   return static_cast<std::uint16_t>(1U << static_cast<unsigned>(code));
 }
