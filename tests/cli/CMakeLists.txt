@@ -20,11 +20,24 @@ endmacro()
 nanoservo_bad_input(unknown_subcommand "frobnicate" frobnicate)
 nanoservo_bad_input(unknown_top_flag "--frobnicate" --frobnicate)
 
+# Parse errors (CLI11's own codes 105-109) leave with the bad-input code 2, like every other
+# rejected input.
+function(nanoservo_bad_input_status_test name expected)
+  add_test(NAME cli.bad_input.${name}
+    COMMAND ${CMAKE_COMMAND} -E env EXPECT_STATUS=2
+            ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name} -- ${ARGN})
+endfunction()
+nanoservo_bad_input_status_test(unknown_flag_exits_2 "--frobnicate" --frobnicate)
+
 if(TARGET nanoservo_design_cli)
+  nanoservo_bad_input_status_test(design_missing_out_exits_2 "--out"
+    design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml)
   nanoservo_bad_input(design_unknown_flag "--frobnicate"
     design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --frobnicate --out OUT)
   nanoservo_bad_input(design_missing_file "no-such-design.toml"
     design ${fixtures}/no-such-design.toml --out OUT)
+  # A directory opens as an empty stream: it must not read as a file with no tables.
+  nanoservo_bad_input(design_directory "is a directory" design ${fixtures} --out OUT)
   nanoservo_bad_input(design_malformed_toml "malformed.toml" design ${fixtures}/malformed.toml --out OUT)
   nanoservo_bad_input(design_negative_rate "rate_hz" design ${fixtures}/negative-rate.toml --out OUT)
   nanoservo_bad_input(design_sigma_order "sigma" design ${fixtures}/sigma-order.toml --out OUT)
@@ -44,10 +57,33 @@ if(TARGET nanoservo_bench_target)
   nanoservo_bad_input(bench_unknown_flag "--frobnicate" bench --frobnicate --out OUT)
   nanoservo_bad_input(bench_missing_image "no-such-image.elf"
     bench --m4f-image ${fixtures}/no-such-image.elf --skip-host --out OUT)
+  # The message names the flag the user typed (it once said --cortex-m3-image).
+  nanoservo_bad_input(bench_missing_m3_image "--m3-image ${fixtures}/no-such-image.elf"
+    bench --m3-image ${fixtures}/no-such-image.elf --skip-host --out OUT)
+  # NaN passes every comparison: each number is checked as positive and finite.
+  nanoservo_bad_input(bench_nan_loop_rate "--loop-rate nan" bench --loop-rate nan --skip-host --out OUT)
+  nanoservo_bad_input(bench_infinite_clock "--clocks inf" bench --clocks 170 inf --skip-host --out OUT)
+  nanoservo_bad_input(bench_negative_host_time "--host-min-time"
+    bench --host-min-time -0.5 --out OUT)
+  nanoservo_bad_input(bench_wait_states "--flash-wait-states" bench --flash-wait-states 16 --skip-host --out OUT)
 endif()
 
 if(TARGET nanoservo_sim_command)
   add_test(NAME cli.sim_all_writes_report
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sim-all -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_all_report.cmake)
+endif()
+
+# The other tool binaries built from tools/ take the same contract for their own arguments.
+function(nanoservo_tool_bad_input_test tool name expected)
+  add_test(NAME cli.bad_input.${name}
+    COMMAND ${expect} $<TARGET_FILE:${tool}> "${expected}" ${out}/${name} -- ${ARGN})
+endfunction()
+
+if(TARGET sim_loop_profile)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_unknown_what "q31-robustt"
+    q31-robustt 10)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_short_what "'q3'" q3 10)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_bad_count "'10k'" q31-robust-fixed 10k)
+  nanoservo_tool_bad_input_test(sim_loop_profile profile_zero_count "'0'" plant 0)
 endif()
