@@ -41,6 +41,9 @@ if(TARGET nanoservo_design_cli)
   nanoservo_bad_input(design_malformed_toml "malformed.toml" design ${fixtures}/malformed.toml --out OUT)
   nanoservo_bad_input(design_negative_rate "rate_hz" design ${fixtures}/negative-rate.toml --out OUT)
   nanoservo_bad_input(design_sigma_order "sigma" design ${fixtures}/sigma-order.toml --out OUT)
+  # An --out below a file is refused up front, before the design's progress lines.
+  nanoservo_bad_input(design_out_below_a_file "malformed.toml is not a directory"
+    design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --out ${fixtures}/malformed.toml/sub)
 endif()
 
 if(TARGET nanoservo_sim_command)

@@ -1,10 +1,27 @@
 #include "cli_support.hpp"
 
+#include <unistd.h>
+
 #include <random>
 #include <system_error>
 
 namespace nanoservo::cli {
 namespace fs = std::filesystem;
+
+void check_output_target(const fs::path& target) {
+  if (target.empty()) throw UserError("--out: an output directory is required");
+  if (fs::exists(target) && !fs::is_directory(target)) {
+    throw UserError("--out " + target.string() + ": exists and is not a directory");
+  }
+  fs::path ancestor = fs::absolute(target).parent_path();
+  while (!fs::exists(ancestor) && ancestor.has_relative_path()) ancestor = ancestor.parent_path();
+  if (!fs::is_directory(ancestor)) {
+    throw UserError("--out " + target.string() + ": " + ancestor.string() + " is not a directory");
+  }
+  if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
+    throw UserError("--out " + target.string() + ": cannot write in " + ancestor.string());
+  }
+}
 
 StagedOutputDir::StagedOutputDir(fs::path target) : target_(std::move(target)) {
   if (target_.empty()) throw UserError("--out: an output directory is required");
@@ -28,7 +45,9 @@ StagedOutputDir::~StagedOutputDir() {
   }
 }
 
-fs::path StagedOutputDir::path(const std::string& name) const { return staging_ / name; }
+fs::path StagedOutputDir::path(const std::string& name) const {
+  return staging_ / name;
+}
 
 void StagedOutputDir::commit() {
   fs::create_directories(target_);

@@ -13,6 +13,11 @@ class UserError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Refuses, before any work, an output directory that StagedOutputDir could not create: the
+// target exists as a file, or its nearest existing ancestor is a file or not writable. Creates
+// nothing, so a job that fails its input checks afterwards still leaves no trace.
+void check_output_target(const std::filesystem::path& target);
+
 // Files are written into a hidden staging directory beside the target and moved into place by
 // commit(). If the job throws, the destructor removes the staging directory, so a failed run
 // leaves DIR as it was.

@@ -32,6 +32,8 @@ void run(const DesignOptions& options) {
   const auto progress = [&](const std::string& line) {
     if (!options.quiet) std::fprintf(stderr, "design: %s\n", line.c_str());
   };
+  // The design takes about a second: an --out that cannot be written is refused before it.
+  check_output_target(options.out);
   model::DesignResult result;
   try {
     const model::DesignSpec spec = model::parse_design_file(options.file);
