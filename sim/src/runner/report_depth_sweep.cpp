@@ -26,6 +26,13 @@ std::string volts(double v) {
   return fixed(v, 2) + " V";
 }
 
+// "2", "0.5": a time as the scenario file gives it.
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
 std::string micrometres(double nm) {
   return fixed(nm * 1e-3, 2) + " µm";
 }
@@ -196,10 +203,10 @@ std::string mode_color(const std::string& aw) {
 }
 
 void write_depth_figure(const DepthSweep& sweep, const std::filesystem::path& png) {
-  plot::Figure modes = depth_figure(
-      "table2-saturation: e_m against σ2, 2 s runs (red: 20 µm limit; gray: scenario σ2; orange: "
-      "crest demand)",
-      sweep);
+  plot::Figure modes = depth_figure(kScenario + ": e_m against σ2, " + seconds(sweep.duration_s) +
+                                        " s runs (red: 20 µm limit; gray: scenario σ2; orange: "
+                                        "crest demand)",
+                                    sweep);
   plot::Figure widened = depth_figure(
       "none f32 with the supervisor's jump/travel limits widened, beside the shipped supervisor",
       sweep);
@@ -337,6 +344,11 @@ DepthSweep run_depth_sweep(const DepthRunObserver& observer) {
   DepthSweep sweep;
   sweep.controller = base.controller;
   sweep.scenario_sigma2_v = base.actuator.sigma2_v;
+  sweep.stage_preset = base.stage.preset;
+  sweep.interference = base.interference.enabled;
+  sweep.duration_s = base.duration_s;
+  sweep.t0_s = base.t0_s;
+  sweep.tf_s = base.tf_s;
   sweep.grid = depth_grid(base.actuator.sigma2_v);
   {
     Scenario unsaturated = base;
@@ -368,9 +380,11 @@ std::string depth_sweep_markdown(const DepthSweep& sweep, const std::string& fig
      << " in 0.01 V steps (" << sweep.grid.size()
      << " points, the scenario's σ2 = " << volts(sweep.scenario_sigma2_v)
      << " among them), every antiwindup mode in f32 and Q31, controller " << sweep.controller
-     << " (generated), paper stage, no interference, 2 s runs with the window 1–2 s. The crest "
-        "demand, the largest command of the same run without saturation (σ2 at the DAC's top, "
-        "robust, f32), is "
+     << " (generated), " << sweep.stage_preset << " stage, " << (sweep.interference ? "with" : "no")
+     << " interference, " << seconds(sweep.duration_s) << " s runs with the window "
+     << seconds(sweep.t0_s) << "–" << seconds(sweep.t0_s + sweep.tf_s)
+     << " s. The crest demand, the largest command of the same run without saturation (σ2 at the "
+        "DAC's top, robust, f32), is "
      << fixed(sweep.crest_demand_v, 3) << " V; the scenario's σ2 is "
      << fixed(100.0 * (1.0 - sweep.scenario_sigma2_v / sweep.crest_demand_v), 1)
      << " % below it. A run is *bounded* when it neither diverges (|e| > 20 µm after t0, or the "

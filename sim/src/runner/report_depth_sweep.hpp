@@ -80,6 +80,12 @@ using DepthRunObserver =
 struct DepthSweep {
   std::string controller;
   double scenario_sigma2_v = 0.0;
+  // What every run of the sweep shares with the scenario (the section states it from these).
+  std::string stage_preset;
+  bool interference = false;
+  double duration_s = 0.0;
+  double t0_s = 0.0;
+  double tf_s = 0.0;
   // The largest command of the scenario's run without saturation (σ2 at the DAC's top, robust,
   // f32): what the 100 µm crest needs.
   double crest_demand_v = 0.0;
