@@ -163,6 +163,12 @@ TEST(FormatRule, SectionCountsPairsAndGivesTheEvidenceOfEachMiss) {
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("| d |"), std::string::npos) << md;
+  // sim/README.md's measurement of table1-5hz is cited only when a table1-5hz index missed.
+  EXPECT_EQ(md.find("For table1-5hz"), std::string::npos) << md;
+  runs[{"table1-5hz", "nominal", "robust", "f32", "paper"}] = f;
+  runs[{"table1-5hz", "nominal", "robust", "q31", "paper"}] = q;
+  EXPECT_NE(report::format_rule_markdown(runs).find("For table1-5hz, sim/README.md"),
+            std::string::npos);
 }
 
 TEST(FormatRule, PairsFollowTheCasesNaturalOrder) {

@@ -170,6 +170,7 @@ std::string format_rule_markdown(const RunTable& runs) {
      << "| scenario | case | aw | stage | f32 e_m | q31 e_m | Δ e_m | e_m | f32 L2 | q31 L2 | Δ L2 "
         "| L2 |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::size_t comparable = 0, met = 0, misses_near_minimum = 0;
+  bool table1_5hz_missed = false;  // sim/README.md measures that scenario's misses
   std::size_t not_comparable = 0;
   std::vector<std::string> misses;
   std::ostringstream evidence;
@@ -193,6 +194,7 @@ std::string format_rule_markdown(const RunTable& runs) {
       if (check.met) continue;
       misses.push_back(pair_name(k) + " " + index + " (" + percent(check.relative) + ")");
       if (near_minimum(*p.f32) && near_minimum(*p.q31)) ++misses_near_minimum;
+      table1_5hz_missed = table1_5hz_missed || k.scenario == "table1-5hz";
       evidence << "- **" << pair_name(k) << ", " << index << "**: q31 " << nm(check.q31_nm)
                << " against f32 " << nm(check.f32_nm) << " (" << percent(check.relative)
                << ", allowed ±" << nm(check.allowed_nm)
@@ -214,11 +216,18 @@ std::string format_rule_markdown(const RunTable& runs) {
           "`clipped_low_samples`, `clipped_high_samples`):\n\n"
        << evidence.str() << "\nIn " << misses_near_minimum << " of the " << misses.size()
        << " misses both formats' largest |e| lies within " << fixed(kClippingBandUm, 1)
-       << " µm of the reference minimum, where the encoder's noise clips the command at σ1 "
-          "(sim/README.md, \"Fig. 12: an ideal sensor; the 1.2 nm encoder clips the 5 Hz "
-          "command at σ1\"). For table1-5hz, sim/README.md (\"table1-5hz: Q31 e_m against f32\") "
-          "measures how far one run resolves the rule: there e_m is one sample of a noise-driven "
-          "extreme (noise seeds, picometre reference changes).\n";
+       << " µm of the reference minimum";
+    if (misses_near_minimum > 0) {
+      md << ", where the encoder's noise clips the command at σ1 (sim/README.md, \"Fig. 12: an "
+            "ideal sensor; the 1.2 nm encoder clips the 5 Hz command at σ1\")";
+    }
+    md << ".";
+    if (table1_5hz_missed) {
+      md << " For table1-5hz, sim/README.md (\"table1-5hz: Q31 e_m against f32\") measures how "
+            "far one run resolves the rule: there e_m is one sample of a noise-driven extreme "
+            "(noise seeds, picometre reference changes).";
+    }
+    md << "\n";
   }
   return md.str();
 }
