@@ -24,10 +24,7 @@ void check_output_target(const fs::path& target) {
 }
 
 StagedOutputDir::StagedOutputDir(fs::path target) : target_(std::move(target)) {
-  if (target_.empty()) throw UserError("--out: an output directory is required");
-  if (fs::exists(target_) && !fs::is_directory(target_)) {
-    throw UserError("--out " + target_.string() + ": exists and is not a directory");
-  }
+  check_output_target(target_);
   const fs::path parent = fs::absolute(target_).parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
