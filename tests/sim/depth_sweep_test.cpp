@@ -81,10 +81,14 @@ std::vector<TraceRow> synthetic_trace(double growth_per_s) {
   return trace;
 }
 
+// The 50 Hz extremes of |e| (t = 0.005 + k / 100 s) fall on the 20 kHz samples, so each half's
+// peak is one of them and the only error is the rounding of sin() and t, about 1e-12 um: far
+// inside the 1e-6 nm and 0.1 nm tolerances below, which still tell a peak one extreme off
+// (1.6 nm away at 4 % per second).
 TEST(DepthSweep, EnvelopeGrowthIsTheSecondHalfPeakAgainstTheFirst) {
   EXPECT_NEAR(envelope_growth_nm(synthetic_trace(0.0), 1.0, 1.0), 0.0, 1e-6);
-  // 4 % per second on 4 um: the second half's peak (t -> 2 s, 4.16 um) against the first
-  // half's (t -> 1.5 s, 4.08 um).
+  // 4 % per second on 4 um: the second half's last extreme (t = 1.995 s, 4.1592 um) against the
+  // first half's (t = 1.495 s, 4.0792 um).
   EXPECT_NEAR(envelope_growth_nm(synthetic_trace(0.04), 1.0, 1.0), 80.0, 0.1);
   // A trace that stops before the second half cannot show growth.
   std::vector<TraceRow> short_trace = synthetic_trace(0.04);
@@ -132,9 +136,8 @@ TEST(DepthSweep, VerdictNamesTheSupervisorFaultAndTheEarlyEnd) {
 // (12.49 um) and from 6.66 V on the supervisor latches "encoder jump" at the first clipped crest
 // (0.2732 s) at every grid point; with the supervisor's limits widened the same loop keeps a
 // non-growing orbit (envelope growth between the window's halves -0.26 % to +0.92 %, at most
-// 8.4 nm) down to 6.48 V
-// (44.5 um) and leaves the position range at the first crest from 6.47 V (by 4 nm there:
-// -10.0038 um; 6.46 V: -10.37 um).
+// 8.4 nm) down to 6.48 V (44.5 um) and leaves the position range at the first crest from
+// 6.47 V (by 4 nm there: -10.0038 um; 6.46 V: -10.37 um).
 TEST(DepthSweep, WithoutAntiwindupTheOnsetIsTheSupervisorStoppingABoundedOrbit) {
   ASSERT_NO_THROW((void)builtin_controller("paper_50hz")) << "paper_50hz is not built in";
   const Scenario base = load_scenario("table2-saturation");
