@@ -129,6 +129,24 @@ TEST(DepthSweep, VerdictNamesTheSupervisorFaultAndTheEarlyEnd) {
   const DepthPoint left = judge_depth_run(6.5, r, true);
   EXPECT_FALSE(left.bounded);
   EXPECT_EQ(left.reason, r.metrics.divergence);
+
+  // A non-finite controller state (found at the run's end, it stops nothing) is no bounded
+  // orbit, with or without the widened limits, whatever else the run did.
+  RunResult nan_state;
+  nan_state.t0_s = 1.0;
+  nan_state.tf_s = 1.0;
+  nan_state.metrics.simulated_s = 2.0;
+  nan_state.metrics.nonfinite = true;
+  nan_state.trace = synthetic_trace(0.0);
+  for (const bool widened : {false, true}) {
+    const DepthPoint p = judge_depth_run(6.6, nan_state, widened);
+    EXPECT_FALSE(p.bounded) << widened;
+    EXPECT_EQ(p.reason, "non-finite controller state") << widened;
+  }
+  // Widened, past the 20 um limit but not out of range: still named as non-finite.
+  nan_state.metrics.diverged = true;
+  nan_state.metrics.divergence = "|e| = 21 um > 20 um at t = 1.0 s";
+  EXPECT_EQ(judge_depth_run(6.6, nan_state, true).reason, "non-finite controller state");
 }
 
 // The sweep's verdicts against direct runs of the scenario at two grid points, on the shipped

@@ -288,13 +288,17 @@ DepthPoint judge_depth_run(double sigma2_v, const RunResult& result, bool widene
   p.sigma2_v = sigma2_v;
   p.e_m_nm = m.e_m_nm;
   p.supervisor_fault = !m.fault.empty();
+  // The non-finite state is found at the run's end and ends nothing: it is named on its own.
+  const char* const kNonfinite = "non-finite controller state";
   if (!widened) {
-    p.bounded = !failed(m);
     if (p.supervisor_fault) {
       p.reason = "supervisor: " + m.fault;
     } else if (m.diverged) {
       p.reason = m.divergence;
+    } else if (m.nonfinite) {
+      p.reason = kNonfinite;
     }
+    p.bounded = p.reason.empty();
     return p;
   }
   // Widened: the run went on past |e| > 20 µm; only leaving the range ends it.
@@ -302,8 +306,10 @@ DepthPoint judge_depth_run(double sigma2_v, const RunResult& result, bool widene
   const double growth_nm = envelope_growth_nm(result.trace, result.t0_s, result.tf_s);
   if (p.supervisor_fault) {
     p.reason = "supervisor: " + m.fault;
-  } else if (ended_early || m.nonfinite) {
+  } else if (ended_early) {
     p.reason = m.divergence;
+  } else if (m.nonfinite) {
+    p.reason = kNonfinite;
   } else if (growth_nm > std::max(kOrbitGrowthTolerance * m.e_m_nm, kOrbitGrowthNoiseNm)) {
     p.reason = "envelope grows by " + fixed(growth_nm, 0) + " nm over the window";
   }
@@ -388,7 +394,8 @@ std::string depth_sweep_markdown(const DepthSweep& sweep, const std::string& fig
      << fixed(sweep.crest_demand_v, 3) << " V; the scenario's σ2 is "
      << fixed(100.0 * (1.0 - sweep.scenario_sigma2_v / sweep.crest_demand_v), 1)
      << " % below it. A run is *bounded* when it neither diverges (|e| > 20 µm after t0, or the "
-        "position outside [−10, 110] µm) nor latches a supervisor fault. The last line repeats "
+        "position outside [−10, 110] µm) nor latches a supervisor fault nor ends with a non-finite "
+        "controller state. The last line repeats "
         "`none` f32 with the supervisor's encoder-jump and travel limits out of reach and the "
         "run going on past |e| > 20 µm: there *bounded* means that the stage stays inside "
         "[−10, 110] µm and that the largest |e| over the window's second half exceeds the first "
