@@ -98,6 +98,7 @@ std::string clipping_cell(const std::map<Key, Entry>& runs, const Key& key) {
 std::string table1_clipping_sentence(const std::map<Key, Entry>& runs,
                                      const std::vector<std::string>& scenarios) {
   std::vector<std::string> clipped;
+  bool clipped_low = false;  // what sim/README.md explains
   for (const std::string& name : scenarios) {
     for (const std::string stage : {"paper", "stress"}) {
       for (const std::string numeric : {"f32", "q31"}) {
@@ -108,6 +109,7 @@ std::string table1_clipping_sentence(const std::map<Key, Entry>& runs,
         if (m.clipped_low_samples + m.clipped_high_samples == 0) continue;
         std::string bounds;
         if (m.clipped_low_samples > 0) {
+          clipped_low = true;
           bounds =
               std::to_string(m.clipped_low_samples) + " below σ1 = " + fixed(st.sigma1_v, 2) + " V";
         }
@@ -127,10 +129,14 @@ std::string table1_clipping_sentence(const std::map<Key, Entry>& runs,
       "\nThe table is the paper's tracking without saturation, but u left [σ1, σ2] in " +
       std::to_string(clipped.size()) + " of its runs: ";
   for (std::size_t i = 0; i < clipped.size(); ++i) out += (i ? "; " : "") + clipped[i];
-  out +=
-      ". Why the encoder's noise clips the command at the reference minimum, and what it does to "
-      "e_m: sim/README.md, \"Fig. 12: an ideal sensor; the 1.2 nm encoder clips the 5 Hz command "
-      "at σ1\" and \"table1-5hz: Q31 e_m against f32\".\n";
+  out += ".";
+  if (clipped_low) {
+    out +=
+        " Why the encoder's noise clips the command at the reference minimum, and what it does to "
+        "e_m: sim/README.md, \"Fig. 12: an ideal sensor; the 1.2 nm encoder clips the 5 Hz "
+        "command at σ1\" and \"table1-5hz: Q31 e_m against f32\".";
+  }
+  out += "\n";
   return out;
 }
 
