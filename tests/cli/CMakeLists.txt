@@ -54,6 +54,42 @@ if(TARGET nanoservo_sim_command)
     sim --scenario ${fixtures}/negative-duration-scenario.toml --out OUT)
   nanoservo_bad_input(sim_missing_controller "no-such-controller"
     sim --scenario table1-50hz --controller ${fixtures}/no-such-controller --out OUT)
+  # A directory read as an empty file ("name: missing"), a controller.bin directory as an
+  # internal error (exit 3).
+  nanoservo_bad_input(sim_scenario_directory "is a directory, not a scenario file"
+    sim --scenario ${fixtures} --out OUT)
+  nanoservo_bad_input_status_test(sim_controller_bin_directory
+    "controller.bin is a directory, not a controller blob"
+    sim --scenario table1-50hz --controller ${fixtures}/controller-bin-directory --out ${out}/sim_controller_bin_directory)
+  # A case label names files: '../escape' wrote escape-trace.csv beside --out and exited 0.
+  nanoservo_bad_input(sim_case_label_escape "[case] label: '../escape'"
+    sim --scenario ${fixtures}/case-label-escape.toml --no-plots --out OUT)
+  # The 20 kHz controller at 10 kHz ran and diverged without a word about the rate.
+  nanoservo_bad_input(sim_controller_other_rate "was designed for 20000 Hz"
+    sim --scenario ${fixtures}/other-sample-rate.toml --out OUT)
+  # The ramp/window check ran only inside a [reference] table.
+  nanoservo_bad_input(sim_window_inside_ramp "[reference] ramp_s"
+    sim --scenario ${fixtures}/window-inside-ramp.toml --out OUT)
+  # --all picks its own modes, formats and stages: these were silently ignored.
+  nanoservo_bad_input_status_test(sim_all_excludes_aw "--all excludes --aw"
+    sim --all --aw none --out ${out}/sim_all_excludes_aw)
+  nanoservo_bad_input_status_test(sim_all_excludes_case "--all excludes --case"
+    sim --all --case 0g --out ${out}/sim_all_excludes_case)
+  nanoservo_bad_input(sim_list_takes_no_other_option "--list takes no other option (got --out)"
+    sim --list --out OUT)
+
+  # --list: one column of names as wide as the longest (it was 20 characters, and the longer
+  # names pushed their titles out of line).
+  add_test(NAME cli.sim_list_is_aligned COMMAND nanoservo sim --list)
+  set_tests_properties(cli.sim_list_is_aligned PROPERTIES
+    PASS_REGULAR_EXPRESSION "fig14-parameters-robust-design  Fig\\. 14.*\ntable2-saturation               Table II")
+endif()
+
+if(TARGET nanoservo_design_cli)
+  # --help said "--no-plots{false}" (CLI11's spelling of a negated flag).
+  add_test(NAME cli.design_help_says_no_plots COMMAND nanoservo design --help)
+  set_tests_properties(cli.design_help_says_no_plots PROPERTIES
+    PASS_REGULAR_EXPRESSION "\n  --no-plots +skip the gnuplot figures" FAIL_REGULAR_EXPRESSION "\\{false\\}")
 endif()
 
 if(TARGET nanoservo_bench_target)

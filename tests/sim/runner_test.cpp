@@ -128,5 +128,67 @@ TEST(Runner, RejectsMissingFormatAndBadModes) {
   EXPECT_THROW(run_case(s, scenario_cases(s).front(), r, only_f32), ScenarioError);
 }
 
+std::string run_error(const Scenario& s, const std::string& numeric = "f32",
+                      bool keep_trace = true) {
+  RunRequest r;
+  r.aw = "none";
+  r.numeric = numeric;
+  r.keep_trace = keep_trace;
+  try {
+    (void)run_case(s, scenario_cases(s).front(), r, testing::integral_controller());
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The coefficients are discrete-time and the blob says for which rate; another rate ran them
+// as another controller (the table1-50hz design at 10 kHz diverged in 25 ms) without a word.
+TEST(Runner, RefusesAControllerDesignedForAnotherSampleRate) {
+  const std::string message = run_error(set_point("[run]\nsample_rate_hz = 10000\n"));
+  EXPECT_EQ(message,
+            "set-point.toml: [run] sample_rate_hz = 10000 Hz, but controller test integral "
+            "controller was designed for 20000 Hz");
+  EXPECT_EQ(run_error(set_point("[run]\nsample_rate_hz = 20000\n")), "");
+}
+
+// A trace of 2^31 samples (274 GB) is refused before the run instead of failing in its
+// allocation (internal error, exit 3); without the trace nothing is allocated per sample.
+TEST(Runner, RefusesATraceThatCannotFitInMemory) {
+  const std::string message = run_error(set_point("[run]\nduration_s = 107374\n"));
+  EXPECT_NE(message.find("set-point.toml: [run] duration_s = 107374 s needs a trace of 274.877 GB"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("--no-trace --no-plots"), std::string::npos) << message;
+}
+
+// lost_for_s beyond the run is a loss to its end. Its sample count overflowed llround, and the
+// signal was never lost.
+TEST(Runner, ALossLongerThanTheRunLastsToItsEnd) {
+  const RunResult r = run(set_point("", "lost_from_s = 1.5\nlost_for_s = 1e300\n"));
+  EXPECT_NE(r.metrics.fault.find("signal lost at t = 1.5"), std::string::npos) << r.metrics.fault;
+}
+
+// ServoApp::configure says only which part failed ("status 9"): the message names the table
+// and keys, with the part's own reason.
+TEST(Runner, AConfigurationTheFirmwareRefusesIsNamedByItsKeys) {
+  const std::string pulse = "[interference]\nenabled = true\namplitude_v = ";
+  EXPECT_EQ(run_error(set_point(pulse + "1e300\n")),
+            "set-point.toml: [interference] amplitude_v, frequency_hz, width_s or start_s does not "
+            "fit a float32 (ServoApp::configure, f32)");
+  EXPECT_EQ(run_error(set_point(pulse + "40\n")), "");
+  EXPECT_EQ(run_error(set_point(pulse + "40\n"), "q31"),
+            "set-point.toml: [interference] amplitude_v = 40 V is not below the controller's Q31 "
+            "voltage full scale of 32 V (ServoApp::configure, q31)");
+  EXPECT_EQ(run_error(set_point("[interference]\nenabled = true\nwidth_s = 1e-9\n")),
+            "set-point.toml: [interference] width_s = 1e-09 s: the pulse must be 2 samples to one "
+            "period long (ServoApp::configure, f32)");
+  Scenario huge_phase = set_point("");
+  huge_phase.reference.phase_rad = 1e300;  // finite as a double, not as the firmware's float
+  EXPECT_EQ(run_error(huge_phase),
+            "set-point.toml: [reference] amplitude_um, offset_um, frequency_hz or phase_rad does "
+            "not fit a float32 (ServoApp::configure, f32)");
+}
+
 }  // namespace
 }  // namespace nanoservo::sim

@@ -1,6 +1,7 @@
 // Scenario files: every built-in one parses, and bad ones fail with one message naming the item.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "scenario.hpp"
@@ -118,6 +119,95 @@ TEST(Scenario, SensorResolutionBelowOnePicometreIsRejected) {
       parse_scenario(std::string(kMinimal) + "[sensor]\nresolution_nm = 0.001\n", "ok.toml")
           .sensor.resolution_nm,
       0.001);
+}
+
+// The reference's defaults (50 Hz, a 0.25 s ramp) are checked against the file's sample rate
+// and window whether or not the file has a [reference] table (they were checked only inside
+// it: a [window] t0_s = 0.1 alone ran with the start ramp inside the window).
+TEST(Scenario, ReferenceChecksHoldWithoutAReferenceTable) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[window]\nt0_s = 0.1\n"),
+            "bad.toml: [reference] ramp_s: the start ramp (0.25 s) must end before the window "
+            "([window] t0_s = 0.1 s)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[run]\nsample_rate_hz = 60\n"),
+            "bad.toml: [reference] frequency_hz: 50 Hz is above Nyquist ([run] sample_rate_hz = "
+            "60 Hz)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[reference]\nramp_s = 1.5\n"),
+            "bad.toml: [reference] ramp_s: the start ramp (1.5 s) must end before the window "
+            "([window] t0_s = 1 s)");
+}
+
+// A run of more than 2^31 samples was accepted and died in the trace's allocation
+// ("internal error: std::bad_alloc", exit 3).
+TEST(Scenario, RunLengthIsBounded) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[run]\nduration_s = 1e9\n"),
+            "bad.toml: [run] duration_s: 1e+09 s at 20000 Hz is 2e+13 samples, more than the "
+            "2.14748e+09 a run may have");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[run]\nduration_s = 107374\n"), "");
+}
+
+// The label names the case's files: "../x" wrote x-trace.csv beside --out, "a/b" failed in
+// the middle of the sweep naming the hidden staging directory.
+TEST(Scenario, CaseLabelsMustBeFileNameParts) {
+  for (const std::string label : {"../escape", "a/b", ".hidden", "two words", "tab\\t"}) {
+    EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"" + label + "\"\n"),
+              "bad.toml: [case] label: '" + std::string(label == "tab\\t" ? "tab\t" : label) +
+                  "' must be letters, digits, '.', '_' and '-', not starting with '.' (it names "
+                  "the case's files)")
+        << label;
+  }
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"r0.95-damping_x2\"\n"), "");
+}
+
+// [stage] load_g was bounded and a [[case]] load_g was not.
+TEST(Scenario, CaseLoadIsBoundedLikeTheStageLoad) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"a\"\nload_g = 1e9\n"),
+            "bad.toml: [case] load_g: above 1 kg is outside the model");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"a\"\nload_g = 1000\n"), "");
+}
+
+// Each of these ran without the fault or disturbance it asked for, and said nothing: a jump
+// beyond the 32-bit count (its llround overflowed to nothing), an injection time after the
+// run, a sine above Nyquist (a table of zero samples) or with a period too long for a table
+// (internal error: vector larger than max_size()). Noise and a disturbance beyond the stroke
+// overflowed the encoder's double-to-integer count conversion.
+TEST(Scenario, SensorAndDisturbanceValuesTheModelCannotTakeAreRejected) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\njump_at_s = 1.5\njump_nm = 1e300\n"),
+            "bad.toml: [sensor] jump_nm: 1e+300 nm is more than the 32-bit count spans "
+            "(2.57698e+09 nm)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\njump_at_s = 2\njump_nm = 100\n"),
+            "bad.toml: [sensor] jump_at_s: 2 s lies beyond the run ([run] duration_s = 2 s)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\nlost_from_s = 5\n"),
+            "bad.toml: [sensor] lost_from_s: 5 s lies beyond the run ([run] duration_s = 2 s)");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[sensor]\nnoise_rms_nm = 1e300\n"),
+            "bad.toml: [sensor] noise_rms_nm: must be at most the 100 um stroke (1e5 nm), got "
+            "1e+300");
+  const std::string sine = std::string(kMinimal) +
+                           "[output_disturbance]\nenabled = true\nshape = \"sine\"\n"
+                           "amplitude_um = 1\n";
+  EXPECT_EQ(error_of(sine + "frequency_hz = 1e6\n"),
+            "bad.toml: [output_disturbance] frequency_hz: 1e+06 Hz is above Nyquist ([run] "
+            "sample_rate_hz = 20000 Hz)");
+  EXPECT_EQ(error_of(sine + "frequency_hz = 1e-300\n"),
+            "bad.toml: [output_disturbance] frequency_hz: 1e-300 Hz has a period of 2e+304 "
+            "samples, longer than the 1.67772e+07-sample table");
+  EXPECT_EQ(error_of(sine + "frequency_hz = 10000\n"), "");
+  EXPECT_EQ(error_of(std::string(kMinimal) +
+                     "[output_disturbance]\nenabled = true\namplitude_um = -1e300\n"),
+            "bad.toml: [output_disturbance] amplitude_um: must be within the 100 um stroke, got "
+            "-1e+300");
+}
+
+// A directory opens as an empty stream: it read as a file without a name.
+TEST(Scenario, ADirectoryIsNotAScenarioFile) {
+  const std::string dir = testing::TempDir() + "scenario-dir.toml";
+  std::filesystem::create_directories(dir);
+  try {
+    load_scenario(dir);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "scenario file " + dir + ": is a directory, not a scenario file");
+  }
 }
 
 TEST(Scenario, SyntaxErrorNamesLine) {

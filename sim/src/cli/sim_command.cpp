@@ -1,4 +1,5 @@
 // `nanoservo sim`: host-in-the-loop runs of the firmware control step on the simulated stage.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli_support.hpp"
 #include "nanoservo/plot/plot.hpp"
@@ -89,9 +91,14 @@ void run_one(const SimOptions& o) {
 
 void run(const SimOptions& o) {
   if (o.list) {
+    // One column for the names, as wide as the longest (fig14-parameters-robust-design).
+    int width = 0;
+    for (const std::string& name : sim::builtin_scenario_names()) {
+      width = std::max(width, static_cast<int>(name.size()));
+    }
     for (const std::string& name : sim::builtin_scenario_names()) {
       const sim::Scenario s = sim::load_scenario(name);
-      std::printf("%-20s %s\n", name.c_str(), s.title.c_str());
+      std::printf("%-*s  %s\n", width, name.c_str(), s.title.c_str());
     }
     return;
   }
@@ -123,32 +130,65 @@ void run(const SimOptions& o) {
 void add_sim_command(CLI::App& app) {
   auto options = std::make_shared<SimOptions>();
   CLI::App* sim = app.add_subcommand(
-      "sim", "Run the firmware control loop on the simulated piezo stage (host in the loop).");
-  sim->add_option("--scenario", options->scenario,
-                  "built-in scenario name (see --list) or a path to a scenario .toml file");
-  sim->add_flag("--all", options->all, "run every scenario and write DIR/report.md");
-  sim->add_flag("--list", options->list, "list the built-in scenarios");
-  sim->add_option("--aw", options->aw, "antiwindup mode")
-      ->check(CLI::IsMember({"none", "wp", "robust"}))
-      ->capture_default_str();
-  sim->add_option("--numeric", options->numeric, "controller arithmetic")
-      ->check(CLI::IsMember({"f32", "q31"}))
-      ->capture_default_str();
-  sim->add_option("--stage", options->stage,
-                  "stage preset (default: the scenario's): paper (6 % hysteresis), stress (12 %), "
-                  "linear (none)")
-      ->check(CLI::IsMember({"paper", "stress", "linear"}));
-  sim->add_option("--controller", options->controller_dir,
-                  "directory with controller.bin from `nanoservo design --out DIR`");
-  sim->add_option("--case", options->only_case, "run only this case of a sweep scenario");
-  sim->add_flag("--interference", options->interference,
-                "switch on the scenario's periodic interference (Figs. 13, 17, 18)");
-  sim->add_flag("--no-plots", options->no_plots, "skip the figures");
-  sim->add_flag("--no-trace", options->no_trace,
-                "skip trace.csv (the figures still record the trace in memory: with --no-plots "
-                "too, nothing is recorded, which is the loop's full speed)");
-  sim->add_option("--out", options->out, "output directory");
-  sim->callback([options] { run(*options); });
+      "sim",
+      "Run the firmware control loop on the simulated piezo stage (host in the loop).\n"
+      "One scenario (--scenario) writes DIR/metrics.json, trace.csv and plots; --all runs every\n"
+      "built-in scenario in the modes, formats and stages it lists and writes DIR/report.md.\n"
+      "On bad input nothing is written and the exit code is 2.");
+  CLI::Option* scenario =
+      sim->add_option("--scenario", options->scenario,
+                      "built-in scenario name (see --list) or a path to a scenario .toml file");
+  CLI::Option* all = sim->add_flag(
+      "--all", options->all,
+      "run every built-in scenario (each in the modes, formats and stages the report needs) and "
+      "write DIR/report.md");
+  CLI::Option* list =
+      sim->add_flag("--list", options->list, "list the built-in scenarios (takes no other option)");
+  CLI::Option* aw = sim->add_option("--aw", options->aw, "antiwindup mode")
+                        ->check(CLI::IsMember({"none", "wp", "robust"}))
+                        ->capture_default_str();
+  CLI::Option* numeric = sim->add_option("--numeric", options->numeric, "controller arithmetic")
+                             ->check(CLI::IsMember({"f32", "q31"}))
+                             ->capture_default_str();
+  CLI::Option* stage =
+      sim->add_option("--stage", options->stage,
+                      "stage preset (default: the scenario's): paper (6 % hysteresis), stress "
+                      "(12 %), linear (none)")
+          ->check(CLI::IsMember({"paper", "stress", "linear"}));
+  CLI::Option* controller =
+      sim->add_option("--controller", options->controller_dir,
+                      "directory with controller.bin from `nanoservo design --out DIR` (designed "
+                      "at the scenario's sample rate); with --all, for every scenario");
+  CLI::Option* only_case =
+      sim->add_option("--case", options->only_case, "run only this case of a sweep scenario");
+  CLI::Option* interference =
+      sim->add_flag("--interference", options->interference,
+                    "switch on the scenario's periodic interference (Figs. 13, 17, 18)");
+  CLI::Option* no_plots = sim->add_flag("--no-plots", options->no_plots, "skip the figures");
+  CLI::Option* no_trace = sim->add_flag(
+      "--no-trace", options->no_trace,
+      "skip trace.csv (the figures still record the trace in memory: with --no-plots too, "
+      "nothing is recorded, which is the loop's full speed); --all writes no trace.csv");
+  CLI::Option* out = sim->add_option("--out", options->out, "output directory");
+  // --all chooses the modes, formats and stages itself: a flag that picks one run's would be
+  // silently ignored.
+  for (CLI::Option* one_run : {scenario, aw, numeric, stage, only_case, interference}) {
+    all->excludes(one_run);
+  }
+  // --list runs nothing, so every other option would be ignored (checked here rather than by
+  // excludes(), which would list all eleven in every line of --help).
+  const std::vector<CLI::Option*> others{scenario, all,        aw,        numeric,
+                                         stage,    controller, only_case, interference,
+                                         no_plots, no_trace,   out};
+  sim->callback([options, list, others] {
+    if (list->count() > 0) {
+      for (const CLI::Option* other : others) {
+        if (other->count() > 0)
+          throw UserError("--list takes no other option (got " + other->get_name() + ")");
+      }
+    }
+    run(*options);
+  });
 }
 
 }  // namespace nanoservo::cli

@@ -72,6 +72,11 @@ ControllerSet builtin_controller(const std::string& name) {
 
 ControllerSet load_controller_dir(const std::filesystem::path& dir) {
   const std::filesystem::path file = dir / "controller.bin";
+  // A directory of that name opens as a stream whose first read throws.
+  if (std::filesystem::is_directory(file)) {
+    throw ScenarioError("--controller " + dir.string() + ": " + file.string() +
+                        " is a directory, not a controller blob");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError("--controller " + dir.string() + ": cannot open " + file.string());
   const std::vector<char> raw((std::istreambuf_iterator<char>(in)),

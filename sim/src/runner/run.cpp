@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <memory>
 #include <numbers>
 #include <vector>
+
+#include <unistd.h>
 
 #include "fixed_layout_app.hpp"
 #include "nanoservo/app/servo_app.hpp"
@@ -140,6 +143,70 @@ std::vector<std::byte> scenario_blob(const ControllerSet& set, const Scenario& s
   return bytes;
 }
 
+std::string describe_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// What the firmware refused, named by the scenario's table and keys: ServoApp::configure only
+// returns which of its parts failed, so the part's own check gives the reason.
+template <NumericFormat Format>
+std::string configure_failure(app::AppStatus status, const app::ServoConfig& config,
+                              const ControllerScaling& scaling) {
+  switch (status) {
+    case app::AppStatus::kBadReference: {
+      reference::ReferenceConfig ref = config.reference;
+      ref.position_full_scale_um = scaling.position_full_scale_um;
+      switch (reference::ReferenceGenerator<Format>::check(ref)) {
+        case reference::ReferenceStatus::kNonFinite:
+          return "[reference] amplitude_um, offset_um, frequency_hz or phase_rad does not fit a "
+                 "float32";
+        case reference::ReferenceStatus::kOutOfFullScale:
+          return "[reference] offset_um + amplitude_um = " +
+                 describe_number(std::abs(ref.offset_um) + std::abs(ref.amplitude_um)) +
+                 " um is not below the controller's Q31 position full scale of " +
+                 describe_number(ref.position_full_scale_um) + " um";
+        default:
+          return "[reference] rejected by the firmware's reference generator";
+      }
+    }
+    case app::AppStatus::kBadInjection: {
+      reference::InjectionConfig injection = config.injection;
+      injection.sample_rate_hz = config.reference.sample_rate_hz;
+      injection.voltage_full_scale_v = scaling.voltage_full_scale_v;
+      switch (reference::InjectionGenerator<Format>::check(injection)) {
+        case reference::InjectionStatus::kNonFinite:
+          return "[interference] amplitude_v, frequency_hz, width_s or start_s does not fit a "
+                 "float32";
+        case reference::InjectionStatus::kBadFrequency:
+          return "[interference] frequency_hz = " + describe_number(injection.frequency_hz) +
+                 " Hz: its period must be 2 to 2^30 samples at [run] sample_rate_hz";
+        case reference::InjectionStatus::kBadWidth:
+          return "[interference] width_s = " + describe_number(injection.width_s) +
+                 " s: the pulse must be 2 samples to one period long";
+        case reference::InjectionStatus::kBadStart:
+          return "[interference] start_s = " + describe_number(injection.start_s) +
+                 " s lies beyond 2^31 samples";
+        case reference::InjectionStatus::kOutOfFullScale:
+          return "[interference] amplitude_v = " + describe_number(injection.amplitude_v) +
+                 " V is not below the controller's Q31 voltage full scale of " +
+                 describe_number(injection.voltage_full_scale_v) + " V";
+        default:
+          return "[interference] rejected by the firmware's injection generator";
+      }
+    }
+    case app::AppStatus::kBadConversion:
+    case app::AppStatus::kBadSupervisor:
+      return "[sensor] resolution_nm = " +
+             describe_number(static_cast<double>(config.um_per_count) * 1e3) +
+             " nm: the firmware's count conversion or the supervisor's limits scaled to it are "
+             "out of range";
+    default:
+      return "rejected, status " + std::to_string(static_cast<int>(status));
+  }
+}
+
 // App: AnyLayoutApp<Format> or FixedLayoutApp<Format> (fixed_layout_app.hpp, run_format).
 template <NumericFormat Format, class App>
 void run_loop(const Scenario& scenario, const RunRequest& request, const ControllerSet& set,
@@ -182,8 +249,10 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
         ", status " + std::to_string(static_cast<int>(status)));
   }
   if (const app::AppStatus status = servo.configure(config); status != app::AppStatus::kOk) {
-    throw ScenarioError(scenario.source + ": ServoApp::configure rejected the scenario, status " +
-                        std::to_string(static_cast<int>(status)));
+    throw ScenarioError(
+        scenario.source + ": " +
+        configure_failure<Format>(status, config, servo.active_coefficients().scaling) +
+        " (ServoApp::configure, " + Format::kName + ")");
   }
   if (!servo.arm()) throw ScenarioError("ServoApp::arm refused");
   const ControllerScaling scaling = servo.active_coefficients().scaling;
@@ -367,6 +436,30 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
     throw ScenarioError("controller " + controllers.origin + " has no " + request.numeric +
                         " coefficients");
   }
+  // The coefficients are discrete-time: at another rate the internal model sits at another
+  // frequency and K is another controller. The blob carries the rate it was designed for.
+  const double designed_hz = q31 ? controllers.coefficients.q31.sample_rate_hz
+                                 : controllers.coefficients.f32.sample_rate_hz;
+  if (std::abs(designed_hz - scenario.sample_rate_hz) > 1e-6 * scenario.sample_rate_hz) {
+    throw ScenarioError(scenario.source +
+                        ": [run] sample_rate_hz = " + describe_number(scenario.sample_rate_hz) +
+                        " Hz, but controller " + controllers.origin + " was designed for " +
+                        describe_number(designed_hz) + " Hz");
+  }
+  // The trace holds every sample in memory (TraceRow, 128 bytes): refuse a run whose trace
+  // cannot fit rather than fail in the middle of it.
+  if (request.keep_trace) {
+    const double bytes = scenario.duration_s * scenario.sample_rate_hz * sizeof(TraceRow);
+    const double memory =
+        static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    if (memory > 0.0 && bytes > 0.5 * memory) {
+      throw ScenarioError(
+          scenario.source + ": [run] duration_s = " + describe_number(scenario.duration_s) +
+          " s needs a trace of " + describe_number(bytes * 1e-9) +
+          " GB, more than half of this machine's " + describe_number(memory * 1e-9) +
+          " GB; run it with --no-trace --no-plots (the metrics need no trace)");
+    }
+  }
   const std::string preset =
       request.stage_preset.empty() ? scenario.stage.preset : request.stage_preset;
   BoucWenParameters hysteresis;
@@ -409,7 +502,9 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   }
   if (scenario.sensor.lost_from_s) {
     setup.encoder.lost_from_sample = std::llround(*scenario.sensor.lost_from_s * fs);
-    setup.encoder.lost_samples = std::llround(scenario.sensor.lost_for_s * fs);
+    // A loss that outlasts the run is a loss to its end (and its sample count stays finite).
+    setup.encoder.lost_samples =
+        std::llround(std::min(scenario.sensor.lost_for_s, scenario.duration_s) * fs);
   }
   setup.output_disturbance_m =
       PeriodicSignal(disturbance_samples, std::llround(scenario.output_disturbance.start_s * fs));

@@ -17,6 +17,18 @@ namespace {
 using config::format_number;
 using Reader = config::TomlTableReader<ScenarioError>;
 
+constexpr double kMaxLoadG = 1000.0;
+constexpr double kMaxRunSamples = 2147483648.0;      // 2^31
+constexpr double kMaxDisturbanceTable = 16777216.0;  // 2^24 samples, 134 MB of doubles
+constexpr const char* kLabelCharacters =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-";
+
+// Reader::fail's message for a check that spans tables, where the table may be absent.
+[[noreturn]] void fail_in(const std::string& source, const std::string& table,
+                          const std::string& key, const std::string& message) {
+  throw ScenarioError(source + ": [" + table + "] " + key + ": " + message);
+}
+
 const std::set<std::string> kAwModes = {"none", "wp", "robust"};
 const std::set<std::string> kStagePresets = {"paper", "stress", "linear"};
 const std::set<std::string> kControllers = {"paper_50hz", "paper_5hz", "paper_50hz_robust",
@@ -72,9 +84,29 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       ref->fail("", "reference " + format_number(r.offset_um) + " +- " +
                         format_number(r.amplitude_um) + " um leaves the stroke [0, 100] um");
     }
-    if (r.frequency_hz >= 0.5 * s.sample_rate_hz) ref->fail("frequency_hz", "above Nyquist");
-    if (r.ramp_s > s.t0_s) ref->fail("ramp_s", "the start ramp must end before the window (t0_s)");
     ref->reject_unknown_keys();
+  }
+  // Against [run] and [window] whether or not the file has a [reference] table: the defaults
+  // (50 Hz, a 0.25 s ramp) must fit a file's own sample rate and window too.
+  if (s.reference.frequency_hz >= 0.5 * s.sample_rate_hz) {
+    fail_in(source, "reference", "frequency_hz",
+            format_number(s.reference.frequency_hz) +
+                " Hz is above Nyquist ([run] sample_rate_hz = " + format_number(s.sample_rate_hz) +
+                " Hz)");
+  }
+  if (s.reference.ramp_s > s.t0_s) {
+    fail_in(source, "reference", "ramp_s",
+            "the start ramp (" + format_number(s.reference.ramp_s) +
+                " s) must end before the window ([window] t0_s = " + format_number(s.t0_s) + " s)");
+  }
+  // Every sample of the run is stepped, and the trace holds one row per sample: a bound that no
+  // study needs to reach (2^31 samples, 29.8 h at 20 kHz) keeps an extra digit from running
+  // for days or asking for terabytes.
+  if (s.duration_s * s.sample_rate_hz > kMaxRunSamples) {
+    fail_in(source, "run", "duration_s",
+            format_number(s.duration_s) + " s at " + format_number(s.sample_rate_hz) + " Hz is " +
+                format_number(s.duration_s * s.sample_rate_hz) + " samples, more than the " +
+                format_number(kMaxRunSamples) + " a run may have");
   }
   if (auto stage = top.optional_table("stage")) read_stage(*stage, s.stage);
   if (auto act = top.optional_table("actuator")) {
@@ -101,11 +133,32 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                                         format_number(e.resolution_nm));
     }
     e.noise_rms_nm = sensor->non_negative_or("noise_rms_nm", e.noise_rms_nm);
+    // The encoder model rounds position plus noise to a 64-bit count; noise beyond the stroke
+    // measures nothing and, large enough, would overflow that conversion.
+    if (e.noise_rms_nm > kStrokeMaxUm * 1e3) {
+      sensor->fail("noise_rms_nm", "must be at most the 100 um stroke (1e5 nm), got " +
+                                       format_number(e.noise_rms_nm));
+    }
     e.seed = static_cast<std::uint64_t>(sensor->integer_or("seed", 0, 1LL << 62, 1));
     e.jump_at_s = sensor->optional_non_negative("jump_at_s");
     e.jump_nm = sensor->number_or("jump_nm", e.jump_nm);
+    // The jump is added to the 32-bit count (run.cpp): beyond it the jump would be lost.
+    if (std::abs(e.jump_nm / e.resolution_nm) > 2147483647.0) {
+      sensor->fail("jump_nm", format_number(e.jump_nm) +
+                                  " nm is more than the 32-bit count spans (" +
+                                  format_number(2147483647.0 * e.resolution_nm) + " nm)");
+    }
     e.lost_from_s = sensor->optional_non_negative("lost_from_s");
     e.lost_for_s = sensor->non_negative_or("lost_for_s", e.lost_for_s);
+    // A fault injected after the run ends never happens: say so instead of running without it.
+    const auto within_run = [&](const std::string& key, const std::optional<double>& at) {
+      if (at && *at >= s.duration_s) {
+        sensor->fail(key, format_number(*at) + " s lies beyond the run ([run] duration_s = " +
+                              format_number(s.duration_s) + " s)");
+      }
+    };
+    within_run("jump_at_s", e.jump_at_s);
+    within_run("lost_from_s", e.lost_from_s);
     sensor->reject_unknown_keys();
   }
   if (auto d = top.optional_table("interference")) {
@@ -127,6 +180,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     o.frequency_hz = d->non_negative_or("frequency_hz", o.frequency_hz);
     o.start_s = d->non_negative_or("start_s", o.start_s);
     if (o.shape == "sine" && !(o.frequency_hz > 0.0)) d->fail("frequency_hz", "must be positive");
+    // The sine is played from a table of one period (run.cpp): at least two samples (Nyquist),
+    // at most kMaxDisturbanceTable.
+    if (o.shape == "sine" && o.frequency_hz > 0.5 * s.sample_rate_hz) {
+      d->fail("frequency_hz", format_number(o.frequency_hz) +
+                                  " Hz is above Nyquist ([run] sample_rate_hz = " +
+                                  format_number(s.sample_rate_hz) + " Hz)");
+    }
+    if (o.shape == "sine" && s.sample_rate_hz / o.frequency_hz > kMaxDisturbanceTable) {
+      d->fail("frequency_hz", format_number(o.frequency_hz) + " Hz has a period of " +
+                                  format_number(s.sample_rate_hz / o.frequency_hz) +
+                                  " samples, longer than the " +
+                                  format_number(kMaxDisturbanceTable) + "-sample table");
+    }
+    // The stage leaves its travel range ([-10, 110] um) long before such a disturbance, and the
+    // encoder's count conversion would overflow.
+    if (std::abs(o.amplitude_um) > kStrokeMaxUm) {
+      d->fail("amplitude_um",
+              "must be within the 100 um stroke, got " + format_number(o.amplitude_um));
+    }
     d->reject_unknown_keys();
   }
   if (auto t = top.optional_table("targets")) {
@@ -145,16 +217,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       CaseSpec spec;
       spec.label = c.string_or("label", "");
       if (spec.label.empty()) c.fail("label", "missing (each [[case]] needs a label)");
+      // The label names the case's files (LABEL-trace.csv, ...): a '/' or a leading '.' would
+      // write outside --out or into a directory that is not there.
+      if (spec.label.front() == '.' ||
+          spec.label.find_first_not_of(kLabelCharacters) != std::string::npos) {
+        c.fail("label", "'" + spec.label +
+                            "' must be letters, digits, '.', '_' and '-', not starting with '.' "
+                            "(it names the case's files)");
+      }
       if (!labels.insert(spec.label).second) c.fail("label", "duplicate '" + spec.label + "'");
       spec.load_g = c.non_negative_or("load_g", s.stage.load_g);
       spec.resonance_scale = c.positive_or("resonance_scale", s.stage.resonance_scale);
       spec.damping_factor = c.positive_or("damping_factor", s.stage.damping_factor);
+      if (spec.load_g > kMaxLoadG) c.fail("load_g", "above 1 kg is outside the model");
       c.reject_unknown_keys();
       s.cases.push_back(spec);
     }
   }
   top.reject_unknown_keys();
-  if (s.stage.load_g > 1000.0) top.fail("stage", "load_g above 1 kg is outside the model");
+  if (s.stage.load_g > kMaxLoadG) top.fail("stage", "load_g above 1 kg is outside the model");
   return s;
 }
 
@@ -169,6 +250,11 @@ Scenario load_scenario(const std::string& name_or_path) {
       name_or_path.find('/') != std::string::npos ||
       (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".toml");
   if (is_path) {
+    // A directory opens as an empty stream on Linux and would read as a file without a name.
+    if (std::filesystem::is_directory(name_or_path)) {
+      throw ScenarioError("scenario file " + name_or_path +
+                          ": is a directory, not a scenario file");
+    }
     std::ifstream in(name_or_path, std::ios::binary);
     if (!in) throw ScenarioError("scenario file " + name_or_path + ": cannot open");
     std::ostringstream text;

@@ -17,7 +17,7 @@ namespace {
 struct DesignOptions {
   std::string file;
   std::string out;
-  bool plots = true;
+  bool no_plots = false;
   bool quiet = false;
 };
 
@@ -56,7 +56,7 @@ void run(const DesignOptions& options) {
               static_cast<std::streamsize>(blob.size()));
     if (!bin) throw UserError("cannot write " + out.path("controller.bin").string());
   }
-  if (options.plots) {
+  if (!options.no_plots) {
     progress("plots (gnuplot)");
     try {
       (void)model::write_plots(result, out.staging());
@@ -93,9 +93,11 @@ void add_design_command(CLI::App& app) {
       "and the exit code is 2.");
   cmd->add_option("file", options->file, "design file, e.g. tools/designs/paper-50hz.toml")
       ->required();
-  cmd->add_option("--out", options->out, "output directory (created or replaced as a whole)")
+  cmd->add_option("--out", options->out,
+                  "output directory (created if missing; each file written replaces the one of "
+                  "the same name, other files stay)")
       ->required();
-  cmd->add_flag("!--no-plots", options->plots, "skip the gnuplot figures");
+  cmd->add_flag("--no-plots", options->no_plots, "skip the gnuplot figures");
   cmd->add_flag("-q,--quiet", options->quiet, "no progress lines on stderr");
   cmd->callback([options] { run(*options); });
 }
