@@ -53,6 +53,23 @@ TEST(Plot, MultiPanelLogAxesAndGaps) {
   EXPECT_NE(script.find("set logscale x"), std::string::npos);
 }
 
+TEST(Plot, ABoxedLegendIsDrawnOverTheCurvesAndOnlyThere) {
+  // Dense traces ran through a transparent key and made its text unreadable; a boxed key must
+  // not carry over to the next panel of a page, where it would hide points.
+  Figure dense;
+  dense.title = "dense";
+  dense.legend_position = "bottom left";
+  dense.legend_box = true;
+  dense.series.push_back(series("y", {0.0, 1.0}, {0.0, 1.0}));
+  Figure sparse = dense;
+  sparse.legend_box = false;
+  const std::string script = gnuplot_script(Page{.panels = {dense, sparse}}, scratch("key.png"));
+  const std::size_t boxed = script.find("set key bottom left opaque box\n");
+  ASSERT_NE(boxed, std::string::npos) << script;
+  EXPECT_NE(script.find("set key bottom left noopaque nobox\n", boxed), std::string::npos)
+      << script;
+}
+
 TEST(Plot, RejectsMismatchedSeriesNamingIt) {
   Figure figure;
   figure.title = "bad";

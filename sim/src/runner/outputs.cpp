@@ -32,6 +32,26 @@ bool result_has_trace(const RunResult& r) {
 
 }  // namespace
 
+SaturationZoom saturation_zoom(const RunResult& r) {
+  double peak_t = r.t0_s, peak_u = -1e300, low_t = r.t0_s, low_u = 1e300;
+  for (const TraceRow& row : r.trace) {
+    if (row.t >= r.t0_s && row.t <= r.t0_s + r.tf_s) {
+      if (row.u > peak_u) {
+        peak_u = row.u;
+        peak_t = row.t;
+      }
+      if (row.u < low_u) {
+        low_u = row.u;
+        low_t = row.t;
+      }
+    }
+  }
+  if (r.stage.sigma1_v - low_u > peak_u - r.stage.sigma2_v) {
+    return {true, r.stage.sigma1_v, low_t, low_u};
+  }
+  return {false, r.stage.sigma2_v, peak_t, peak_u};
+}
+
 std::vector<TargetCheck> check_targets(const Scenario& scenario, const RunResult& result) {
   std::vector<TargetCheck> checks;
   const TargetSpec& t = scenario.targets;
@@ -157,6 +177,7 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   top.title = what + ": reference and output";
   top.x.label = "t (s)";
   top.y.label = "position (um)";
+  top.legend_box = true;  // the traces fill the graph: a transparent key was unreadable
   top.series.push_back(plot::series("r (reference)", t, ref, plot::Style::kDashed, "black"));
   top.series.push_back(plot::series("y (stage)", t, y, plot::Style::kLines, "#d62728"));
   plot::Figure bottom;
@@ -165,6 +186,7 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
                  fixed(r.metrics.l2_nm, 1) + " nm)";
   bottom.x.label = "t (s)";
   bottom.y.label = "e (nm)";
+  bottom.legend_box = true;
   bottom.series.push_back(plot::series("e", t, e_nm, plot::Style::kLines, "#1f77b4"));
   bottom.reference_lines.push_back({plot::ReferenceLine::Orientation::kVertical, r.t0_s, "gray40"});
   bottom.reference_lines.push_back(
@@ -191,6 +213,7 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   full.title = what + ": controller output u and applied drive";
   full.x.label = "t (s)";
   full.y.label = "voltage (V)";
+  full.legend_box = true;
   full.series.push_back(plot::series("u (controller)", t, u, plot::Style::kLines, "#1f77b4"));
   full.series.push_back(
       plot::series("drive (after saturation)", t, drive, plot::Style::kLines, "#2ca02c"));
@@ -202,36 +225,40 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
     full.y.min = -5.0;
     full.y.max = 15.0;
   }
-  // Zoom-in (Fig. 18): the peak of u in the window, against the upper bound.
+  // Zoom-in (Fig. 18): the extreme of u against the bound it nears (saturation_zoom).
   plot::Figure zoom;
-  double peak_t = r.t0_s, peak_u = -1e300;
-  for (const TraceRow& row : r.trace) {
-    if (row.t >= r.t0_s && row.t <= r.t0_s + r.tf_s && row.u > peak_u) {
-      peak_u = row.u;
-      peak_t = row.t;
-    }
-  }
+  const SaturationZoom target = saturation_zoom(r);
+  const bool at_lower = target.at_lower;
+  const double bound = target.bound_v;
+  const double extreme_t = target.t_s;
+  const double u_extreme = target.u_v;
   const double half_width = 0.15 / scenario.reference.frequency_hz;
   std::vector<double> zt, zu, zd;
   for (const TraceRow& row : r.trace) {
-    if (row.t >= peak_t - half_width && row.t <= peak_t + half_width) {
+    if (row.t >= extreme_t - half_width && row.t <= extreme_t + half_width) {
       zt.push_back(row.t);
       zu.push_back(row.u);
       zd.push_back(row.drive_v);
     }
   }
-  zoom.title = "zoom-in on the peak of u against sigma2 = " + fixed(r.stage.sigma2_v, 2) +
-               " V (sat[u]_m " + fixed(r.metrics.sat_u_m_v, 3) + " V)";
+  zoom.title = std::string("zoom-in on the ") + (at_lower ? "minimum" : "peak") + " of u against " +
+               (at_lower ? "sigma1" : "sigma2") + " = " + fixed(bound, 2) + " V (sat[u]_m " +
+               fixed(r.metrics.sat_u_m_v, 3) + " V)";
   zoom.x.label = "t (s)";
   zoom.y.label = "voltage (V)";
   if (!zt.empty() && !r.metrics.diverged) {
     zoom.series.push_back(plot::series("u", zt, zu, plot::Style::kLines, "#1f77b4"));
     zoom.series.push_back(plot::series("drive", zt, zd, plot::Style::kDashed, "#2ca02c"));
-    zoom.reference_lines.push_back(
-        {plot::ReferenceLine::Orientation::kHorizontal, r.stage.sigma2_v, "red"});
-    const double upper = std::max(peak_u, r.stage.sigma2_v);
-    zoom.y.min = std::min(peak_u, r.stage.sigma2_v) - 0.3;
-    zoom.y.max = upper + 0.05 + 0.2 * (upper - *zoom.y.min);
+    zoom.reference_lines.push_back({plot::ReferenceLine::Orientation::kHorizontal, bound, "red"});
+    if (at_lower) {
+      const double lower = std::min(u_extreme, bound);
+      zoom.y.max = std::max(u_extreme, bound) + 0.3;
+      zoom.y.min = lower - 0.05 - 0.2 * (*zoom.y.max - lower);
+    } else {
+      const double upper = std::max(u_extreme, bound);
+      zoom.y.min = std::min(u_extreme, bound) - 0.3;
+      zoom.y.max = upper + 0.05 + 0.2 * (upper - *zoom.y.min);
+    }
   }
   control.panels = {full};
   if (!zoom.series.empty()) control.panels.push_back(zoom);

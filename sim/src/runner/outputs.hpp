@@ -25,6 +25,16 @@ nlohmann::json metrics_json(const Scenario& scenario, const RunResult& result);
 // interference), u_m, u_tilde, drive (amplifier input after the DAC's saturation), hysteresis
 // (Bouc-Wen h), interference (the d the firmware added ahead of its saturation) [V].
 void write_trace_csv(const RunResult& result, const std::filesystem::path& file);
+// Where control.png's zoom-in looks (needs the trace): the window's extreme of u on the side
+// where it comes closest to its bound or passes it furthest, the upper bound under saturation
+// (Table II) and the lower one where only the reference minimum clips (Table I at 5 Hz).
+struct SaturationZoom {
+  bool at_lower = false;  // sigma1 and the minimum of u, else sigma2 and the peak
+  double bound_v = 0.0;
+  double t_s = 0.0;  // the first window sample of that extreme
+  double u_v = 0.0;
+};
+SaturationZoom saturation_zoom(const RunResult& result);
 // Figures in the style of the paper's: reference and output with the error, the control signal
 // against the saturation bounds with a zoom-in. Returns the file names written.
 std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& result,

@@ -84,7 +84,9 @@ void figure_commands(std::ostringstream& s, const Figure& figure, std::size_t in
   s << "set title " << quoted(figure.title) << "\n";
   axis_commands(s, "x", figure.x);
   axis_commands(s, "y", figure.y);
-  s << "set key " << figure.legend_position << "\n";
+  // Stated either way: multiplot panels inherit the previous panel's key settings.
+  s << "set key " << figure.legend_position
+    << (figure.legend_box ? " opaque box" : " noopaque nobox") << "\n";
   s << (figure.equal_aspect ? "set size ratio -1\n" : "set size noratio\n");
   s << "unset arrow\n";
   for (const ReferenceLine& line : figure.reference_lines) {

@@ -63,6 +63,9 @@ struct Figure {
   std::vector<ReferenceLine> reference_lines;
   bool equal_aspect = false;                  // pole-zero maps, Nyquist/Popov plots
   std::string legend_position = "top right";  // gnuplot `set key` position words
+  // The key on a white box over the curves: for dense traces (50 periods of a sine) that fill
+  // the graph and run through the key's text. Off, the key is transparent and hides no point.
+  bool legend_box = false;
 };
 
 // Several figures stacked on one page (multiplot), for example a signal and its zoom-in.
