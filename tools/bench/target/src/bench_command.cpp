@@ -324,7 +324,9 @@ void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand(
       "bench",
       "Timing budget: instructions per control step on Cortex-M4F/M3 (QEMU), cycle "
-      "estimates, share of the 50 us budget, host ns per step");
+      "estimates, share of the loop period (50 us at the default --loop-rate 20000), host ns "
+      "per step. Needs the bench images of the host build and qemu-system-arm; on bad input "
+      "nothing is written and the exit code is 2.");
   bench->add_option("--out", options->out, "Directory for bench.json and bench.txt")->required();
   bench->add_option("--m4f-image", options->m4f_image, "Cortex-M4F benchmark image (.elf)")
       ->capture_default_str();
