@@ -29,6 +29,15 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
     message(FATAL_ERROR "report.md lacks '${expected}'")
   endif()
 endforeach()
+# Every table names its rows by the index (the stress table printed the lookup keys "l2" and
+# "sat"), and no tracking index below 1 nm is rounded to one decimal (Fig. 12's L2[e] of
+# 0.02 nm read "0.0 nm").
+foreach(unexpected "\n| l2 |" "\n| sat |" " 0.0 nm |")
+  string(FIND "${report}" "${unexpected}" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "report.md has '${unexpected}'")
+  endif()
+endforeach()
 # The comparison rows are runs, not placeholders: each has its metrics.json.
 foreach(run table2-saturation/none-f32-paper table2-saturation/robust-q31-paper
             table1-50hz/robust-f32-paper)

@@ -41,5 +41,16 @@ TEST(SaturationZoom, TableTwoLooksAtThePeakAgainstSigmaTwo) {
   EXPECT_NEAR(zoom.u_v - zoom.bound_v, r.metrics.sat_u_m_v, 1e-12);
 }
 
+// Fig. 12's ideal-sensor runs track to 0.02-0.1 nm; one decimal printed their L2[e] as "0.0 nm"
+// in report.md and the summary. From 1 nm up the 0.1 nm step stays.
+TEST(Nanometres, SubNanometreIndicesKeepThreeDecimals) {
+  EXPECT_EQ(nanometres(0.0214), "0.021 nm");
+  EXPECT_EQ(nanometres(0.0916), "0.092 nm");
+  EXPECT_EQ(nanometres(0.0), "0.000 nm");
+  EXPECT_EQ(nanometres(0.9994), "0.999 nm");
+  EXPECT_EQ(nanometres(1.0), "1.0 nm");
+  EXPECT_EQ(nanometres(289.66), "289.7 nm");
+}
+
 }  // namespace
 }  // namespace nanoservo::sim

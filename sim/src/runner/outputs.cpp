@@ -32,6 +32,10 @@ bool result_has_trace(const RunResult& r) {
 
 }  // namespace
 
+std::string nanometres(double nm) {
+  return fixed(nm, nm < 1.0 ? 3 : 1) + " nm";
+}
+
 SaturationZoom saturation_zoom(const RunResult& r) {
   double peak_t = r.t0_s, peak_u = -1e300, low_t = r.t0_s, low_u = 1e300;
   for (const TraceRow& row : r.trace) {
@@ -182,8 +186,8 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   top.series.push_back(plot::series("y (stage)", t, y, plot::Style::kLines, "#d62728"));
   plot::Figure bottom;
   bottom.title = "tracking error e = r - y (window " + fixed(r.t0_s, 2) + "-" +
-                 fixed(r.t0_s + r.tf_s, 2) + " s: e_m " + fixed(r.metrics.e_m_nm, 1) + " nm, L2 " +
-                 fixed(r.metrics.l2_nm, 1) + " nm)";
+                 fixed(r.t0_s + r.tf_s, 2) + " s: e_m " + nanometres(r.metrics.e_m_nm) + ", L2 " +
+                 nanometres(r.metrics.l2_nm) + ")";
   bottom.x.label = "t (s)";
   bottom.y.label = "e (nm)";
   bottom.legend_box = true;
@@ -289,8 +293,8 @@ std::string summary_text(const Scenario& scenario, const RunResult& r) {
   };
   if (m.diverged) s << "  DIVERGED  " << m.divergence << "\n";
   if (!m.fault.empty()) s << "  FAULT     supervisor latched " << m.fault << "\n";
-  s << "  e_m       " << fixed(m.e_m_nm, 1) << " nm" << verdict("e_m") << "\n";
-  s << "  L2[e]     " << fixed(m.l2_nm, 1) << " nm" << verdict("L2[e]") << "\n";
+  s << "  e_m       " << nanometres(m.e_m_nm) << verdict("e_m") << "\n";
+  s << "  L2[e]     " << nanometres(m.l2_nm) << verdict("L2[e]") << "\n";
   s << "  sat[u]_m  " << fixed(m.sat_u_m_v, 4) << " V" << verdict("sat[u]_m") << "\n";
   for (const TargetCheck& c : check_targets(scenario, r)) {
     if (c.index == "diverges") {

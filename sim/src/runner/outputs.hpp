@@ -39,6 +39,10 @@ SaturationZoom saturation_zoom(const RunResult& result);
 // against the saturation bounds with a zoom-in. Returns the file names written.
 std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& result,
                                      const std::filesystem::path& dir, const std::string& prefix);
+// A tracking index in nm as the summary and report.md print it: 0.1 nm steps from 1 nm up,
+// three decimals below, where Fig. 12's ideal-sensor runs sit (their L2[e] of 0.021 nm printed
+// as "0.0 nm", which reads as no error at all).
+std::string nanometres(double nm);
 // The summary printed to stdout.
 std::string summary_text(const Scenario& scenario, const RunResult& result);
 

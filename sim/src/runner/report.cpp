@@ -389,12 +389,13 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
         "sim W-P f32 | sim W-P q31 | sim none f32 | sim none q31 "
         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   const std::string t2 = "table2-saturation";
+  // index, the paper's row, the row's name
   const std::tuple<std::string, std::string, std::string> rows[] = {
       {"e_m", "e_m | 1.12 µm | 1.46 µm | 3.17 µm", "e_m"},
-      {"l2", "L2[e] | 235.1 nm | 303.6 nm | 650.4 nm", "l2"},
-      {"sat", "sat[u]_m | 0.07 V | 0.39 V | 0.75 V", "sat"}};
-  for (const auto& [index, paper, unused] : rows) {
-    (void)unused;
+      {"l2", "L2[e] | 235.1 nm | 303.6 nm | 650.4 nm", "L2[e]"},
+      {"sat", "sat[u]_m | 0.07 V | 0.39 V | 0.75 V", "sat[u]_m"}};
+  for (const auto& [index, paper, name] : rows) {
+    (void)name;
     md << "| " << paper;
     for (const std::string aw : {"robust", "wp", "none"}) {
       for (const std::string numeric : {"f32", "q31"}) {
@@ -411,10 +412,9 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
      << fault_sentence(runs, {t2, "nominal", "none", "q31", "paper"}) << "\n\n"
      << "Stress stage (12 % hysteresis):\n\n| index | robust f32 | robust q31 | W-P f32 | W-P q31 "
         "| none f32 | none q31 |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& [index, paper, unused] : rows) {
+  for (const auto& [index, paper, name] : rows) {
     (void)paper;
-    (void)unused;
-    md << "| " << index;
+    md << "| " << name;  // the stress table printed the lookup keys "l2" and "sat"
     for (const std::string aw : {"robust", "wp", "none"}) {
       for (const std::string numeric : {"f32", "q31"}) {
         md << " | " << cell(runs, {t2, "nominal", aw, numeric, "stress"}, index);

@@ -46,8 +46,8 @@ inline std::string cell(const RunTable& runs, const Key& key, const std::string&
   if (m == nullptr) return "–";
   if (m->diverged) return "diverged";
   if (!m->fault.empty()) return "fault";
-  if (index == "e_m") return fixed(m->e_m_nm, 1) + " nm";
-  if (index == "l2") return fixed(m->l2_nm, 1) + " nm";
+  if (index == "e_m") return nanometres(m->e_m_nm);
+  if (index == "l2") return nanometres(m->l2_nm);
   return fixed(m->sat_u_m_v, 3) + " V";
 }
 
