@@ -129,3 +129,14 @@ if(TARGET sim_loop_profile)
   nanoservo_tool_bad_input_test(sim_loop_profile profile_bad_count "'10k'" q31-robust-fixed 10k)
   nanoservo_tool_bad_input_test(sim_loop_profile profile_zero_count "'0'" plant 0)
 endif()
+
+# main() exits 2 on any bad input "as the subcommands' --help says": every subcommand's help
+# says so (sim's and bench's did not), and bench's budget is the loop period, not a fixed 50 us.
+foreach(subcommand design sim bench)
+  add_test(NAME cli.${subcommand}_help_states_the_bad_input_exit_code
+           COMMAND nanoservo ${subcommand} --help)
+  set_tests_properties(cli.${subcommand}_help_states_the_bad_input_exit_code PROPERTIES
+    PASS_REGULAR_EXPRESSION "nothing is written[^\\n]*\\n?[^\\n]*exit code is 2")
+endforeach()
+set_tests_properties(cli.bench_help_states_the_bad_input_exit_code PROPERTIES
+  FAIL_REGULAR_EXPRESSION "share of the 50 us budget")
