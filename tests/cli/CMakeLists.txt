@@ -140,3 +140,18 @@ foreach(subcommand design sim bench)
 endforeach()
 set_tests_properties(cli.bench_help_states_the_bad_input_exit_code PROPERTIES
   FAIL_REGULAR_EXPRESSION "share of the 50 us budget")
+
+# An --out directory that exists but cannot be written in: the run went ahead, printed its
+# summary and ended in "internal error: cannot rename" (exit 3).
+if(TARGET nanoservo_sim_command)
+  add_test(NAME cli.bad_input.sim_out_not_writable
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_out_not_writable.sh $<TARGET_FILE:nanoservo>
+            ${out}/sim_out_not_writable -- sim --scenario table1-50hz --no-plots)
+  set_tests_properties(cli.bad_input.sim_out_not_writable PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+if(TARGET nanoservo_design_cli)
+  add_test(NAME cli.bad_input.design_out_not_writable
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_out_not_writable.sh $<TARGET_FILE:nanoservo>
+            ${out}/design_out_not_writable -- design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --no-plots -q)
+  set_tests_properties(cli.bad_input.design_out_not_writable PROPERTIES SKIP_RETURN_CODE 77)
+endif()

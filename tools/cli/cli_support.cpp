@@ -13,6 +13,11 @@ void check_output_target(const fs::path& target) {
   if (fs::exists(target) && !fs::is_directory(target)) {
     throw UserError("--out " + target.string() + ": exists and is not a directory");
   }
+  // An existing directory takes the files at commit(): one it cannot write in let the whole
+  // job run, print its results, and end in "internal error: cannot rename", exit 3.
+  if (fs::is_directory(target) && ::access(target.c_str(), W_OK | X_OK) != 0) {
+    throw UserError("--out " + target.string() + ": cannot write in " + target.string());
+  }
   fs::path ancestor = fs::absolute(target).parent_path();
   while (!fs::exists(ancestor) && ancestor.has_relative_path()) ancestor = ancestor.parent_path();
   if (!fs::is_directory(ancestor)) {

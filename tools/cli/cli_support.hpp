@@ -13,8 +13,9 @@ class UserError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Refuses, before any work, an output directory that StagedOutputDir could not create: the
-// target exists as a file, or its nearest existing ancestor is a file or not writable. Creates
+// Refuses, before any work, an output directory that StagedOutputDir could not create or fill:
+// the target exists as a file or as a directory it cannot write in, or its nearest existing
+// ancestor is a file or not writable. Creates
 // nothing, so a job that fails its input checks afterwards still leaves no trace.
 void check_output_target(const std::filesystem::path& target);
 
