@@ -155,3 +155,17 @@ if(TARGET nanoservo_design_cli)
             ${out}/design_out_not_writable -- design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --no-plots -q)
   set_tests_properties(cli.bad_input.design_out_not_writable PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# bench runs two images under QEMU's per-instruction trace (about 90 s): it says which one is
+# running (it printed nothing until the table). A qemu that does nothing ends the run at the
+# first image, after its progress line; --quiet drops the line.
+if(TARGET nanoservo_bench_target)
+  add_test(NAME cli.bench_shows_progress
+    COMMAND nanoservo bench --qemu true --skip-host --out ${out}/bench_shows_progress)
+  set_tests_properties(cli.bench_shows_progress PROPERTIES
+    PASS_REGULAR_EXPRESSION "bench: cortex-m4f \\(mps2-an386\\): .+ under QEMU")
+  add_test(NAME cli.bench_quiet_has_no_progress
+    COMMAND nanoservo bench --qemu true --skip-host --quiet --out ${out}/bench_quiet)
+  set_tests_properties(cli.bench_quiet_has_no_progress PROPERTIES
+    PASS_REGULAR_EXPRESSION "did not finish" FAIL_REGULAR_EXPRESSION "under QEMU")
+endif()

@@ -40,6 +40,7 @@ struct Options {
   unsigned flash_wait_states = 4;
   double host_min_time_s = 0.05;
   bool skip_host = false;
+  bool quiet = false;
 };
 
 constexpr double kBudgetClockHz = 170.0e6;
@@ -81,12 +82,20 @@ void run(const Options& o) {
       {"cortex-m3", "mps2-an385", bt::Core::kCortexM3, o.m3_image, "--m3-image"}};
   // Both images are checked before either runs, so a missing one fails at once.
   for (const auto& spec : specs) bt::require_image(spec);
+  // Each image runs about 45 s under QEMU's per-instruction trace: say what is running.
+  const auto progress = [&](const std::string& line) {
+    if (!o.quiet) std::fprintf(stderr, "bench: %s\n", line.c_str());
+  };
   std::vector<bt::ImageResult> images;
   for (const auto& spec : specs) {
+    progress(spec.target + " (" + spec.machine + "): " + spec.elf.string() +
+             " under QEMU, one trace line per instruction ...");
     const bt::CycleModel fast{spec.core, o.refill_cycles, 0};
     const bt::CycleModel miss{spec.core, o.refill_cycles, o.flash_wait_states};
     images.push_back(bt::run_image(spec, tools, fast, miss, out.staging()));
   }
+  if (!o.skip_host)
+    progress("host: Google Benchmark, " + fixed(o.host_min_time_s, 3) + " s per case ...");
   const std::map<std::string, double> host =
       o.skip_host ? std::map<std::string, double>{} : bt::host_ns_per_step(o.host_min_time_s);
 
@@ -350,6 +359,7 @@ void add_bench_command(CLI::App& app) {
                    "Google Benchmark minimum time per host case, s")
       ->capture_default_str();
   bench->add_flag("--skip-host", options->skip_host, "Do not run the host benchmark");
+  bench->add_flag("-q,--quiet", options->quiet, "No progress lines on stderr");
   bench->callback([options] {
     try {
       run(*options);
