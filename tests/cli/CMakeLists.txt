@@ -105,6 +105,9 @@ if(TARGET nanoservo_bench_target)
   nanoservo_bad_input(bench_negative_host_time "--host-min-time"
     bench --host-min-time -0.5 --out OUT)
   nanoservo_bad_input(bench_wait_states "--flash-wait-states" bench --flash-wait-states 16 --skip-host --out OUT)
+  # A missing emulator failed after staging, quoting the QEMU command line and the staging dir.
+  nanoservo_bad_input(bench_missing_qemu "--qemu no-such-qemu: no such executable"
+    bench --qemu no-such-qemu --skip-host --out OUT)
   # StagedOutputDir names the file in the way (it said "cannot create" the file).
   nanoservo_bad_input(bench_out_below_a_file "malformed.toml is not a directory"
     bench --skip-host --out ${fixtures}/malformed.toml/sub)

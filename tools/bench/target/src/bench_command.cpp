@@ -4,9 +4,12 @@
 // the 50 µs budget, and adds the host ns per step. Every number is measured in this run.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -45,6 +48,18 @@ struct Options {
 
 constexpr double kBudgetClockHz = 170.0e6;
 
+// An executable path, or a name found on PATH (as the shell that runs it would look it up).
+bool executable_found(const std::string& program) {
+  if (program.find('/') != std::string::npos) return ::access(program.c_str(), X_OK) == 0;
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+    if (fs::is_regular_file(candidate) && ::access(candidate.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
 const bt::CaseResult* find_case(const bt::ImageResult& image, const std::string& numeric,
                                 const std::string& aw, bool saturated) {
   for (const auto& c : image.cases)
@@ -73,6 +88,11 @@ void run(const Options& o) {
     if (!positive(c)) throw UserError("--clocks " + fixed(c, 1) + ": must be positive (MHz)");
   if (!o.skip_host && !positive(o.host_min_time_s)) {
     throw UserError("--host-min-time " + fixed(o.host_min_time_s, 3) + ": must be positive (s)");
+  }
+  // A missing emulator failed after the output was staged, in a message that quoted the whole
+  // QEMU command line and the hidden staging path.
+  if (!executable_found(o.qemu)) {
+    throw UserError("--qemu " + o.qemu + ": no such executable (on PATH or as a path)");
   }
   StagedOutputDir out(o.out);
   const bt::Tools tools{o.qemu, o.nm, o.objdump};
