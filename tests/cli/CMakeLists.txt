@@ -6,14 +6,15 @@ set(out ${CMAKE_CURRENT_BINARY_DIR}/bad-input-out)
 
 function(nanoservo_bad_input_test name expected)
   add_test(NAME cli.bad_input.${name}
-    COMMAND ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name} -- ${ARGN})
+    COMMAND ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name}/out -- ${ARGN})
 endfunction()
 
-# The outputs directory placeholder ${out}/<name> is where a run would write; ARGN may refer
-# to it through the literal string OUT, substituted here.
+# The outputs directory placeholder ${out}/<name>/out is where a run would write (below a
+# parent of the test's own, which must not exist afterwards); ARGN may refer to it through the
+# literal string OUT, substituted here.
 macro(nanoservo_bad_input name expected)
   set(arguments ${ARGN})
-  list(TRANSFORM arguments REPLACE "^OUT$" ${out}/${name})
+  list(TRANSFORM arguments REPLACE "^OUT$" ${out}/${name}/out)
   nanoservo_bad_input_test(${name} "${expected}" ${arguments})
 endmacro()
 
@@ -23,9 +24,11 @@ nanoservo_bad_input(unknown_top_flag "--frobnicate" --frobnicate)
 # Parse errors (CLI11's own codes 105-109) leave with the bad-input code 2, like every other
 # rejected input.
 function(nanoservo_bad_input_status_test name expected)
+  set(arguments ${ARGN})
+  list(TRANSFORM arguments REPLACE "^OUT$" ${out}/${name}/out)
   add_test(NAME cli.bad_input.${name}
     COMMAND ${CMAKE_COMMAND} -E env EXPECT_STATUS=2
-            ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name} -- ${ARGN})
+            ${expect} $<TARGET_FILE:nanoservo> "${expected}" ${out}/${name}/out -- ${arguments})
 endfunction()
 nanoservo_bad_input_status_test(unknown_flag_exits_2 "--frobnicate" --frobnicate)
 
@@ -60,7 +63,7 @@ if(TARGET nanoservo_sim_command)
     sim --scenario ${fixtures} --out OUT)
   nanoservo_bad_input_status_test(sim_controller_bin_directory
     "controller.bin is a directory, not a controller blob"
-    sim --scenario table1-50hz --controller ${fixtures}/controller-bin-directory --out ${out}/sim_controller_bin_directory)
+    sim --scenario table1-50hz --controller ${fixtures}/controller-bin-directory --out OUT)
   # A case label names files: '../escape' wrote escape-trace.csv beside --out and exited 0.
   nanoservo_bad_input(sim_case_label_escape "[case] label: '../escape'"
     sim --scenario ${fixtures}/case-label-escape.toml --no-plots --out OUT)
@@ -72,9 +75,9 @@ if(TARGET nanoservo_sim_command)
     sim --scenario ${fixtures}/window-inside-ramp.toml --out OUT)
   # --all picks its own modes, formats and stages: these were silently ignored.
   nanoservo_bad_input_status_test(sim_all_excludes_aw "--all excludes --aw"
-    sim --all --aw none --out ${out}/sim_all_excludes_aw)
+    sim --all --aw none --out OUT)
   nanoservo_bad_input_status_test(sim_all_excludes_case "--all excludes --case"
-    sim --all --case 0g --out ${out}/sim_all_excludes_case)
+    sim --all --case 0g --out OUT)
   nanoservo_bad_input(sim_list_takes_no_other_option "--list takes no other option (got --out)"
     sim --list --out OUT)
 
@@ -122,7 +125,7 @@ endif()
 # The other tool binaries built from tools/ take the same contract for their own arguments.
 function(nanoservo_tool_bad_input_test tool name expected)
   add_test(NAME cli.bad_input.${name}
-    COMMAND ${expect} $<TARGET_FILE:${tool}> "${expected}" ${out}/${name} -- ${ARGN})
+    COMMAND ${expect} $<TARGET_FILE:${tool}> "${expected}" ${out}/${name}/out -- ${ARGN})
 endfunction()
 
 if(TARGET sim_loop_profile)
@@ -143,6 +146,13 @@ foreach(subcommand design sim bench)
 endforeach()
 set_tests_properties(cli.bench_help_states_the_bad_input_exit_code PROPERTIES
   FAIL_REGULAR_EXPRESSION "share of the 50 us budget")
+
+# A run that fails after the output is staged (--all loads --controller inside the job) leaves
+# no directory it created above --out: the expect script removes OUT's parent and checks it is
+# not there afterwards (main's binary left sim_out_parents_removed/new/a/b behind).
+nanoservo_bad_input(sim_out_parents_removed "corrupt-controller/controller.bin"
+  sim --all --no-plots --controller ${fixtures}/corrupt-controller
+      --out ${out}/sim_out_parents_removed/new/a/b/out)
 
 # An --out directory that exists but cannot be written in: the run went ahead, printed its
 # summary and ended in "internal error: cannot rename" (exit 3).

@@ -31,6 +31,12 @@ void check_output_target(const fs::path& target) {
 StagedOutputDir::StagedOutputDir(fs::path target) : target_(std::move(target)) {
   check_output_target(target_);
   const fs::path parent = fs::absolute(target_).parent_path();
+  // The directories made for the staging directory go again if the job fails: remember the
+  // missing ones, deepest first (a failed run below new/a/b left new/a/b behind).
+  for (fs::path missing = parent; !fs::exists(missing) && missing.has_relative_path();
+       missing = missing.parent_path()) {
+    created_parents_.push_back(missing);
+  }
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw UserError("--out " + target_.string() + ": cannot create " + parent.string());
@@ -44,6 +50,8 @@ StagedOutputDir::~StagedOutputDir() {
   if (!committed_) {
     std::error_code ignored;
     fs::remove_all(staging_, ignored);
+    // remove(), not remove_all(): a directory that something else filled meanwhile stays.
+    for (const fs::path& made : created_parents_) fs::remove(made, ignored);
   }
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace nanoservo::cli {
 
@@ -20,8 +21,8 @@ class UserError : public std::runtime_error {
 void check_output_target(const std::filesystem::path& target);
 
 // Files are written into a hidden staging directory beside the target and moved into place by
-// commit(). If the job throws, the destructor removes the staging directory, so a failed run
-// leaves DIR as it was.
+// commit(). If the job throws, the destructor removes the staging directory and the parent
+// directories it had to create, so a failed run leaves the file system as it was.
 class StagedOutputDir {
  public:
   explicit StagedOutputDir(std::filesystem::path target);
@@ -38,6 +39,7 @@ class StagedOutputDir {
  private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
+  std::vector<std::filesystem::path> created_parents_;  // deepest first
   bool committed_ = false;
 };
 
