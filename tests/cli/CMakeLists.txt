@@ -182,3 +182,11 @@ if(TARGET nanoservo_bench_target)
   set_tests_properties(cli.bench_quiet_has_no_progress PROPERTIES
     PASS_REGULAR_EXPRESSION "did not finish" FAIL_REGULAR_EXPRESSION "under QEMU")
 endif()
+
+# trace.csv's header has no units: sim/README.md's table must name every column.
+if(TARGET nanoservo_sim_command)
+  add_test(NAME cli.sim_trace_columns_are_documented
+    COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
+            -DREADME=${PROJECT_SOURCE_DIR}/sim/README.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trace-columns
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/trace_columns_documented.cmake)
+endif()
