@@ -70,6 +70,18 @@ TEST(Plot, ABoxedLegendIsDrawnOverTheCurvesAndOnlyThere) {
       << script;
 }
 
+// A user's scenario name "my_run{x" printed as "my" with a subscript "r", then "unx".
+TEST(Plot, LiteralTextEscapesTheEnhancedTextOperators) {
+  EXPECT_EQ(literal("my_run{x}^2 @&~ plain-1.0"), "my\\_run\\{x\\}\\^2 \\@\\&\\~ plain-1.0");
+  Figure figure;
+  figure.title = literal("my_run") + ": e_m";
+  figure.series.push_back(series("y", {0.0, 1.0}, {0.0, 1.0}));
+  const std::string script = gnuplot_script(Page{.panels = {figure}}, scratch("literal.png"));
+  // The escape survives quoting (doubled), the markup of e_m stays markup.
+  EXPECT_NE(script.find("set title \"my\\\\_run: e_m\"\n"), std::string::npos) << script;
+  write_png(figure, scratch("literal.png"));
+}
+
 TEST(Plot, RejectsMismatchedSeriesNamingIt) {
   Figure figure;
   figure.title = "bad";

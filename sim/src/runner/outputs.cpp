@@ -170,9 +170,10 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
     u.push_back(row.u);
     drive.push_back(row.drive_v);
   }
-  const std::string what = r.scenario +
-                           (r.case_label == "nominal" ? "" : " [" + r.case_label + "]") + ", aw " +
-                           r.aw + ", " + r.numeric + ", stage " + r.stage.preset;
+  // The scenario's name is the user's text: printed as typed, not as enhanced-text markup.
+  const std::string what =
+      plot::literal(r.scenario + (r.case_label == "nominal" ? "" : " [" + r.case_label + "]")) +
+      ", aw " + r.aw + ", " + r.numeric + ", stage " + r.stage.preset;
 
   // Fig. 12 / 16 / 18 style: reference and output, and the tracking error.
   plot::Page tracking;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <locale>
 #include <sstream>
+#include <string_view>
 
 namespace nanoservo::plot {
 namespace {
@@ -132,6 +133,16 @@ bool gnuplot_has_pngcairo() {
 }
 
 }  // namespace
+
+std::string literal(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    // One backslash here; quoted() doubles it inside the script's double-quoted string.
+    if (std::string_view("_^{}@&~").find(c) != std::string_view::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
 
 std::string gnuplot_script(const Page& page, const std::filesystem::path& png) {
   if (page.panels.empty()) throw PlotError(png.string() + ": a page needs at least one figure");

@@ -76,6 +76,11 @@ struct Page {
   int height_px = 650;
 };
 
+// Titles and labels are gnuplot enhanced text ("e_m" has a subscript m). Text that must print
+// as typed, such as a user's scenario name ("my_run" printed as "my" with a subscript r), goes
+// through literal(): the enhanced-text operators _ ^ { } @ & ~ get their escape.
+[[nodiscard]] std::string literal(const std::string& text);
+
 // The gnuplot script that draws the page into `png` (exposed for tests and debugging).
 [[nodiscard]] std::string gnuplot_script(const Page& page, const std::filesystem::path& png);
 
