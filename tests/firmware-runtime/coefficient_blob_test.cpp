@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
 
 #include "blob_test_support.hpp"
 #include "test_controllers.hpp"
@@ -311,6 +313,20 @@ TEST(CoefficientBlob, DescribeNamesTheOffendingItem) {
             "non-finite float at byte offset " + std::to_string(result.where.offset) +
                 " (f32 controller, block theta1, section 1, coefficient 3)");
   EXPECT_EQ(blob::describe(blob::BlobResult{}), "ok");
+}
+
+// Each error has its own sentence, so a rejected controller.bin names the rule it broke (the
+// biquad-exponent rule once printed the mantissa rule's text).
+TEST(CoefficientBlob, EveryErrorHasItsOwnMessage) {
+  using blob::BlobError;
+  constexpr auto kLast = static_cast<int>(BlobError::kNothingToWrite);
+  std::set<std::string> seen;
+  for (int e = 0; e <= kLast; ++e) {
+    const std::string text = blob::to_string(static_cast<BlobError>(e));
+    EXPECT_NE(text, "unknown error") << "error " << e;
+    EXPECT_TRUE(seen.insert(text).second) << "error " << e << " repeats \"" << text << "\"";
+  }
+  EXPECT_STREQ(blob::to_string(BlobError::kBiquadExponentsDiffer), "Q31 biquad exponents differ");
 }
 
 }  // namespace

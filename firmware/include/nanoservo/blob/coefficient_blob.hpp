@@ -99,11 +99,11 @@ constexpr const char* to_string(BlobError error) {
     case BlobError::kExponentOutOfRange:
       return "Q31 exponent out of range";
     case BlobError::kBiquadExponentsDiffer:
+      return "Q31 biquad exponents differ";
     case BlobError::kMantissaOutOfRange:
       return "Q31 mantissa -2^31 is not allowed";
     case BlobError::kKernelRejected:
       return "section rejected by the kernel's validation";
-      return "Q31 biquad exponents differ";
     case BlobError::kNonFiniteFloat:
       return "non-finite float";
     case BlobError::kBadSaturationBounds:
