@@ -316,9 +316,15 @@ TEST(TelemetryChannel, DecimationSelectsEveryNthSample) {
   channel.service(sink, 100);
   FrameDecoder decoder;
   std::vector<std::uint32_t> indices;
-  decoder.feed(sink.bytes, [&](const DecodedFrame& f) { indices.push_back(f.sample_index); });
+  decoder.feed(sink.bytes, [&](const DecodedFrame& f) {
+    indices.push_back(f.sample_index);
+    EXPECT_EQ(f.decimation, 7U);  // the frame header carries the configured decimation
+  });
   ASSERT_EQ(indices.size(), 10U);
   for (std::size_t i = 0; i < indices.size(); ++i) EXPECT_EQ(indices[i], 7U * i);
+  // Records 7 samples apart at decimation 7: nothing is missing (with decimation 1 in the
+  // header the decoder counted 6 missing records per frame).
+  EXPECT_EQ(decoder.stats().missing_records, 0U);
 }
 
 // Disabled mid-run (configure between samples), the channel keeps nothing; enabled again, it

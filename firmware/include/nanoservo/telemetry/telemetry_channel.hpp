@@ -57,7 +57,10 @@ class TelemetryChannel {
     if (out.size() < kMaxFrameBytes) return 0;
     Record record;
     if (!ring_.pop(record)) return 0;
-    const FrameMeta meta{numeric_, config_.channel_mask, overflow_.load(std::memory_order_acquire)};
+    // The frame says how many samples lie between records: the decoder's missing-record count
+    // relies on it (README.md, frame header offset 24).
+    const FrameMeta meta{numeric_, config_.channel_mask, overflow_.load(std::memory_order_acquire),
+                         config_.decimation};
     return encode_frame(record, meta, out);
   }
 
