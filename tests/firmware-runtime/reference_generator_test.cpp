@@ -356,6 +356,29 @@ TEST(ReferenceGenerator, RejectsBadConfigurationsAndKeepsTheOldOne) {
   EXPECT_EQ(f32.configure(c), ReferenceStatus::kOk);
 }
 
+// A finite phase offset of any size is accepted (check() asks only for finiteness), so its
+// reduction modulo one period must be defined for all of them: from 2^52 periods on the double
+// φ/(2π) is a whole number, phase 0. The reduction converted φ/(2π) to int64, which overflows
+// beyond 2^63 periods (undefined; x86-64 then started the sine half a period off for -1e30).
+TEST(ReferenceGenerator, HugePhaseOffsetsAreWholePeriods) {
+  for (const float phase : {1.0e30F, -1.0e30F, 3.0e38F, -3.0e38F, 1.0e19F, -1.0e19F, 1.0e17F}) {
+    ReferenceConfig c = sine_50hz();
+    c.phase_rad = phase;
+    ReferenceGenerator<F32> f32;
+    ReferenceGenerator<Q31> q31;
+    ASSERT_EQ(f32.configure(c), ReferenceStatus::kOk) << phase;
+    ASSERT_EQ(q31.configure(c), ReferenceStatus::kOk) << phase;
+    EXPECT_EQ(f32.phase().phase(), 0U) << phase;
+    EXPECT_EQ(q31.phase().phase(), 0U) << phase;
+  }
+  // Below 2^52 periods the fraction is kept, also for negative offsets: -π/2 is 3/4 period.
+  ReferenceConfig c = sine_50hz();
+  c.phase_rad = static_cast<float>(-kTwoPi / 4.0);
+  ReferenceGenerator<F32> gen;
+  ASSERT_EQ(gen.configure(c), ReferenceStatus::kOk);
+  EXPECT_NEAR(static_cast<double>(gen.phase().phase()) / 18446744073709551616.0, 0.75, 1e-7);
+}
+
 }  // namespace
 
 namespace {

@@ -19,8 +19,12 @@ class PhaseAccumulator {
   static constexpr std::uint64_t increment_for(double cycles_per_sample) {
     return static_cast<std::uint64_t>(cycles_per_sample * 18446744073709551616.0 + 0.5);
   }
-  // Phase for φ/(2π) in [0, 1).
+  // Phase of the fractional part of `periods` (φ/(2π), any finite value), in [0, 2^64).
   static constexpr std::uint64_t phase_for(double periods) {
+    // Every double of magnitude 2^52 or more is a whole number of periods, phase 0; testing
+    // first also keeps the conversion to int64 below in range (it overflows from 2^63 on).
+    constexpr double kWhole = 4503599627370496.0;  // 2^52
+    if (!(periods > -kWhole && periods < kWhole)) return 0U;
     double fraction = periods - static_cast<double>(static_cast<std::int64_t>(periods));
     if (fraction < 0.0) fraction += 1.0;
     const double scaled = fraction * 18446744073709551616.0;
