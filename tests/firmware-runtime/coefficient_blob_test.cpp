@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -60,8 +61,8 @@ TEST(CoefficientBlob, RoundTripIsBitExactForBothFormats) {
     if (decoded.has_f32) {
       EXPECT_EQ(decoded.f32.k.section_count, 3);
       EXPECT_EQ(decoded.f32.k.sections[2].kind, SectionKind::kDelta2);
-      EXPECT_TRUE(std::signbit(decoded.f32.k.sections[2].c[1]));  // -0.0f survives
-      EXPECT_EQ(decoded.f32.k.sections[2].c[2], 1.0e-40F);        // subnormal survives
+      EXPECT_TRUE(std::signbit(decoded.f32.k.sections[2].c[1]));   // -0.0f survives
+      EXPECT_EQ(decoded.f32.k.sections[2].c[2], 1.17549435e-38F);  // FLT_MIN survives
       EXPECT_EQ(decoded.f32.sigma2_v, 6.75F);
     }
     if (decoded.has_q31) {
@@ -167,6 +168,46 @@ TEST(CoefficientBlob, SaturationBoundsAndDelta1UnusedCoefficientsAreChecked) {
   EXPECT_EQ(result.where.section, 1);
   EXPECT_EQ(result.where.coefficient, 3);
   EXPECT_EQ(result.where.offset, section1 + 1 + 12);
+}
+
+// A subnormal float field is rejected by name: the FPU targets and the host run the loop with
+// flush-to-zero and would read it as 0, the soft-float M3 would not (hal/float_environment.hpp),
+// so the blob would not mean one controller everywhere. Zero itself stays valid.
+TEST(CoefficientBlob, SubnormalFloatsAreRejected) {
+  constexpr std::uint32_t kSmallestSubnormal = 0x00000001U;
+  constexpr std::uint32_t kLargestSubnormal = 0x807FFFFFU;  // negative, just below -FLT_MIN
+  const ControllerF32 f32 = test::sample_controller_f32();
+  const std::size_t c0 = kFirstF32Block + 2;  // block k, section 0, coefficient 0
+  for (const std::uint32_t bits : {kSmallestSubnormal, kLargestSubnormal}) {
+    auto bytes = serialize({&f32, nullptr});
+    test::put_u32(bytes, c0, bits);
+    reseal(bytes);
+    const auto result = blob::decode_coefficient_blob(bytes, nullptr);
+    EXPECT_EQ(result.error, BlobError::kSubnormalFloat) << std::hex << bits;
+    EXPECT_EQ(result.where.block, 0);
+    EXPECT_EQ(result.where.section, 0);
+    EXPECT_EQ(result.where.coefficient, 0);
+    EXPECT_EQ(result.where.offset, c0);
+  }
+  // sigma1 (still below sigma2) as a subnormal.
+  auto bytes = serialize({&f32, nullptr});
+  const std::size_t scalars = bytes.size() - 24;
+  test::put_u32(bytes, scalars, kSmallestSubnormal);
+  reseal(bytes);
+  const auto result = blob::decode_coefficient_blob(bytes, nullptr);
+  EXPECT_EQ(result.error, BlobError::kSubnormalFloat);
+  EXPECT_STREQ(blob::scalar_name(result.where.scalar), "sigma1_v");
+  // The kernels' validation agrees, so the controller refuses such a section too, and the
+  // serializer refuses to write one.
+  ControllerF32 tiny = f32;
+  tiny.k.sections[0].c[0] = std::bit_cast<float>(kSmallestSubnormal);
+  EXPECT_EQ(numeric::validate(tiny.k.sections[0]), numeric::QuantizeStatus::kOutOfRange);
+  std::array<std::byte, blob::kMaxBlobBytes> buffer{};
+  EXPECT_EQ(blob::serialize_coefficient_blob({&tiny, nullptr}, buffer).error,
+            BlobError::kSubnormalFloat);
+  // Signed zeros are not subnormal.
+  tiny.k.sections[0].c[0] = -0.0F;
+  EXPECT_EQ(numeric::validate(tiny.k.sections[0]), numeric::QuantizeStatus::kOk);
 }
 
 TEST(CoefficientBlob, Q31ExponentAndMantissaRulesAreTheKernels) {

@@ -231,6 +231,22 @@ TYPED_TEST(ServoAppFaults, BadCoefficientBlobWhileTracking) {
       [](auto&) {});
 }
 
+// A CRC-valid blob whose last controller's sigma1 is a subnormal float (still below sigma2, so
+// no other rule objects) latches kBadCoefficientBlob and ramps to safe in both formats.
+TYPED_TEST(ServoAppFaults, SubnormalFloatInABlobWhileTracking) {
+  Harness<TypeParam> h;
+  check_fault(
+      h, FaultCode::kBadCoefficientBlob,
+      [](auto& x) {
+        auto bad = x.blob;
+        test::put_u32(bad, bad.size() - 24, 0x00000001U);  // q31 controller's sigma1_v
+        test::reseal(bad);
+        EXPECT_EQ(x.app->load_coefficients(bad), app::AppStatus::kBlobRejected);
+        EXPECT_EQ(x.app->last_blob_result().error, blob::BlobError::kSubnormalFloat);
+      },
+      [](auto&) {});
+}
+
 TYPED_TEST(ServoAppFaults, BadBlobVersionKeepsThePreviousCoefficients) {
   Harness<TypeParam> h;
   check_fault(

@@ -1,6 +1,7 @@
 #pragma once
 // Small, valid controllers for blob tests. The numbers are arbitrary but exercise every section
-// kind, negative exponents, negative zero and subnormal floats.
+// kind, negative exponents, negative zero and the smallest normal float (subnormals are
+// rejected: coefficient_blob.hpp, kSubnormalFloat).
 #include "nanoservo/control/coefficients.hpp"
 
 namespace nanoservo::test {
@@ -10,7 +11,7 @@ inline ControllerF32 sample_controller_f32() {
   c.k.section_count = 3;
   c.k.sections[0] = {SectionKind::kBiquad, {0.5F, -1.0F, 0.49F, -1.99F, 0.9901F}};
   c.k.sections[1] = {SectionKind::kDelta1, {1.0F, 2.5e-7F, 2.5e-7F, 0.0F, 0.0F}};
-  c.k.sections[2] = {SectionKind::kDelta2, {1.0F, -0.0F, 1.0e-40F, 2.4674e-4F, 2.4674e-4F}};
+  c.k.sections[2] = {SectionKind::kDelta2, {1.0F, -0.0F, 1.17549435e-38F, 2.4674e-4F, 2.4674e-4F}};
   c.internal_model.section_count = 1;
   c.internal_model.sections[0] = {SectionKind::kDelta2, {1.0F, 0.1F, 0.2F, 2.4674e-4F, 2.4674e-4F}};
   c.theta1.section_count = 2;

@@ -5,9 +5,9 @@
 // written and read through ByteWriter/ByteReader (little-endian), never by copying structs.
 //
 // The decoder validates everything before anything is used: magic, version, length, CRC,
-// contents mask, section counts, section kinds, unused coefficients, Q31 exponents, finite
-// floats, sigma1 < sigma2, sample rate, Q31 full scales. It reports the first problem with its
-// location, and it writes the decoded controllers only into the caller's staging object;
+// contents mask, section counts, section kinds, unused coefficients, Q31 exponents, finite and
+// non-subnormal floats, sigma1 < sigma2, sample rate, Q31 full scales. It reports the first problem
+// with its location, and it writes the decoded controllers only into the caller's staging object;
 // CoefficientStore keeps the active set untouched unless the whole blob is valid.
 #include <array>
 #include <cstddef>
@@ -61,6 +61,7 @@ enum class BlobError : std::uint8_t {
   kMantissaOutOfRange,     // Q31 mantissa is -2^31 (the kernels negate mantissas)
   kKernelRejected,         // numeric::validate() rejects a section the checks above passed
   kNonFiniteFloat,         // NaN or infinity in a float field
+  kSubnormalFloat,         // a subnormal float field (flush-to-zero targets read it as 0)
   kBadSaturationBounds,    // not sigma1 < sigma2
   kBadSampleRate,          // sample rate not > 0
   kBadFullScale,           // a Q31 full scale is not a positive power of two
@@ -106,6 +107,8 @@ constexpr const char* to_string(BlobError error) {
       return "section rejected by the kernel's validation";
     case BlobError::kNonFiniteFloat:
       return "non-finite float";
+    case BlobError::kSubnormalFloat:
+      return "subnormal float (flush-to-zero targets read it as 0)";
     case BlobError::kBadSaturationBounds:
       return "saturation bounds need sigma1 < sigma2";
     case BlobError::kBadSampleRate:
@@ -249,6 +252,7 @@ constexpr BlobError read_section(ByteReader& in, SectionF32& section, BlobLocati
     where.coefficient = static_cast<std::int8_t>(i);
     where.offset = start + 1 + 4 * i;
     if (!is_finite(section.c[i])) return BlobError::kNonFiniteFloat;
+    if (is_subnormal(section.c[i])) return BlobError::kSubnormalFloat;
   }
   return check_delta1_and_kernel(section, section.c, start, where);
 }
@@ -315,6 +319,7 @@ constexpr BlobError read_controller(ByteReader& in, ControllerCoefficients<Secti
     where.scalar = static_cast<std::int8_t>(i);
     where.offset = scalars_offset + 4 * i;
     if (!is_finite(*scalars[i])) return BlobError::kNonFiniteFloat;
+    if (is_subnormal(*scalars[i])) return BlobError::kSubnormalFloat;
   }
   where.scalar = 0;
   where.offset = scalars_offset;

@@ -10,6 +10,14 @@ constexpr bool is_finite(float value) {
   return (std::bit_cast<std::uint32_t>(value) & 0x7F800000U) != 0x7F800000U;
 }
 
+// True for a subnormal: exponent field 0, fraction not 0. Flush-to-zero targets (the FPU cores
+// and the host, hal/float_environment.hpp) read such an operand as 0, soft-float cores do not,
+// so a stored subnormal would not mean the same number everywhere.
+constexpr bool is_subnormal(float value) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(value);
+  return (bits & 0x7F800000U) == 0U && (bits & 0x007FFFFFU) != 0U;
+}
+
 // True for +2^k, k any normal exponent (the Q31 full scales must be powers of two).
 constexpr bool is_positive_power_of_two(float value) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(value);

@@ -27,6 +27,7 @@
 #include <array>
 #include <cstdint>
 
+#include "nanoservo/blob/float_bits.hpp"
 #include "nanoservo/control/coefficients.hpp"
 
 namespace nanoservo::numeric {
@@ -200,11 +201,14 @@ constexpr QuantizeStatus validate(const SectionQ31& s) {
   return QuantizeStatus::kOk;
 }
 
-// Checks a stored float32 section: known kind, finite coefficients, kDelta1 slots zero.
+// Checks a stored float32 section: known kind, finite coefficients that are normal or zero
+// (a subnormal is below the range the flush-to-zero kernels compute with: kOutOfRange), kDelta1
+// slots zero.
 constexpr QuantizeStatus validate(const SectionF32& s) {
   if (!detail::kind_is_known(s.kind)) return QuantizeStatus::kBadLayout;
   for (float v : s.c) {
     if (!detail::is_finite(static_cast<double>(v))) return QuantizeStatus::kNotFinite;
+    if (is_subnormal(v)) return QuantizeStatus::kOutOfRange;
   }
   if (s.kind == SectionKind::kDelta1 && (s.c[3] != 0.0F || s.c[4] != 0.0F)) {
     return QuantizeStatus::kBadLayout;
