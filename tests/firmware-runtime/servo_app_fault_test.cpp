@@ -277,6 +277,35 @@ TYPED_TEST(ServoAppFaults, BlobWithoutThisFormatIsRejected) {
   EXPECT_EQ(h.app->coefficient_generation(), 1U);
 }
 
+// A controller discretized at another rate than the loop runs at has every pole and zero in
+// the wrong place (the internal model at 10 kHz tracks 25 Hz, not 50 Hz): refused both ways.
+TYPED_TEST(ServoAppFaults, BlobDesignedForAnotherSampleRateIsRejected) {
+  Harness<TypeParam> h;
+  auto f32 = h.f32;
+  auto q31 = h.q31;
+  f32.sample_rate_hz = 10000.0F;
+  q31.sample_rate_hz = 10000.0F;
+  const auto calls = h.app->controller().configure_calls;
+  EXPECT_EQ(h.app->load_coefficients(test::serialize({&f32, &q31})),
+            app::AppStatus::kSampleRateMismatch);
+  EXPECT_EQ(h.app->supervisor().latched_fault(), FaultCode::kBadCoefficientBlob);
+  EXPECT_EQ(h.app->controller().configure_calls, calls);
+  EXPECT_EQ(h.app->coefficient_generation(), 1U);
+  // 1 ppm off is the same rate (float32 round trips of 20 kHz differ by far less).
+  f32.sample_rate_hz = q31.sample_rate_hz = 20000.01F;
+  h.app->disarm();
+  EXPECT_EQ(h.app->load_coefficients(test::serialize({&f32, &q31})), app::AppStatus::kOk);
+}
+
+TYPED_TEST(ServoAppFaults, ConfigureAtAnotherSampleRateIsRefused) {
+  Harness<TypeParam> h;
+  app::ServoConfig config = h.app->config();
+  config.reference.sample_rate_hz = 10000.0F;
+  EXPECT_EQ(h.app->configure(config), app::AppStatus::kSampleRateMismatch);
+  config.reference.sample_rate_hz = 20000.0F;
+  EXPECT_EQ(h.app->configure(config), app::AppStatus::kOk);
+}
+
 TEST(ServoAppFaultsF32, NonFiniteControllerFlag) {
   Harness<F32> h;
   check_fault(

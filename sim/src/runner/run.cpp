@@ -202,6 +202,10 @@ std::string configure_failure(app::AppStatus status, const app::ServoConfig& con
              describe_number(static_cast<double>(config.um_per_count) * 1e3) +
              " nm: the firmware's count conversion or the supervisor's limits scaled to it are "
              "out of range";
+    case app::AppStatus::kSampleRateMismatch:
+      return "[run] sample_rate_hz = " +
+             describe_number(static_cast<double>(config.reference.sample_rate_hz)) +
+             " Hz is not the rate the controller was designed for";
     default:
       return "rejected, status " + std::to_string(static_cast<int>(status));
   }

@@ -81,6 +81,10 @@ enum class AppStatus : std::uint8_t {
   kControllerRejected,  // the controller refused the coefficients; fault latched
   kScalingChanged,      // Q31: a blob with another signal scaling while not idle; fault latched
   kBadInjection,        // InjectionConfig rejected, or the controller cannot take a test signal
+  // The loop rate (ReferenceConfig::sample_rate_hz) is not the rate the coefficients were
+  // designed for: a controller discretized at 20 kHz run at 10 kHz moves every pole and zero
+  // (the internal model to half its frequency). From load_coefficients the fault latches.
+  kSampleRateMismatch,
 };
 
 // Cycle-counter differences per stage of the last tick (wrap-safe).
@@ -126,6 +130,10 @@ class ServoApp {
     if (reference::ReferenceGenerator<Format>::check(ref) != reference::ReferenceStatus::kOk) {
       return AppStatus::kBadReference;
     }
+    if (have_coefficients_ &&
+        !same_sample_rate(config.reference.sample_rate_hz, accepted_.sample_rate_hz)) {
+      return AppStatus::kSampleRateMismatch;
+    }
     const reference::InjectionConfig injection = injection_config(config, scaling);
     if (reference::InjectionGenerator<Format>::check(injection) !=
             reference::InjectionStatus::kOk ||
@@ -150,6 +158,10 @@ class ServoApp {
     if (!last_blob_result_.ok()) return reject(AppStatus::kBlobRejected);
     if (!(kQ31 ? staging_.has_q31 : staging_.has_f32)) return reject(AppStatus::kFormatMissing);
     const Coefficients& coefficients = controller_coefficients(staging_);
+    if (reference_.configured() &&
+        !same_sample_rate(coefficients.sample_rate_hz, reference_.config().sample_rate_hz)) {
+      return reject(AppStatus::kSampleRateMismatch);
+    }
     const ControllerScaling before = active_scaling();
     const ControllerScaling& after = coefficients.scaling;
     const bool same_scaling = after.position_full_scale_um == before.position_full_scale_um &&
@@ -357,6 +369,14 @@ class ServoApp {
     injection.sample_rate_hz = config.reference.sample_rate_hz;
     injection.voltage_full_scale_v = scaling.voltage_full_scale_v;
     return injection;
+  }
+
+  // Within 1 ppm, as the sim runner checks a scenario against a controller: the design tool
+  // writes the rate it discretized at, a configuration states the rate the timer runs at, and
+  // both pass through float32.
+  static constexpr bool same_sample_rate(float running_hz, float designed_hz) {
+    const float difference = running_hz - designed_hz;
+    return (difference < 0.0F ? -difference : difference) <= 1e-6F * designed_hz;
   }
 
   AppStatus reject(AppStatus status) {
