@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "blob_test_support.hpp"
 #include "fake_board.hpp"
@@ -266,15 +267,23 @@ TYPED_TEST(ServoAppFaults, BadBlobVersionKeepsThePreviousCoefficients) {
   EXPECT_EQ(h.app->controller().configure_calls, calls + 1);
 }
 
+// A valid blob that load_coefficients refuses: the status, the latched fault, and the running
+// coefficients untouched (the controller not reconfigured, the generation still the first).
+template <class Format>
+void expect_blob_refused(Harness<Format>& h, const std::vector<std::byte>& bytes,
+                         app::AppStatus status) {
+  const auto calls = h.app->controller().configure_calls;
+  EXPECT_EQ(h.app->load_coefficients(bytes), status);
+  EXPECT_EQ(h.app->supervisor().latched_fault(), FaultCode::kBadCoefficientBlob);
+  EXPECT_EQ(h.app->controller().configure_calls, calls);
+  EXPECT_EQ(h.app->coefficient_generation(), 1U);
+}
+
 TYPED_TEST(ServoAppFaults, BlobWithoutThisFormatIsRejected) {
   Harness<TypeParam> h;
   const auto other = std::is_same_v<TypeParam, Q31> ? test::serialize({&h.f32, nullptr})
                                                     : test::serialize({nullptr, &h.q31});
-  const auto calls = h.app->controller().configure_calls;
-  EXPECT_EQ(h.app->load_coefficients(other), app::AppStatus::kFormatMissing);
-  EXPECT_EQ(h.app->supervisor().latched_fault(), FaultCode::kBadCoefficientBlob);
-  EXPECT_EQ(h.app->controller().configure_calls, calls);
-  EXPECT_EQ(h.app->coefficient_generation(), 1U);
+  expect_blob_refused(h, other, app::AppStatus::kFormatMissing);
 }
 
 // A controller discretized at another rate than the loop runs at has every pole and zero in
@@ -285,12 +294,7 @@ TYPED_TEST(ServoAppFaults, BlobDesignedForAnotherSampleRateIsRejected) {
   auto q31 = h.q31;
   f32.sample_rate_hz = 10000.0F;
   q31.sample_rate_hz = 10000.0F;
-  const auto calls = h.app->controller().configure_calls;
-  EXPECT_EQ(h.app->load_coefficients(test::serialize({&f32, &q31})),
-            app::AppStatus::kSampleRateMismatch);
-  EXPECT_EQ(h.app->supervisor().latched_fault(), FaultCode::kBadCoefficientBlob);
-  EXPECT_EQ(h.app->controller().configure_calls, calls);
-  EXPECT_EQ(h.app->coefficient_generation(), 1U);
+  expect_blob_refused(h, test::serialize({&f32, &q31}), app::AppStatus::kSampleRateMismatch);
   // 1 ppm off is the same rate (float32 round trips of 20 kHz differ by far less).
   f32.sample_rate_hz = q31.sample_rate_hz = 20000.01F;
   h.app->disarm();

@@ -233,29 +233,27 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   // Zoom-in (Fig. 18): the extreme of u against the bound it nears (saturation_zoom).
   plot::Figure zoom;
   const SaturationZoom target = saturation_zoom(r);
-  const bool at_lower = target.at_lower;
   const double bound = target.bound_v;
-  const double extreme_t = target.t_s;
   const double u_extreme = target.u_v;
   const double half_width = 0.15 / scenario.reference.frequency_hz;
   std::vector<double> zt, zu, zd;
   for (const TraceRow& row : r.trace) {
-    if (row.t >= extreme_t - half_width && row.t <= extreme_t + half_width) {
+    if (row.t >= target.t_s - half_width && row.t <= target.t_s + half_width) {
       zt.push_back(row.t);
       zu.push_back(row.u);
       zd.push_back(row.drive_v);
     }
   }
-  zoom.title = std::string("zoom-in on the ") + (at_lower ? "minimum" : "peak") + " of u against " +
-               (at_lower ? "sigma1" : "sigma2") + " = " + fixed(bound, 2) + " V (sat[u]_m " +
-               fixed(r.metrics.sat_u_m_v, 3) + " V)";
+  zoom.title = std::string("zoom-in on the ") + (target.at_lower ? "minimum" : "peak") +
+               " of u against " + (target.at_lower ? "sigma1" : "sigma2") + " = " +
+               fixed(bound, 2) + " V (sat[u]_m " + fixed(r.metrics.sat_u_m_v, 3) + " V)";
   zoom.x.label = "t (s)";
   zoom.y.label = "voltage (V)";
   if (!zt.empty() && !r.metrics.diverged) {
     zoom.series.push_back(plot::series("u", zt, zu, plot::Style::kLines, "#1f77b4"));
     zoom.series.push_back(plot::series("drive", zt, zd, plot::Style::kDashed, "#2ca02c"));
     zoom.reference_lines.push_back({plot::ReferenceLine::Orientation::kHorizontal, bound, "red"});
-    if (at_lower) {
+    if (target.at_lower) {
       const double lower = std::min(u_extreme, bound);
       zoom.y.max = std::max(u_extreme, bound) + 0.3;
       zoom.y.min = lower - 0.05 - 0.2 * (*zoom.y.max - lower);

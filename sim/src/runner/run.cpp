@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <memory>
 #include <numbers>
@@ -14,12 +13,15 @@
 #include "fixed_layout_app.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/blob/describe_blob_error.hpp"
+#include "nanoservo/config/toml_table_reader.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "nanoservo/sim/sim_board.hpp"
 #include "nanoservo/supervisor/fault_codes.hpp"
 
 namespace nanoservo::sim {
 namespace {
+
+using config::format_number;
 
 constexpr double kDivergenceErrorUm = 20.0;
 constexpr double kTravelMinUm = -10.0;
@@ -143,12 +145,6 @@ std::vector<std::byte> scenario_blob(const ControllerSet& set, const Scenario& s
   return bytes;
 }
 
-std::string describe_number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
-
 // What the firmware refused, named by the scenario's table and keys: ServoApp::configure only
 // returns which of its parts failed, so the part's own check gives the reason.
 template <NumericFormat Format>
@@ -164,9 +160,9 @@ std::string configure_failure(app::AppStatus status, const app::ServoConfig& con
                  "float32";
         case reference::ReferenceStatus::kOutOfFullScale:
           return "[reference] offset_um + amplitude_um = " +
-                 describe_number(std::abs(ref.offset_um) + std::abs(ref.amplitude_um)) +
+                 format_number(std::abs(ref.offset_um) + std::abs(ref.amplitude_um)) +
                  " um is not below the controller's Q31 position full scale of " +
-                 describe_number(ref.position_full_scale_um) + " um";
+                 format_number(ref.position_full_scale_um) + " um";
         default:
           return "[reference] rejected by the firmware's reference generator";
       }
@@ -180,18 +176,18 @@ std::string configure_failure(app::AppStatus status, const app::ServoConfig& con
           return "[interference] amplitude_v, frequency_hz, width_s or start_s does not fit a "
                  "float32";
         case reference::InjectionStatus::kBadFrequency:
-          return "[interference] frequency_hz = " + describe_number(injection.frequency_hz) +
+          return "[interference] frequency_hz = " + format_number(injection.frequency_hz) +
                  " Hz: its period must be 2 to 2^30 samples at [run] sample_rate_hz";
         case reference::InjectionStatus::kBadWidth:
-          return "[interference] width_s = " + describe_number(injection.width_s) +
+          return "[interference] width_s = " + format_number(injection.width_s) +
                  " s: the pulse must be 2 samples to one period long";
         case reference::InjectionStatus::kBadStart:
-          return "[interference] start_s = " + describe_number(injection.start_s) +
+          return "[interference] start_s = " + format_number(injection.start_s) +
                  " s lies beyond 2^31 samples";
         case reference::InjectionStatus::kOutOfFullScale:
-          return "[interference] amplitude_v = " + describe_number(injection.amplitude_v) +
+          return "[interference] amplitude_v = " + format_number(injection.amplitude_v) +
                  " V is not below the controller's Q31 voltage full scale of " +
-                 describe_number(injection.voltage_full_scale_v) + " V";
+                 format_number(injection.voltage_full_scale_v) + " V";
         default:
           return "[interference] rejected by the firmware's injection generator";
       }
@@ -199,12 +195,12 @@ std::string configure_failure(app::AppStatus status, const app::ServoConfig& con
     case app::AppStatus::kBadConversion:
     case app::AppStatus::kBadSupervisor:
       return "[sensor] resolution_nm = " +
-             describe_number(static_cast<double>(config.um_per_count) * 1e3) +
+             format_number(static_cast<double>(config.um_per_count) * 1e3) +
              " nm: the firmware's count conversion or the supervisor's limits scaled to it are "
              "out of range";
     case app::AppStatus::kSampleRateMismatch:
       return "[run] sample_rate_hz = " +
-             describe_number(static_cast<double>(config.reference.sample_rate_hz)) +
+             format_number(static_cast<double>(config.reference.sample_rate_hz)) +
              " Hz is not the rate the controller was designed for";
     default:
       return "rejected, status " + std::to_string(static_cast<int>(status));
@@ -444,11 +440,12 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
   // frequency and K is another controller. The blob carries the rate it was designed for.
   const double designed_hz = q31 ? controllers.coefficients.q31.sample_rate_hz
                                  : controllers.coefficients.f32.sample_rate_hz;
-  if (std::abs(designed_hz - scenario.sample_rate_hz) > 1e-6 * scenario.sample_rate_hz) {
+  if (!same_sample_rate(static_cast<float>(scenario.sample_rate_hz),
+                        static_cast<float>(designed_hz))) {
     throw ScenarioError(scenario.source +
-                        ": [run] sample_rate_hz = " + describe_number(scenario.sample_rate_hz) +
+                        ": [run] sample_rate_hz = " + format_number(scenario.sample_rate_hz) +
                         " Hz, but controller " + controllers.origin + " was designed for " +
-                        describe_number(designed_hz) + " Hz");
+                        format_number(designed_hz) + " Hz");
   }
   // The trace holds every sample in memory (TraceRow, 128 bytes): refuse a run whose trace
   // cannot fit rather than fail in the middle of it.
@@ -457,11 +454,11 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
     const double memory =
         static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
     if (memory > 0.0 && bytes > 0.5 * memory) {
-      throw ScenarioError(
-          scenario.source + ": [run] duration_s = " + describe_number(scenario.duration_s) +
-          " s needs a trace of " + describe_number(bytes * 1e-9) +
-          " GB, more than half of this machine's " + describe_number(memory * 1e-9) +
-          " GB; run it with --no-trace --no-plots (the metrics need no trace)");
+      throw ScenarioError(scenario.source +
+                          ": [run] duration_s = " + format_number(scenario.duration_s) +
+                          " s needs a trace of " + format_number(bytes * 1e-9) +
+                          " GB, more than half of this machine's " + format_number(memory * 1e-9) +
+                          " GB; run it with --no-trace --no-plots (the metrics need no trace)");
     }
   }
   const std::string preset =

@@ -371,14 +371,6 @@ class ServoApp {
     return injection;
   }
 
-  // Within 1 ppm, as the sim runner checks a scenario against a controller: the design tool
-  // writes the rate it discretized at, a configuration states the rate the timer runs at, and
-  // both pass through float32.
-  static constexpr bool same_sample_rate(float running_hz, float designed_hz) {
-    const float difference = running_hz - designed_hz;
-    return (difference < 0.0F ? -difference : difference) <= 1e-6F * designed_hz;
-  }
-
   AppStatus reject(AppStatus status) {
     supervisor_.report_bad_blob();
     ++rejected_blobs_;

@@ -78,6 +78,15 @@ struct ControllerCoefficients {
   ControllerScaling scaling{};  // used by the Q31 build only
 };
 
+// Whether a loop running at running_hz may use coefficients discretized at designed_hz (the
+// blob's sample_rate_hz): within 1 ppm, since the design tool writes the rate it discretized at,
+// a configuration states the rate the timer runs at, and both pass through float32. ServoApp
+// refuses a mismatch; the sim runner checks a scenario with the same rule before it runs.
+constexpr bool same_sample_rate(float running_hz, float designed_hz) {
+  const float difference = running_hz - designed_hz;
+  return (difference < 0.0F ? -difference : difference) <= 1e-6F * designed_hz;
+}
+
 using ControllerF32 = ControllerCoefficients<SectionF32>;
 using ControllerQ31 = ControllerCoefficients<SectionQ31>;
 
