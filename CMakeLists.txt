@@ -28,8 +28,10 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # The simulated stage's per-sample stepping code also builds for the MCU (processor-in-the-loop);
-# sim/ guards its host-only parts.
+# sim/ guards its host-only parts. The shared test fixtures build for both too: the target
+# images use them.
 add_subdirectory(sim)
+add_subdirectory(tests/testing)
 
 if(CMAKE_CROSSCOMPILING)
   include(TargetImages)
@@ -38,3 +40,6 @@ else()
   add_subdirectory(tools)
   add_subdirectory(tests)
 endif()
+
+# The dependency order of the components, and their links (README.md, "Components").
+include(ComponentOrder)

@@ -1,50 +1,62 @@
-# sim: the simulated piezo stage (header-only stepping core, also built for the MCU for
-# processor-in-the-loop runs), the host HAL backend, the scenario runner and `nanoservo sim`.
+# sim: the physical stage model, the simulated piezo stage (header-only stepping core, also
+# built for the MCU for processor-in-the-loop runs), the host set-up, the scenario runner, the
+# report writers and `nanoservo sim`. Their order: cmake/ComponentOrder.cmake.
+
+# The physical stage model (stack, bridge, platform, load -> plant coefficients): what the
+# design tool and the simulator both build on, with no simulator code in it.
+add_library(nanoservo_stage INTERFACE)
+target_include_directories(nanoservo_stage INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/stage/include)
+
+# The stepping core: stage, hysteresis, DAC, encoder and the SimBoard backend of the board
+# interface. Firmware-clean, so it carries the firmware's flags.
 add_library(nanoservo_sim_core INTERFACE)
 target_include_directories(nanoservo_sim_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nanoservo_sim_core INTERFACE nanoservo_hal nanoservo_firmware)
+target_link_libraries(nanoservo_sim_core INTERFACE nanoservo_firmware_flags)
 
-if(NOT CMAKE_CROSSCOMPILING)
-  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-  find_package(tomlplusplus REQUIRED)
-  # Host set-up: matrix exponentials, presets, calibration, measurements.
-  add_library(nanoservo_sim_setup STATIC src/plant_setup.cpp src/loop_width.cpp)
-  target_link_libraries(nanoservo_sim_setup PUBLIC nanoservo_sim_core Eigen3::Eigen
-                        PRIVATE nanoservo_host_flags)
-
-  # The scenario files are compiled in, so `nanoservo sim --scenario NAME` runs anywhere.
-  file(GLOB scenario_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.toml)
-  set(builtin_scenarios_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
-  add_custom_command(OUTPUT ${builtin_scenarios_cpp}
-    COMMAND ${CMAKE_COMMAND} -DSCENARIO_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios
-            -DOUTPUT=${builtin_scenarios_cpp} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed_scenarios.cmake
-    DEPENDS ${scenario_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed_scenarios.cmake
-    COMMENT "Embedding sim/scenarios/*.toml")
-
-  add_library(nanoservo_sim_runner STATIC
-    src/runner/scenario.cpp
-    src/runner/run.cpp
-    src/runner/controller_source.cpp
-    ${builtin_scenarios_cpp})
-  target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)
-  target_link_libraries(nanoservo_sim_runner PUBLIC nanoservo_sim_setup
-                        PRIVATE nanoservo_config nanoservo_host_flags)
+if(CMAKE_CROSSCOMPILING)
+  return()
 endif()
 
-if(NOT CMAKE_CROSSCOMPILING)
-  find_package(nlohmann_json 3.10 REQUIRED)
-  target_sources(nanoservo_sim_runner PRIVATE src/runner/outputs.cpp src/runner/report.cpp
-                 src/runner/report_linear_loop.cpp src/runner/report_sweeps.cpp
-                 src/runner/report_loop_shape.cpp src/runner/report_depth_sweep.cpp)
-  # The report's linear robustness column: realize's δ-form sections and loop, model's ZOH.
-  target_link_libraries(nanoservo_sim_runner PUBLIC nlohmann_json::nlohmann_json nanoservo_plot
-                        PRIVATE nanoservo_design)
-  # The report's "Q31 against float32": issue 5's 10 % (or 1 nm) rule on every pair of runs.
-  target_sources(nanoservo_sim_runner PRIVATE src/runner/report_format_rule.cpp)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
-  # `nanoservo sim`
-  add_library(nanoservo_sim_command STATIC src/cli/sim_command.cpp)
-  target_link_libraries(nanoservo_sim_command PUBLIC nanoservo_sim_runner nanoservo_cli_support
-                        PRIVATE nanoservo_host_flags)
-  nanoservo_register_subcommand(nanoservo_sim_command NANOSERVO_HAVE_SIM)
-endif()
+# Host set-up: matrix exponentials, presets, calibration, measurements.
+add_library(nanoservo_sim_setup STATIC src/plant_setup.cpp src/loop_width.cpp)
+target_link_libraries(nanoservo_sim_setup PUBLIC Eigen3::Eigen PRIVATE nanoservo_host_flags)
+
+# The scenario runner. The scenario files are compiled in, so `nanoservo sim --scenario NAME`
+# runs anywhere.
+file(GLOB scenario_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.toml)
+set(builtin_scenarios_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+add_custom_command(OUTPUT ${builtin_scenarios_cpp}
+  COMMAND ${CMAKE_COMMAND} -DSCENARIO_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios
+          -DOUTPUT=${builtin_scenarios_cpp} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed_scenarios.cmake
+  DEPENDS ${scenario_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed_scenarios.cmake
+  COMMENT "Embedding sim/scenarios/*.toml")
+add_library(nanoservo_sim_runner STATIC
+  src/runner/scenario.cpp
+  src/runner/run.cpp
+  src/runner/controller_source.cpp
+  ${builtin_scenarios_cpp})
+target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)
+target_link_libraries(nanoservo_sim_runner PRIVATE nanoservo_host_flags)
+
+# The report writers: a run's metrics.json, trace.csv and plots, and `sim --all`'s report.md
+# with its sweeps and the linear robustness column (which uses the design library's loop).
+add_library(nanoservo_sim_report STATIC
+  src/report/outputs.cpp
+  src/report/report.cpp
+  src/report/report_linear_loop.cpp
+  src/report/report_sweeps.cpp
+  src/report/report_loop_shape.cpp
+  src/report/report_depth_sweep.cpp
+  src/report/report_format_rule.cpp)
+target_include_directories(nanoservo_sim_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/report)
+target_link_libraries(nanoservo_sim_report PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE nanoservo_host_flags)
+
+# `nanoservo sim`
+add_library(nanoservo_sim_command STATIC src/cli/sim_command.cpp)
+target_link_libraries(nanoservo_sim_command PRIVATE nanoservo_host_flags)
+nanoservo_register_subcommand(nanoservo_sim_command NANOSERVO_HAVE_SIM)

@@ -29,7 +29,7 @@ double interpolate(const std::vector<double>& v, const std::vector<double>& y, d
 LoopWidthMeasurement measure_open_loop_width(const std::string& preset, double drive_hz) {
   constexpr double kSampleTime = 5.0e-5;
   const BoucWenParameters bw = hysteresis_preset(preset);
-  const HysteresisCalibration cal = calibrate_hysteresis(bw, kIdentifiedPhysics);
+  const HysteresisCalibration cal = calibrate_hysteresis(bw, stage::kIdentifiedPhysics);
   const PlantSetup setup = homed_identified_stage(bw, kSampleTime, 4);
   DiscreteStage stage(setup.matrices, bw, setup.initial);
 

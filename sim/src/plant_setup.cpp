@@ -27,7 +27,7 @@ Matrix scaled_exp(const Matrix& m, const Eigen::VectorXd& scale) {
 // states {1, phi, phi^2, c, m_phi (x_o, x_o'), m_c (x_o, x_o')}, started from {1, 0, ...}.
 constexpr int kSlopeStates = 8;
 
-Matrix slope_system(const StageStateSpace& ss, double pe, double g, double ts) {
+Matrix slope_system(const stage::StageStateSpace& ss, double pe, double g, double ts) {
   Matrix m = Matrix::Zero(kSlopeStates, kSlopeStates);
   const double alpha = pe * (1.0 + g);
   m(1, 0) = pe;
@@ -57,11 +57,12 @@ Matrix slope_system_derivative(double pe, double ts) {
 
 }  // namespace
 
-DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time_s, int sub_steps) {
+DiscreteStageMatrices discretize(const stage::StagePhysics& physics, double sample_time_s,
+                                 int sub_steps) {
   if (sub_steps < 1 || sub_steps > kMaxSubSteps)
     throw std::invalid_argument("sub_steps out of range");
   if (!(sample_time_s > 0.0)) throw std::invalid_argument("sample time must be positive");
-  const StageStateSpace ss = state_space(physics);
+  const stage::StageStateSpace ss = stage::state_space(physics);
   DiscreteStageMatrices m{};
   for (std::size_t r = 0; r < 3; ++r) {
     for (std::size_t c = 0; c < 3; ++c) m.a[r][c] = ss.a[r][c];
@@ -152,7 +153,7 @@ BoucWenParameters hysteresis_preset(const std::string& name) {
 namespace {
 
 HysteresisCalibration calibrate_uncached(const BoucWenParameters& hysteresis,
-                                         const StagePhysics& physics, double stroke_m) {
+                                         const stage::StagePhysics& physics, double stroke_m) {
   HysteresisCalibration c{};
   c.full_stroke_drive_v = stroke_m / physics.static_gain_m_per_v();
   if (!hysteresis.enabled) return c;
@@ -199,7 +200,7 @@ HysteresisCalibration calibrate_uncached(const BoucWenParameters& hysteresis,
 // Every run of a scenario sweep calibrates the same preset again (96 000 Bouc-Wen increments,
 // about 2 ms): the inputs are a handful of numbers, so the last few results are kept.
 HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
-                                           const StagePhysics& physics, double stroke_m) {
+                                           const stage::StagePhysics& physics, double stroke_m) {
   struct Entry {
     std::array<double, 6> key;
     HysteresisCalibration value;
@@ -231,18 +232,19 @@ StageState rest_state(const HysteresisCalibration& c) {
   return s;
 }
 
-StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c) {
-  StagePhysics p = physics;
+stage::StagePhysics calibrated_physics(const stage::StagePhysics& physics,
+                                       const HysteresisCalibration& c) {
+  stage::StagePhysics p = physics;
   p.force_per_volt_n_per_v *= c.gain_compensation;
   return p;
 }
 
 PlantSetup homed_identified_stage(const BoucWenParameters& hysteresis, double sample_time_s,
                                   int sub_steps) {
-  const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, kIdentifiedPhysics);
+  const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, stage::kIdentifiedPhysics);
   PlantSetup setup;
   setup.matrices =
-      discretize(calibrated_physics(kIdentifiedPhysics, cal), sample_time_s, sub_steps);
+      discretize(calibrated_physics(stage::kIdentifiedPhysics, cal), sample_time_s, sub_steps);
   setup.hysteresis = hysteresis;
   setup.initial = rest_state(cal);
   setup.encoder.zero_offset_m = cal.zero_offset_m;

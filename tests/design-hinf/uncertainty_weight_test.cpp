@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "nanoservo/design/hinf/discrete_loop.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace {
 
@@ -26,7 +26,7 @@ lti::TransferFunction paper_plant() {
 // Closed form of one member's error from the mechanical mode alone (the electrical pole and the
 // force constant cancel in G_r/G): Δ = (m s² + c s + k)/(m_r s² + c_r s + k) − 1.
 double closed_form_error(double w, double mass, double damping) {
-  const auto& p = nanoservo::sim::kIdentifiedPhysics;
+  const auto& p = nanoservo::stage::kIdentifiedPhysics;
   const Complex s(0.0, w);
   const Complex nominal = p.mass_kg * s * s + p.damping_n_s_per_m * s + p.stiffness_n_per_m;
   const Complex member = mass * s * s + damping * s + p.stiffness_n_per_m;
@@ -34,7 +34,7 @@ double closed_form_error(double w, double mass, double damping) {
 }
 
 TEST(UncertaintyWeight, ContinuousEnvelopeIsTheMaxOfTheClosedFormOverTheSet) {
-  const auto& p = nanoservo::sim::kIdentifiedPhysics;
+  const auto& p = nanoservo::stage::kIdentifiedPhysics;
   StageUncertaintySet set;
   set.load_points = 21;  // 10 g steps
   set.resonance_points = 21;

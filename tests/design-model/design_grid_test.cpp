@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "nanoservo/design/model/pipeline.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::design::model {
 namespace {
@@ -46,8 +46,8 @@ class DesignGrid : public ::testing::TestWithParam<GridCase> {};
 
 TEST_P(DesignGrid, ShipsAVerifiedDesignOrRefusesWithAReason) {
   const GridCase c = GetParam();
-  const sim::StageCoefficients g = sim::coefficients_with_variation(
-      c.resonance_scale, 1.0, sim::physics_from_coefficients(sim::kIdentifiedStage));
+  const stage::StageCoefficients g = stage::coefficients_with_variation(
+      c.resonance_scale, 1.0, stage::physics_from_coefficients(stage::kIdentifiedStage));
   std::string text = paper_text();
   text = replace_line(text, "a2", number(g.a2));
   text = replace_line(text, "a1", number(g.a1));

@@ -2,16 +2,13 @@
 add_executable(firmware_kernels_test quantize_test.cpp kernel_accuracy_test.cpp
   internal_model_frequency_test.cpp closed_loop_test.cpp q31_saturation_test.cpp
   fixed_layout_test.cpp injection_test.cpp host_kernel_equivalence_test.cpp)
-target_include_directories(firmware_kernels_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PROJECT_SOURCE_DIR}/hal/boards/mps2/bench)
-target_link_libraries(firmware_kernels_test PRIVATE nanoservo_firmware GTest::gtest_main)
+target_link_libraries(firmware_kernels_test PRIVATE nanoservo_testing GTest::gtest_main)
 gtest_discover_tests(firmware_kernels_test TEST_PREFIX "firmware.")
 
 # Determinism: the same scenario built at -O0 and -O2 must hash identically.
 foreach(opt O0 O2)
   add_executable(firmware_determinism_${opt} determinism/determinism_main.cpp)
-  target_include_directories(firmware_determinism_${opt} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(firmware_determinism_${opt} PRIVATE nanoservo_firmware)
+  target_link_libraries(firmware_determinism_${opt} PRIVATE nanoservo_testing)
   target_compile_options(firmware_determinism_${opt} PRIVATE -${opt})
 endforeach()
 add_test(NAME firmware.determinism_O0_vs_O2
@@ -25,8 +22,7 @@ add_test(NAME firmware.determinism_O0_vs_O2
 # the MCU build keeps branch-free mask selects there, and its constant time is measured under
 # QEMU (tests/target).
 add_executable(firmware_step_cost_driver constant_time/step_cost_driver.cpp)
-target_include_directories(firmware_step_cost_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_firmware)
+target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_testing)
 target_compile_options(firmware_step_cost_driver PRIVATE -O2)
 find_program(VALGRIND_EXECUTABLE valgrind)
 if(VALGRIND_EXECUTABLE)
@@ -40,6 +36,5 @@ endif()
 
 # The shipped paper designs in the loop with their own plant model (see the test's header).
 add_executable(firmware_generated_design_test generated_design_loop_test.cpp)
-target_include_directories(firmware_generated_design_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(firmware_generated_design_test PRIVATE nanoservo_firmware GTest::gtest_main)
+target_link_libraries(firmware_generated_design_test PRIVATE nanoservo_testing GTest::gtest_main)
 gtest_discover_tests(firmware_generated_design_test TEST_PREFIX "firmware.")

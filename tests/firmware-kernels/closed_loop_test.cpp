@@ -13,8 +13,8 @@
 
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
-#include "support/reference_filters.hpp"
-#include "support/test_loop.hpp"
+#include "nanoservo/testing/reference_filters.hpp"
+#include "nanoservo/testing/test_loop.hpp"
 
 namespace nanoservo {
 namespace {

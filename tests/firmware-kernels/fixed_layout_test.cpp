@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <cstring>
 
-#include "bench_controllers.hpp"
-#include "determinism/determinism_scenario.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/testing/bench_controllers.hpp"
+#include "nanoservo/testing/determinism_scenario.hpp"
 
 namespace nanoservo {
 namespace {
@@ -18,7 +18,7 @@ namespace {
 template <class Section>
 constexpr ControllerCoefficients<Section> kShape = bench::detail::stand_in<Section>();
 template <class Section>
-constexpr numeric::ControllerLayout kShapeLayout = numeric::layout_of(kShape<Section>);
+constexpr ControllerLayout kShapeLayout = controller_layout_of(kShape<Section>);
 
 template <class Sample>
 bool same_bits(const LoopSignals<Sample>& a, const LoopSignals<Sample>& b) {

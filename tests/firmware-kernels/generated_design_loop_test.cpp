@@ -15,7 +15,7 @@
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/generated/paper_50hz.hpp"
 #include "nanoservo/generated/paper_5hz.hpp"
-#include "support/reference_filters.hpp"
+#include "nanoservo/testing/reference_filters.hpp"
 
 namespace nanoservo {
 namespace {

@@ -20,7 +20,7 @@
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/numeric/cascade.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
-#include "support/test_loop.hpp"
+#include "nanoservo/testing/test_loop.hpp"
 
 namespace nanoservo {
 namespace {

@@ -11,7 +11,7 @@
 #include "nanoservo/numeric/quantize.hpp"
 #include "nanoservo/numeric/section_f32.hpp"
 #include "nanoservo/numeric/section_q31.hpp"
-#include "support/reference_filters.hpp"
+#include "nanoservo/testing/reference_filters.hpp"
 
 namespace nanoservo::numeric {
 namespace {

@@ -10,9 +10,8 @@ add_executable(firmware_runtime_tests
   servo_app_test.cpp
   supervisor_test.cpp
 )
-target_link_libraries(firmware_runtime_tests PRIVATE nanoservo_firmware nanoservo_hal GTest::gtest_main)
+target_link_libraries(firmware_runtime_tests PRIVATE nanoservo_testing nanoservo_hal GTest::gtest_main)
 # The kernels' consistent closed-loop test design (support/test_loop.hpp), reused, not copied.
-target_include_directories(firmware_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware-kernels)
 gtest_discover_tests(firmware_runtime_tests TEST_PREFIX "firmware.runtime.")
 
 # Every runtime header must compile for both MCUs with the firmware flags (-Werror included).
@@ -21,8 +20,10 @@ if(ARM_NONE_EABI_GXX)
   set(runtime_mcu_flags -std=c++20 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics
       -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wdouble-promotion -Wshadow
       -Wcast-align -Wnull-dereference -Wold-style-cast -Werror -ffp-contract=off
-      -I${PROJECT_SOURCE_DIR}/firmware/include -I${PROJECT_SOURCE_DIR}/firmware/generated
-      -I${PROJECT_SOURCE_DIR}/hal/include -I${CMAKE_CURRENT_SOURCE_DIR})
+      -I${CMAKE_CURRENT_SOURCE_DIR} @${CMAKE_CURRENT_BINARY_DIR}/mcu_includes.rsp)
+  # The include roots of the firmware and the HAL, from their targets.
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/mcu_includes.rsp CONTENT
+       "-I$<JOIN:$<TARGET_PROPERTY:nanoservo_firmware,INTERFACE_INCLUDE_DIRECTORIES>;$<TARGET_PROPERTY:nanoservo_hal,INTERFACE_INCLUDE_DIRECTORIES>,\n-I>\n")
   add_test(NAME firmware.runtime.compiles_for_cortex_m4f
     COMMAND ${ARM_NONE_EABI_GXX} -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
             ${runtime_mcu_flags} -c ${CMAKE_CURRENT_SOURCE_DIR}/mcu_compile_check.cpp

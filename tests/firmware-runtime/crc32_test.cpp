@@ -1,5 +1,5 @@
 // CRC-32 known answers (IEEE 802.3 / zlib check values).
-#include "nanoservo/blob/crc32.hpp"
+#include "nanoservo/base/crc32.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 namespace {
 
-using nanoservo::blob::crc32;
+using nanoservo::crc32;
 
 std::uint32_t crc_of(std::string_view text) {
   return crc32(std::as_bytes(std::span<const char>(text.data(), text.size())));
@@ -40,11 +40,9 @@ TEST(Crc32, IncrementalEqualsOneShot) {
   const std::string_view text = "The quick brown fox jumps over the lazy dog";
   const auto bytes = std::as_bytes(std::span<const char>(text.data(), text.size()));
   for (std::size_t split = 0; split <= bytes.size(); ++split) {
-    const auto state =
-        nanoservo::blob::crc32_update(nanoservo::blob::kCrc32Init, bytes.first(split));
-    EXPECT_EQ(
-        nanoservo::blob::crc32_finish(nanoservo::blob::crc32_update(state, bytes.subspan(split))),
-        0x414FA339U);
+    const auto state = nanoservo::crc32_update(nanoservo::kCrc32Init, bytes.first(split));
+    EXPECT_EQ(nanoservo::crc32_finish(nanoservo::crc32_update(state, bytes.subspan(split))),
+              0x414FA339U);
   }
 }
 

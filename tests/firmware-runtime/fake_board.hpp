@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 
 namespace nanoservo::test {
 
@@ -26,8 +26,8 @@ struct FakeDac {
 };
 
 struct FakeEncoder {
-  hal::EncoderSample sample{};
-  hal::EncoderSample read() { return sample; }
+  app::EncoderSample sample{};
+  app::EncoderSample read() { return sample; }
 };
 
 struct FakeTick {
@@ -78,6 +78,6 @@ struct FakeBoard {
   FakePin& timing_pin() { return timing_; }
   FakePin& fault_led() { return fault_; }
 };
-static_assert(hal::ServoBoard<FakeBoard>);
+static_assert(app::ServoBoard<FakeBoard>);
 
 }  // namespace nanoservo::test

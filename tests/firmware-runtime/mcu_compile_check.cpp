@@ -78,7 +78,7 @@ struct CheckDac {
   void latch() {}
 };
 struct CheckEncoder {
-  nanoservo::hal::EncoderSample read() { return {}; }
+  nanoservo::app::EncoderSample read() { return {}; }
 };
 struct CheckTick {
   std::uint32_t overrun_count() const { return 0; }
@@ -108,7 +108,7 @@ struct CheckBoard {
   CheckPin& timing_pin() { return pin_; }
   CheckPin& fault_led() { return led_; }
 };
-static_assert(nanoservo::hal::ServoBoard<CheckBoard>);
+static_assert(nanoservo::app::ServoBoard<CheckBoard>);
 
 CheckBoard g_board;
 nanoservo::app::ServoApp<CheckBoard, nanoservo::F32> g_app_f32(g_board);

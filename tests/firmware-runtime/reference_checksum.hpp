@@ -5,7 +5,7 @@
 #include <bit>
 #include <cstdint>
 
-#include "nanoservo/blob/crc32.hpp"
+#include "nanoservo/base/crc32.hpp"
 #include "nanoservo/reference/reference_generator.hpp"
 
 namespace nanoservo::test {
@@ -32,15 +32,15 @@ constexpr std::uint32_t reference_crc(std::uint32_t samples) {
   ReferenceGenerator<Format> gen;
   if (gen.configure(c) != ReferenceStatus::kOk) return 0;
   gen.start();
-  std::uint32_t crc = nanoservo::blob::kCrc32Init;
+  std::uint32_t crc = nanoservo::kCrc32Init;
   for (std::uint32_t n = 0; n < samples; ++n) {
     if (n == samples - 200) gen.stop();
     const auto bits = std::bit_cast<std::uint32_t>(gen.next());
     const std::array<std::byte, 4> b{std::byte(bits & 0xFF), std::byte((bits >> 8) & 0xFF),
                                      std::byte((bits >> 16) & 0xFF), std::byte(bits >> 24)};
-    crc = nanoservo::blob::crc32_update(crc, b);
+    crc = nanoservo::crc32_update(crc, b);
   }
-  return nanoservo::blob::crc32_finish(crc);
+  return nanoservo::crc32_finish(crc);
 }
 
 }  // namespace nanoservo::test

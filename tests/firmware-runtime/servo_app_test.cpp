@@ -9,7 +9,7 @@
 #include "fake_board.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/telemetry/frame_decoder.hpp"
-#include "support/test_loop.hpp"  // the kernels' consistent Fig. 3 test design and plant stub
+#include "nanoservo/testing/test_loop.hpp"  // the kernels' consistent Fig. 3 test design and plant stub
 
 namespace {
 

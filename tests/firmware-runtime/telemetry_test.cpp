@@ -143,7 +143,7 @@ TEST(TelemetryFrame, LayoutOfAMinimalFrame) {
   EXPECT_EQ(at(16), 0x0C);  // DAC code
   EXPECT_EQ(at(24), 20);    // decimation
   EXPECT_EQ(at(31), 0x3F);  // r = 1.0f, MSB
-  const std::uint32_t crc = nanoservo::blob::crc32(std::span(payload).first(32));
+  const std::uint32_t crc = nanoservo::crc32(std::span(payload).first(32));
   EXPECT_EQ(static_cast<std::uint32_t>(at(32)) | static_cast<std::uint32_t>(at(33)) << 8 |
                 static_cast<std::uint32_t>(at(34)) << 16 | static_cast<std::uint32_t>(at(35)) << 24,
             crc);

@@ -62,7 +62,7 @@ TEST(QuadratureEncoder, ReadReturnsTwosComplementCountAndHealth) {
   file.values[kIdrB] = 1U << 4;  // error line high: encoder healthy
   file.values[kTim + 0x24] = 0xFFFF'FFF6U;
   Encoder encoder;
-  const EncoderSample sample = encoder.read();
+  const nanoservo::app::EncoderSample sample = encoder.read();
   EXPECT_EQ(sample.count, -10);
   EXPECT_TRUE(sample.signal_ok);
   EXPECT_FALSE(sample.index_seen);

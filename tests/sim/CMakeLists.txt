@@ -18,7 +18,8 @@ add_executable(sim_tests
   report_format_rule_test.cpp
   depth_sweep_test.cpp
   outputs_test.cpp)
-target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
+target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_sim_report nanoservo_testing
+                      nanoservo_host_flags GTest::gtest_main)
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons
@@ -57,9 +58,12 @@ endforeach()
 find_program(ARM_CXX arm-none-eabi-g++)
 find_program(ARM_NM arm-none-eabi-nm)
 if(ARM_CXX AND ARM_NM)
+  # The stepping core's include roots (and those of what it links), from its target.
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/mcu_core_includes.txt CONTENT
+       "$<JOIN:$<TARGET_PROPERTY:nanoservo_sim_core,INTERFACE_INCLUDE_DIRECTORIES>,\n>\n")
   add_test(NAME sim.core_builds_for_mcu_without_libm
     COMMAND ${CMAKE_COMMAND} -DCXX=${ARM_CXX} -DNM=${ARM_NM}
             -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/mcu/plant_on_mcu.cpp
-            "-DINCLUDES=${PROJECT_SOURCE_DIR}/sim/include;${PROJECT_SOURCE_DIR}/hal/include"
+            -DINCLUDES_FILE=${CMAKE_CURRENT_BINARY_DIR}/mcu_core_includes.txt
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mcu -P ${CMAKE_CURRENT_SOURCE_DIR}/mcu_core_check.cmake)
 endif()

@@ -69,7 +69,7 @@ TEST(DiscreteStage, OneSampleFormMatchesTheConvergedSubStepPath) {
 // linear stage whose electrical pole moves to p_e (1 + A): (FS-1) must then be that stage's
 // exact ZOH, for any slope in [0, 1] (the Taylor series in g, no curvature term).
 TEST(DiscreteStage, LinearHysteresisGivesTheExactZohOfTheMovedPole) {
-  const StagePhysics physics = kIdentifiedPhysics;
+  const nanoservo::stage::StagePhysics physics = nanoservo::stage::kIdentifiedPhysics;
   const DiscreteStageMatrices m = discretize(physics, 5e-5, 4);
   for (const double slope : {0.0, 0.1, 0.215, 0.5, 0.77, 1.0}) {
     BoucWenParameters p{};
@@ -83,7 +83,7 @@ TEST(DiscreteStage, LinearHysteresisGivesTheExactZohOfTheMovedPole) {
     fast.step(kDrive);
     ASSERT_EQ(fast.sub_step_samples(), 0) << slope;
     // Exact: states {v_p, x, x', 1}; v_p' = p_e (v - h_0 + A v_p,0 - (1 + A) v_p).
-    const StageStateSpace ss = state_space(physics);
+    const nanoservo::stage::StageStateSpace ss = nanoservo::stage::state_space(physics);
     const double pe = physics.electrical_pole_rad_s;
     Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
     a(0, 0) = -pe * (1.0 + slope);

@@ -1,12 +1,14 @@
 # The simulated plant's stepping core builds for the MCU (processor in the loop) with the strict
 # firmware flags, and its object references no libm symbol: only + - * / and libgcc's IEEE
 # soft-double helpers, so host and target results can be bit-identical.
-# Inputs: CXX (arm-none-eabi-g++), NM, SOURCE, INCLUDES (;-list), WORK.
+# Inputs: CXX (arm-none-eabi-g++), NM, SOURCE, INCLUDES_FILE (the include roots, one a line),
+# WORK.
 set(flags -std=c++20 -O2 -mthumb -fno-exceptions -fno-rtti -ffp-contract=off -Wall -Wextra
           -Wpedantic -Wconversion -Wsign-conversion -Wdouble-promotion -Wshadow -Wcast-align
           -Wnull-dereference -Wold-style-cast -Werror)
+file(STRINGS "${INCLUDES_FILE}" include_dirs)
 set(includes "")
-foreach(dir IN LISTS INCLUDES)
+foreach(dir IN LISTS include_dirs)
   list(APPEND includes "-I${dir}")
 endforeach()
 file(MAKE_DIRECTORY "${WORK}")

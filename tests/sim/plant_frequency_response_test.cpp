@@ -13,7 +13,7 @@
 
 #include "nanoservo/sim/discrete_stage.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::sim {
 namespace {
@@ -21,7 +21,7 @@ namespace {
 using Complex = std::complex<double>;
 constexpr double kSampleTime = 5.0e-5;
 
-std::complex<double> zoh_reference(const StageCoefficients& g, double omega) {
+std::complex<double> zoh_reference(const nanoservo::stage::StageCoefficients& g, double omega) {
   // Poles: the real root (Newton, as in the physics header) and the complex pair.
   const double pe = detail::real_pole_magnitude(g);
   const double b = g.a2 - pe;
@@ -42,8 +42,8 @@ std::complex<double> zoh_reference(const StageCoefficients& g, double omega) {
 }
 
 Complex simulated_response(int sub_steps, double omega) {
-  DiscreteStage stage(discretize(kIdentifiedPhysics, kSampleTime, sub_steps), BoucWenParameters{},
-                      StageState{});
+  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, sub_steps),
+                      BoucWenParameters{}, StageState{});
   // Slowest plant mode: zeta wn = 388 rad/s; 4000 samples (0.2 s) leave e^-78 of the transient.
   constexpr int kSettle = 4000;
   constexpr int kFit = 4000;
@@ -72,7 +72,7 @@ TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
   for (const int sub_steps : {1, 4}) {
     for (double f = 1.0; f <= 5000.0; f *= 1.12) {
       const double omega = 2.0 * std::numbers::pi * f;
-      const Complex expected = zoh_reference(kIdentifiedStage, omega);
+      const Complex expected = zoh_reference(nanoservo::stage::kIdentifiedStage, omega);
       const Complex got = simulated_response(sub_steps, omega);
       const double db = 20.0 * std::log10(std::abs(got) / std::abs(expected));
       const double deg = std::arg(got / expected) * 180.0 / std::numbers::pi;
@@ -89,10 +89,12 @@ TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
 
 TEST(PlantFrequencyResponse, StaticGainIsIdentified) {
   // DC: 14.574 um/V; a constant 1 V settles to b0/a0 to the rounding of 20000 steps.
-  DiscreteStage stage(discretize(kIdentifiedPhysics, kSampleTime, 4), BoucWenParameters{},
-                      StageState{});
+  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, 4),
+                      BoucWenParameters{}, StageState{});
   for (int n = 0; n < 20000; ++n) stage.step(1.0);
-  EXPECT_NEAR(stage.position_m() / (kIdentifiedStage.b0 / kIdentifiedStage.a0), 1.0, 1e-9);
+  EXPECT_NEAR(stage.position_m() /
+                  (nanoservo::stage::kIdentifiedStage.b0 / nanoservo::stage::kIdentifiedStage.a0),
+              1.0, 1e-9);
 }
 
 }  // namespace

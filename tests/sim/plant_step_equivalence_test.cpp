@@ -136,7 +136,7 @@ TEST(PlantStepEquivalence, PairedPhi1EqualsScalarEstrin) {
 }
 
 // The encoder as it was: both injectors tested on every sample.
-hal::EncoderSample reference_encoder(const EncoderParameters& p, Xoshiro256& rng,
+app::EncoderSample reference_encoder(const EncoderParameters& p, Xoshiro256& rng,
                                      std::int32_t& last, double position_m, std::int64_t n) {
   double measured = position_m - p.zero_offset_m;
   if (p.noise_rms_m > 0.0) measured += p.noise_rms_m * rng.gaussian();
@@ -144,7 +144,7 @@ hal::EncoderSample reference_encoder(const EncoderParameters& p, Xoshiro256& rng
   std::int64_t counts =
       c < 0.0 ? -static_cast<std::int64_t>(-c + 0.5) : static_cast<std::int64_t>(c + 0.5);
   if (p.jump_at_sample >= 0 && n >= p.jump_at_sample) counts += p.jump_counts;
-  hal::EncoderSample s{};
+  app::EncoderSample s{};
   if (p.lost_from_sample >= 0 && n >= p.lost_from_sample &&
       n < p.lost_from_sample + p.lost_samples) {
     s.count = last;
@@ -177,8 +177,8 @@ TEST(PlantStepEquivalence, EncoderFastPathEqualsTheInjectors) {
       // Through zero and back: both signs of the count (4 um peak, 1.2 nm counts).
       const double position =
           4e-6 * std::sin(2.0 * std::numbers::pi * static_cast<double>(n) / 400.0);
-      const hal::EncoderSample a = encoder.sample(position, n);
-      const hal::EncoderSample b = reference_encoder(p, rng, last, position, n);
+      const app::EncoderSample a = encoder.sample(position, n);
+      const app::EncoderSample b = reference_encoder(p, rng, last, position, n);
       if (a.count != b.count || a.signal_ok != b.signal_ok || a.index_seen != b.index_seen) {
         ++mismatches;
       }

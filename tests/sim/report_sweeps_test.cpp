@@ -63,11 +63,12 @@ TEST(LinearCertificate, PaperDesignIsUnstableAt150gAndRobustDesignStableAt200g) 
   for (const std::string numeric : {"f32", "q31"}) {
     SCOPED_TRACE(numeric);
     const LinearLoopSetup setup = linear_loop_setup(s, numeric);
-    const LinearLoopCheck nominal = check_linear_loop(paper, kIdentifiedPhysics, setup);
-    const LinearLoopCheck loaded =
-        check_linear_loop(paper, with_load(kIdentifiedPhysics, 0.150), setup);
-    const LinearLoopCheck robust_loaded =
-        check_linear_loop(robust, with_load(kIdentifiedPhysics, 0.200), setup);
+    const LinearLoopCheck nominal =
+        check_linear_loop(paper, nanoservo::stage::kIdentifiedPhysics, setup);
+    const LinearLoopCheck loaded = check_linear_loop(
+        paper, nanoservo::stage::with_load(nanoservo::stage::kIdentifiedPhysics, 0.150), setup);
+    const LinearLoopCheck robust_loaded = check_linear_loop(
+        robust, nanoservo::stage::with_load(nanoservo::stage::kIdentifiedPhysics, 0.200), setup);
     std::printf(
         "%s: paper 0 g %.2f rad/s |z| %.7f; paper 150 g %.2f rad/s |z| %.7f; robust 200 g "
         "%.2f rad/s |z| %.7f\n",
@@ -155,7 +156,8 @@ TEST(LinearCertificate, PaperDesignOnTheLinearStageFailsExactlyWhereTheLinearLoo
 // changes at the 50 Hz orbit's pace, 8 times slower than the ~410 Hz mode that goes unstable,
 // so frozen slopes describe that mode; this is a heuristic (the loop is time-varying and also
 // clips ~10 % of each period), not a certificate of the nonlinear loop.
-StagePhysics frozen_slope_stage(StagePhysics stage, double gain_compensation, double slope) {
+nanoservo::stage::StagePhysics frozen_slope_stage(nanoservo::stage::StagePhysics stage,
+                                                  double gain_compensation, double slope) {
   stage.force_per_volt_n_per_v *= gain_compensation / (1.0 + slope);
   stage.electrical_pole_rad_s *= 1.0 + slope;
   return stage;
@@ -177,7 +179,8 @@ StagePhysics frozen_slope_stage(StagePhysics stage, double gain_compensation, do
 TEST(LinearCertificate, PaperDesignOnThePaperStageFailsWhereTheLoopIsUnstableAtEverySlope) {
   CONTROLLER_OR_SKIP(paper, "paper_50hz");
   const BoucWenParameters hysteresis = hysteresis_preset("paper");
-  const double comp = calibrate_hysteresis(hysteresis, kIdentifiedPhysics).gain_compensation;
+  const double comp =
+      calibrate_hysteresis(hysteresis, nanoservo::stage::kIdentifiedPhysics).gain_compensation;
   constexpr int kSlopes = 10;  // [0, A] in tenths
   int unstable_over_band = 0;
   for (const std::string name : {"fig19-load", "fig14-parameters"}) {

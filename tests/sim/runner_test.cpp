@@ -2,7 +2,7 @@
 // whose steady states follow from the stage physics (static gain 14.574 um/V).
 #include <gtest/gtest.h>
 
-#include "fixture_controller.hpp"
+#include "nanoservo/testing/fixture_controller.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 

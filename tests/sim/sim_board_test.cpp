@@ -43,7 +43,7 @@ void expect_same_as_stepping_at_end_tick(DacLatch board_latch, bool computation_
   std::uint32_t previous_latched = 0;
   SimBoard board(setup, computation_delay, hal::kFirmwareUnderflow, board_latch);
   for (int n = 0; n < 1200; ++n) {
-    const hal::EncoderSample expected = reference.read_encoder();
+    const app::EncoderSample expected = reference.read_encoder();
     if (latch == Latch::kAtStart) latched = pending;
     pending = code_at(n);
     if (latch == Latch::kAtEnd) latched = pending;
@@ -52,7 +52,7 @@ void expect_same_as_stepping_at_end_tick(DacLatch board_latch, bool computation_
     reference.advance(code);
 
     board.begin_tick();
-    const hal::EncoderSample read = board.encoder().read();
+    const app::EncoderSample read = board.encoder().read();
     if (latch == Latch::kAtStart) board.dac().latch();
     board.dac().write(code_at(n));
     if (latch == Latch::kAtEnd) board.dac().latch();

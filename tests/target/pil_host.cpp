@@ -26,11 +26,11 @@
 #include <vector>
 
 #include "controller_source.hpp"
-#include "fixture_controller.hpp"
 #include "nanoservo/blob/coefficient_blob.hpp"
 #include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
+#include "nanoservo/testing/fixture_controller.hpp"
 #include "pil_loop.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
@@ -95,10 +95,10 @@ int main(int argc, char** argv) {
   // The plant, as sim/src/runner/run.cpp builds it for this case.
   const sim::BoucWenParameters hysteresis = sim::hysteresis_preset(scenario.stage.preset);
   const sim::HysteresisCalibration calibration =
-      sim::calibrate_hysteresis(hysteresis, sim::kIdentifiedPhysics);
-  sim::StagePhysics physics =
-      sim::with_variation(sim::kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
-  physics = sim::with_load(physics, spec.load_g * 1e-3);
+      sim::calibrate_hysteresis(hysteresis, nanoservo::stage::kIdentifiedPhysics);
+  nanoservo::stage::StagePhysics physics = nanoservo::stage::with_variation(
+      nanoservo::stage::kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
+  physics = nanoservo::stage::with_load(physics, spec.load_g * 1e-3);
   physics = sim::calibrated_physics(physics, calibration);
   const double fs = scenario.sample_rate_hz;
 

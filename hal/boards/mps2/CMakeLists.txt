@@ -38,6 +38,7 @@ add_subdirectory(tests)
 # -O2 like the CMSIS-DSP reference figures (NOTES §8), whatever the build type.
 nanoservo_add_mps2_image(nanoservo_bench_${NANOSERVO_MCU} SOURCES bench/bench_main.cpp)
 target_include_directories(nanoservo_bench_${NANOSERVO_MCU} PRIVATE bench)
+target_link_libraries(nanoservo_bench_${NANOSERVO_MCU} PRIVATE nanoservo_testing)
 target_compile_options(nanoservo_bench_${NANOSERVO_MCU} PRIVATE -O2)
 add_test(NAME target.bench_image_runs COMMAND nanoservo_bench_${NANOSERVO_MCU})
 set_tests_properties(target.bench_image_runs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "\nend\n")
@@ -45,8 +46,7 @@ set_tests_properties(target.bench_image_runs PROPERTIES TIMEOUT 60 PASS_REGULAR_
 # Host-target equivalence: the firmware determinism scenario, run under QEMU here and compared
 # with the host build of the same scenario by the host test suite (tests/target).
 nanoservo_add_mps2_image(nanoservo_determinism_${NANOSERVO_MCU} SOURCES equivalence/determinism_main.cpp)
-target_include_directories(nanoservo_determinism_${NANOSERVO_MCU} PRIVATE
-                           ${PROJECT_SOURCE_DIR}/tests/firmware-kernels)
+target_link_libraries(nanoservo_determinism_${NANOSERVO_MCU} PRIVATE nanoservo_testing)
 target_compile_options(nanoservo_determinism_${NANOSERVO_MCU} PRIVATE -O2)
 add_test(NAME target.determinism_scenario COMMAND nanoservo_determinism_${NANOSERVO_MCU})
 set_tests_properties(target.determinism_scenario PROPERTIES TIMEOUT 120)

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <span>
 
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/hal/cmsdk/uart.hpp"
-#include "nanoservo/hal/concepts.hpp"
 #include "nanoservo/hal/cortex_m/systick_tick.hpp"
 #include "nanoservo/hal/register_bus.hpp"
 
@@ -35,11 +35,11 @@ class SimulatedDac {
 // An encoder whose count the on-target plant model sets.
 class SimulatedEncoder {
  public:
-  hal::EncoderSample read() const { return sample_; }
-  void set(hal::EncoderSample sample) { sample_ = sample; }
+  app::EncoderSample read() const { return sample_; }
+  void set(app::EncoderSample sample) { sample_ = sample; }
 
  private:
-  hal::EncoderSample sample_{};
+  app::EncoderSample sample_{};
 };
 
 // FPGAIO user LEDs: LED0 is the timing pin, LED1 the fault LED.
@@ -70,6 +70,6 @@ class Board {
   FpgaLed<0> timing_pin_;
   FpgaLed<1> fault_led_;
 };
-static_assert(hal::ServoBoard<Board>);
+static_assert(app::ServoBoard<Board>);
 
 }  // namespace nanoservo::board::mps2

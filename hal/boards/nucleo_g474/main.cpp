@@ -1,6 +1,6 @@
 // NUCLEO-G474RE firmware: the firmware's ServoApp<Board, F32> in the TIM6 interrupt at 20 kHz.
 //
-// The ISR is ServoApp::on_tick() (firmware/include/nanoservo/app/servo_app.hpp): DAC latch of
+// The ISR is ServoApp::on_tick() (firmware/app/include/nanoservo/app/servo_app.hpp): DAC latch of
 // the previous code at the tick instant (LDAC), encoder, supervisor checks (including the TIM6
 // overrun count), reference, controller step, DAC write, telemetry record, with DWT cycle
 // stamps between the stages. The timing pin is high while the step runs, so a scope shows the

@@ -9,7 +9,7 @@
 //   PA5  output           LD2, fault LED      PA10 output (D2)      timing pin for a scope
 #include <cstdint>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/hal/cortex_m/dwt_cycle_counter.hpp"
 #include "nanoservo/hal/register_bus.hpp"
 #include "nanoservo/hal/stm32g4/ad5791_spi.hpp"
@@ -73,7 +73,7 @@ class Board {
   TimingPin timing_pin_;
   FaultLed fault_led_;
 };
-static_assert(hal::ServoBoard<Board>);
+static_assert(app::ServoBoard<Board>);
 
 Board& board();
 

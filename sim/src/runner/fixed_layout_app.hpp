@@ -22,15 +22,15 @@ using AnyLayoutApp = app::ServoApp<SimBoard, Format>;
 
 #ifdef NANOSERVO_SIM_FIXED_LAYOUT
 template <NumericFormat Format>
-inline constexpr numeric::ControllerLayout kFixedLayout =
-    std::same_as<Format, Q31> ? numeric::layout_of(generated::paper_50hz::kControllerQ31)
-                              : numeric::ControllerLayout{};
+inline constexpr ControllerLayout kFixedLayout =
+    std::same_as<Format, Q31> ? controller_layout_of(generated::paper_50hz::kControllerQ31)
+                              : ControllerLayout{};
 template <>
-inline constexpr numeric::ControllerLayout kFixedLayout<F32> =
-    numeric::layout_of(generated::paper_50hz::kControllerF32);
+inline constexpr ControllerLayout kFixedLayout<F32> =
+    controller_layout_of(generated::paper_50hz::kControllerF32);
 #else
 template <NumericFormat Format>
-inline constexpr numeric::ControllerLayout kFixedLayout = numeric::kAnyControllerLayout;
+inline constexpr ControllerLayout kFixedLayout = kAnyControllerLayout;
 #endif
 
 template <NumericFormat Format>
@@ -39,7 +39,7 @@ using FixedLayoutApp =
 
 // True when FixedLayoutApp<Format> runs these coefficients (same count and kind of every section).
 template <class Section>
-constexpr bool runs_fixed_layout(const numeric::ControllerLayout& layout,
+constexpr bool runs_fixed_layout(const ControllerLayout& layout,
                                  const ControllerCoefficients<Section>& c) {
   return layout.fixed && numeric::matches(layout.k, c.k) &&
          numeric::matches(layout.internal_model, c.internal_model) &&

@@ -473,10 +473,11 @@ RunResult run_case(const Scenario& scenario, const CaseSpec& spec, const RunRequ
 
   // The hysteresis calibration (gain compensation, homing) belongs to the stage as identified;
   // the variation and the load then change its mechanics.
-  const HysteresisCalibration calibration = calibrate_hysteresis(hysteresis, kIdentifiedPhysics);
-  StagePhysics physics =
-      with_variation(kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
-  physics = with_load(physics, spec.load_g * 1e-3);
+  const HysteresisCalibration calibration =
+      calibrate_hysteresis(hysteresis, stage::kIdentifiedPhysics);
+  stage::StagePhysics physics =
+      stage::with_variation(stage::kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
+  physics = stage::with_load(physics, spec.load_g * 1e-3);
   physics = calibrated_physics(physics, calibration);
 
   // The interference is the firmware's injection (run_loop), not a plant input.

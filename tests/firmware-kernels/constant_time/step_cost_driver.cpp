@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "nanoservo/control/tracking_controller.hpp"
-#include "support/representative_design.hpp"
+#include "nanoservo/testing/representative_design.hpp"
 
 using nanoservo::testing::PlantStub;
 

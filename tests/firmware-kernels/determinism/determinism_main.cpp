@@ -2,7 +2,7 @@
 #include <cinttypes>
 #include <cstdio>
 
-#include "determinism/determinism_scenario.hpp"
+#include "nanoservo/testing/determinism_scenario.hpp"
 
 int main() {
   using namespace nanoservo::determinism;

@@ -1,6 +1,6 @@
 // Cost of one Fig. 3 controller step on the host: float32 and Q31 TrackingController and a
 // straightforward double-precision implementation, same representative 12-section robust-AW
-// controller (tests/firmware-kernels/support/representative_design.hpp), same inputs, one run.
+// controller (nanoservo/testing/representative_design.hpp), same inputs, one run.
 // Inputs are a recorded closed-loop trajectory of 4000 samples (50 Hz, saturating at 5 V) that
 // the benchmark replays cyclically, so saturation is active in part of the steps.
 // Instructions per step: ctest firmware.constant_time_* (callgrind) prints them.
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "nanoservo/control/tracking_controller.hpp"
-#include "support/representative_design.hpp"
+#include "nanoservo/testing/representative_design.hpp"
 
 namespace {
 

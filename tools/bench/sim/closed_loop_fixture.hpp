@@ -15,8 +15,8 @@
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "nanoservo/sim/sim_board.hpp"
+#include "nanoservo/testing/representative_design.hpp"
 #include "scenario.hpp"
-#include "support/representative_design.hpp"
 
 namespace nanoservo::sim::bench {
 

@@ -6,13 +6,12 @@
 //
 // The controller: the generated paper_50hz design when this build has it (--controller DIR
 // via NANOSERVO_BENCH_CONTROLLER=DIR/controller.bin), else the firmware kernels' representative
-// 12-section robust-AW controller (tests/firmware-kernels/support), whose cost equals a real
-// design's with the same section kinds. BM_ClosedLoop runs the app with run-time cascades
-// (any layout); BM_ClosedLoopFixedLayout the app built for the generated design's layout, which
-// is what `nanoservo sim` runs for a controller of that shape (fixed_layout_app.hpp). The
-// counters report whether the supervisor was still tracking at the end, so a run that faulted
-// (and stopped running the controller) is visible. Instruction counts per stage:
-// sim_loop_profile under callgrind.
+// 12-section robust-AW controller (tests/testing, representative_design.hpp), whose cost equals a
+// real design's with the same section kinds. BM_ClosedLoop runs the app with run-time cascades (any
+// layout); BM_ClosedLoopFixedLayout the app built for the generated design's layout, which is what
+// `nanoservo sim` runs for a controller of that shape (fixed_layout_app.hpp). The counters report
+// whether the supervisor was still tracking at the end, so a run that faulted (and stopped running
+// the controller) is visible. Instruction counts per stage: sim_loop_profile under callgrind.
 #include <benchmark/benchmark.h>
 
 #include "closed_loop_fixture.hpp"
@@ -36,7 +35,7 @@ void BM_PlantSample(benchmark::State& state) {
   const std::vector<std::uint32_t> codes = bench::full_stroke_50hz_codes();
   std::size_t i = 0;
   for (auto _ : state) {
-    const hal::EncoderSample s = plant.read_encoder();
+    const app::EncoderSample s = plant.read_encoder();
     benchmark::DoNotOptimize(s);
     plant.advance(codes[i]);
     i = i + 1 == codes.size() ? 0 : i + 1;
@@ -55,7 +54,7 @@ void BM_PlantSampleAlternating(benchmark::State& state) {
   SimulatedPlant plant(bench::paper_stage());
   std::uint32_t code = 300000;
   for (auto _ : state) {
-    const hal::EncoderSample s = plant.read_encoder();
+    const app::EncoderSample s = plant.read_encoder();
     benchmark::DoNotOptimize(s);
     plant.advance(code);
     code = code == 300000 ? 300100 : 300000;

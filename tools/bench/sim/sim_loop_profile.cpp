@@ -21,7 +21,7 @@ namespace {
                                       const std::vector<std::uint32_t>& codes, long n) {
   std::size_t k = 0;
   for (long i = 0; i < n; ++i) {
-    const hal::EncoderSample s = plant.read_encoder();
+    const app::EncoderSample s = plant.read_encoder();
     asm volatile("" : : "r"(s.count) : "memory");
     plant.advance(codes[k]);
     k = k + 1 == codes.size() ? 0 : k + 1;

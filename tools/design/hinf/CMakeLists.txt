@@ -10,4 +10,3 @@ add_library(nanoservo_hinf STATIC
 )
 target_link_libraries(nanoservo_hinf PUBLIC nanoservo_lti nanoservo_design_headers nanoservo_host_flags)
 # The robustness certificate uses the documented stage mass split (header only).
-target_link_libraries(nanoservo_hinf PRIVATE nanoservo_sim_core)

@@ -8,23 +8,23 @@
 
 #include "nanoservo/design/lti/discretize.hpp"
 #include "nanoservo/design/lti/state_space_ops.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::design::hinf {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-lti::TransferFunction plant_of(const sim::StageCoefficients& c) {
+lti::TransferFunction plant_of(const stage::StageCoefficients& c) {
   return third_order_plant(c.a2, c.a1, c.a0, c.b0);
 }
 
 // The identified split, rescaled so that the given nominal plant is the unloaded stage.
-sim::StagePhysics physics_of(const lti::TransferFunction& nominal) {
+stage::StagePhysics physics_of(const lti::TransferFunction& nominal) {
   const auto n = nominal.normalized();
-  const sim::StageCoefficients c{n.denominator().coefficient(2), n.denominator().coefficient(1),
-                                 n.denominator().coefficient(0), n.numerator().coefficient(0)};
-  return sim::physics_from_coefficients(c);
+  const stage::StageCoefficients c{n.denominator().coefficient(2), n.denominator().coefficient(1),
+                                   n.denominator().coefficient(0), n.numerator().coefficient(0)};
+  return stage::physics_from_coefficients(c);
 }
 
 bool stable_with(const StateSpace& kd, const lti::TransferFunction& nominal,
@@ -237,24 +237,24 @@ SmallGainBound discrete_small_gain_bound(const StateSpace& kd, const lti::Transf
 RobustnessReport check_robustness(const StateSpace& kd, const lti::TransferFunction& nominal,
                                   double omega0) {
   RobustnessReport r;
-  const sim::StagePhysics base = physics_of(nominal);
+  const stage::StagePhysics base = physics_of(nominal);
   r.max_stable_load_kg = -1.0;
   for (int grams = 0; grams <= 400; grams += 5) {
     const double kg = 1e-3 * grams;
-    if (!stable_with(kd, nominal, plant_of(sim::coefficients_with_load(kg, base)), omega0)) break;
+    if (!stable_with(kd, nominal, plant_of(stage::coefficients_with_load(kg, base)), omega0)) break;
     r.max_stable_load_kg = kg;
   }
   r.loads_0_to_200g_stable = r.max_stable_load_kg >= 0.2 - 1e-12;
   for (int k = 1; k <= 50; ++k) {
     const double scale = 1.0 - 0.01 * k;
-    if (!stable_with(kd, nominal, plant_of(sim::coefficients_with_variation(scale, 1.0, base)),
+    if (!stable_with(kd, nominal, plant_of(stage::coefficients_with_variation(scale, 1.0, base)),
                      omega0))
       break;
     r.min_stable_resonance_scale = scale;
   }
   for (int k = 1; k <= 60; ++k) {
     const double scale = 1.0 + 0.01 * k;
-    if (!stable_with(kd, nominal, plant_of(sim::coefficients_with_variation(scale, 1.0, base)),
+    if (!stable_with(kd, nominal, plant_of(stage::coefficients_with_variation(scale, 1.0, base)),
                      omega0))
       break;
     r.max_stable_resonance_scale = scale;
@@ -264,11 +264,11 @@ RobustnessReport check_robustness(const StateSpace& kd, const lti::TransferFunct
   const double T = kd.sample_time;
   std::vector<lti::TransferFunction> set;
   for (int grams = 10; grams <= 200; grams += 10)
-    set.push_back(lti::c2d_zoh(plant_of(sim::coefficients_with_load(1e-3 * grams, base)), T));
+    set.push_back(lti::c2d_zoh(plant_of(stage::coefficients_with_load(1e-3 * grams, base)), T));
   for (int k = -10; k <= 10; ++k)
     if (k != 0)
       set.push_back(
-          lti::c2d_zoh(plant_of(sim::coefficients_with_variation(1.0 + 0.02 * k, 1.0, base)), T));
+          lti::c2d_zoh(plant_of(stage::coefficients_with_variation(1.0 + 0.02 * k, 1.0, base)), T));
   const lti::TransferFunction gd = lti::c2d_zoh(nominal, T);
   // Nominal T_d = L/(1+L), L = K_d · A_d/Λ_d · z⁻¹ · G_d, as in evaluate_discrete_loop.
   const lti::TransferFunction lambda_d(

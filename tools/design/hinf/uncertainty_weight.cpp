@@ -10,7 +10,7 @@
 
 #include "nanoservo/design/lti/discretize.hpp"
 #include "nanoservo/design/lti/state_space_ops.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::design::hinf {
 namespace {
@@ -18,16 +18,16 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 using Complex = std::complex<double>;
 
-lti::TransferFunction plant_of(const sim::StageCoefficients& c) {
+lti::TransferFunction plant_of(const stage::StageCoefficients& c) {
   return lti::TransferFunction::continuous_descending({c.b0}, {1.0, c.a2, c.a1, c.a0});
 }
 
-sim::StagePhysics physics_of(const lti::TransferFunction& nominal) {
+stage::StagePhysics physics_of(const lti::TransferFunction& nominal) {
   const auto n = nominal.normalized();
   if (n.denominator().degree() != 3 || n.numerator().degree() != 0)
     throw std::invalid_argument(
         "the stage uncertainty set needs a plant b0/(s³ + a2 s² + a1 s + a0)");
-  return sim::physics_from_coefficients(
+  return stage::physics_from_coefficients(
       {n.denominator().coefficient(2), n.denominator().coefficient(1),
        n.denominator().coefficient(0), n.numerator().coefficient(0)});
 }
@@ -185,16 +185,16 @@ std::vector<lti::TransferFunction> uncertainty_members(const lti::TransferFuncti
       !(set.resonance_scale_min <= set.resonance_scale_max) || set.load_points < 2 ||
       set.resonance_points < 2)
     throw std::invalid_argument("bad stage uncertainty set");
-  const sim::StagePhysics base = physics_of(nominal_plant);
+  const stage::StagePhysics base = physics_of(nominal_plant);
   std::vector<lti::TransferFunction> out;
   for (int i = 0; i < set.load_points; ++i) {
     const double kg = set.load_max_kg * i / (set.load_points - 1);
-    out.push_back(plant_of(sim::coefficients_with_load(kg, base)));
+    out.push_back(plant_of(stage::coefficients_with_load(kg, base)));
   }
   for (int i = 0; i < set.resonance_points; ++i) {
     const double r = set.resonance_scale_min + (set.resonance_scale_max - set.resonance_scale_min) *
                                                    i / (set.resonance_points - 1);
-    out.push_back(plant_of(sim::coefficients_with_variation(r, 1.0, base)));
+    out.push_back(plant_of(stage::coefficients_with_variation(r, 1.0, base)));
   }
   return out;
 }

@@ -13,10 +13,6 @@ target_include_directories(nanoservo_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(nanoservo_design
   PUBLIC nanoservo_design_headers nanoservo_lti nanoservo_hinf nanoservo_realize nanoservo_plot
   PRIVATE nanoservo_config nanoservo_host_flags)
-# stage_physics.hpp (the load/resonance model of the robustness grid) without the firmware's
-# warning flags that nanoservo_sim_core carries.
-target_include_directories(nanoservo_design PRIVATE
-  $<TARGET_PROPERTY:nanoservo_sim_core,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # `nanoservo design`
 add_library(nanoservo_design_cli STATIC src/design_command.cpp)

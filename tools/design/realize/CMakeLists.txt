@@ -10,8 +10,6 @@ add_library(nanoservo_realize STATIC
   src/codegen.cpp)
 # The firmware headers are public (the tables are firmware types). This is host code: it gets the
 # host warning set, not the firmware's (-Wnull-dereference misfires on libstdc++ containers).
-target_include_directories(nanoservo_realize
-  PUBLIC $<TARGET_PROPERTY:nanoservo_firmware,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(nanoservo_realize
   PUBLIC nanoservo_design_headers nanoservo_lti nlohmann_json::nlohmann_json
   PRIVATE nanoservo_host_flags)

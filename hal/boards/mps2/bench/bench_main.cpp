@@ -14,10 +14,10 @@
 #include <cstring>
 #include <utility>
 
-#include "bench_controllers.hpp"
 #include "console.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
+#include "nanoservo/testing/bench_controllers.hpp"
 #include "reference_cascade.hpp"
 
 extern "C" {
@@ -38,11 +38,11 @@ using nanoservo::board::print_unsigned;
 
 // The controllers are built for the layout of the benchmarked design (numeric::layout_of), as a
 // firmware image built against a generated design header is: every block is unrolled.
-nanoservo::TrackingController<nanoservo::F32,
-                              nanoservo::numeric::layout_of(nanoservo::bench::kBenchControllerF32)>
+nanoservo::TrackingController<nanoservo::F32, nanoservo::controller_layout_of(
+                                                  nanoservo::bench::kBenchControllerF32)>
     controller_f32;
-nanoservo::TrackingController<nanoservo::Q31,
-                              nanoservo::numeric::layout_of(nanoservo::bench::kBenchControllerQ31)>
+nanoservo::TrackingController<nanoservo::Q31, nanoservo::controller_layout_of(
+                                                  nanoservo::bench::kBenchControllerQ31)>
     controller_q31;
 constexpr unsigned kComparisonSections =
     nanoservo::bench::robust_step_sections(nanoservo::bench::kBenchControllerF32);
@@ -329,8 +329,8 @@ __attribute__((noinline)) void run_injection_cases() {
   run_injection_stage<nanoservo::Q31>("injection_pulse_q31");
 }
 
-constexpr nanoservo::numeric::ControllerLayout kLayoutF32 =
-    nanoservo::numeric::layout_of(nanoservo::bench::kBenchControllerF32);
+constexpr nanoservo::ControllerLayout kLayoutF32 =
+    nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerF32);
 
 template <nanoservo::SectionKind kKind>
 constexpr nanoservo::numeric::CascadeLayout kOneSection{1, {kKind}};

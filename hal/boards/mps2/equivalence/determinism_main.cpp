@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "console.hpp"
-#include "determinism/determinism_scenario.hpp"
+#include "nanoservo/testing/determinism_scenario.hpp"
 
 namespace {
 

@@ -5,14 +5,14 @@
 #include <cstdint>
 #include <cstring>
 
-#include "bench_controllers.hpp"
+#include "nanoservo/base/crc32.hpp"
 #include "nanoservo/blob/coefficient_blob.hpp"
-#include "nanoservo/blob/crc32.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/hal/devices/ad5791.hpp"
 #include "nanoservo/hal/stm32g4/quadrature_encoder.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 #include "nanoservo/reference/unit_waveforms.hpp"
+#include "nanoservo/testing/bench_controllers.hpp"
 #include "target_test.hpp"
 
 namespace {
@@ -24,7 +24,7 @@ void crc32_known_answer() {
   const char text[] = "123456789";
   std::array<std::byte, 9> bytes{};
   std::memcpy(bytes.data(), text, 9);
-  const std::uint32_t crc = blob::crc32_update(blob::kCrc32Init, bytes) ^ 0xFFFF'FFFFU;
+  const std::uint32_t crc = nanoservo::crc32_update(nanoservo::kCrc32Init, bytes) ^ 0xFFFF'FFFFU;
   NS_EXPECT(crc == 0xCBF4'3926U);
 }
 

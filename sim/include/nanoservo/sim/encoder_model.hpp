@@ -4,7 +4,7 @@
 // optional fault injector (a count jump at one sample, a lost signal over an interval).
 #include <cstdint>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/sim/noise.hpp"
 
 namespace nanoservo::sim {
@@ -31,7 +31,7 @@ class EncoderModel {
         first_fault_sample_(first_fault_sample(p)) {}
 
   // Samples the physical position at sample index n.
-  constexpr hal::EncoderSample sample(double position_m, std::int64_t n) {
+  constexpr app::EncoderSample sample(double position_m, std::int64_t n) {
     double measured = position_m - p_.zero_offset_m;
     if (p_.noise_rms_m > 0.0) measured += p_.noise_rms_m * rng_.gaussian();
     std::int64_t counts = round_to_count(measured * counts_per_m_);
@@ -39,7 +39,7 @@ class EncoderModel {
     // of the two injectors' tests.
     if (n < first_fault_sample_) return {wrap(counts), true};
     if (p_.jump_at_sample >= 0 && n >= p_.jump_at_sample) counts += p_.jump_counts;
-    hal::EncoderSample s{};
+    app::EncoderSample s{};
     const bool lost = p_.lost_from_sample >= 0 && n >= p_.lost_from_sample &&
                       n < p_.lost_from_sample + p_.lost_samples;
     if (lost) {

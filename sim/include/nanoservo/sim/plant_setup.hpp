@@ -7,7 +7,7 @@
 #include "nanoservo/sim/bouc_wen.hpp"
 #include "nanoservo/sim/discrete_stage.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::sim {
 
@@ -16,7 +16,8 @@ inline constexpr double kStrokeM = 100.0e-6;  // 0-100 um (Sec. III-A)
 // ZOH of the cascade over sample_time / sub_steps: Phi = e^{A Ts}, gamma = int_0^Ts e^{A t} dt B,
 // from one exponential of the augmented matrix [[A, B], [0, 0]] Ts. Structural zeros (the
 // electrical pole does not see the mechanics) are kept exactly zero.
-DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time_s, int sub_steps);
+DiscreteStageMatrices discretize(const stage::StagePhysics& physics, double sample_time_s,
+                                 int sub_steps);
 
 // Stage presets (issue 5): `paper` (loop width 6 % of the output range for a quasi-static
 // full-stroke drive), `stress` (12 %), and `linear` (hysteresis off).
@@ -37,13 +38,15 @@ struct HysteresisCalibration {
 };
 
 HysteresisCalibration calibrate_hysteresis(const BoucWenParameters& hysteresis,
-                                           const StagePhysics& physics, double stroke_m = kStrokeM);
+                                           const stage::StagePhysics& physics,
+                                           double stroke_m = kStrokeM);
 
 // The stage at rest at 0 V on the periodic loop: v_p = -h, x_o = zero_offset_m, still.
 StageState rest_state(const HysteresisCalibration& c);
 
 // The stage physics with the calibration applied (force constant scaled).
-StagePhysics calibrated_physics(const StagePhysics& physics, const HysteresisCalibration& c);
+stage::StagePhysics calibrated_physics(const stage::StagePhysics& physics,
+                                       const HysteresisCalibration& c);
 
 // The identified stage with `hysteresis`, calibrated and homed (at rest at 0 V on the periodic
 // loop, reading count 0), discretized at sample_time_s with sub_steps: the set-up every

@@ -1,5 +1,5 @@
 #pragma once
-// SimBoard: the host HAL backend (hal/concepts.hpp) that puts the simulated stage behind the
+// SimBoard: the host HAL backend (app/board.hpp) that puts the simulated stage behind the
 // firmware, in lockstep with simulated time (SITL style, as in PX4/ArduPilot). The firmware
 // code above it is the same that runs on the MCU; only the peripherals are simulated.
 //
@@ -44,7 +44,7 @@
 #include <cstdint>
 #include <span>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
 
@@ -69,17 +69,17 @@ class SimDac {
 
 class SimEncoder {
  public:
-  [[nodiscard]] hal::EncoderSample read() const { return sample_; }
+  [[nodiscard]] app::EncoderSample read() const { return sample_; }
   // Field by field: a whole-struct copy makes GCC pack the returned sample into one 64-bit
   // register (shifts and ors) before the store, every sample.
-  void set(const hal::EncoderSample& s) {
+  void set(const app::EncoderSample& s) {
     sample_.count = s.count;
     sample_.signal_ok = s.signal_ok;
     sample_.index_seen = s.index_seen;
   }
 
  private:
-  hal::EncoderSample sample_{};
+  app::EncoderSample sample_{};
 };
 
 // Lockstep ticks never overrun: the simulated time waits for the step. Overruns can be
@@ -199,7 +199,7 @@ class SimBoard {
     const std::uint32_t code = computation_delay_ ? previous_latched_ : dac_.latched();
     applied_code_ = code;
     plant_.advance(code);
-    const hal::EncoderSample reading = plant_.read_encoder();
+    const app::EncoderSample reading = plant_.read_encoder();
     next_reading_.count = reading.count;
     next_reading_.signal_ok = reading.signal_ok;
     next_reading_.index_seen = reading.index_seen;
@@ -207,7 +207,7 @@ class SimBoard {
 
   hal::BoardFloatEnvironment float_environment_;  // first: set before and kept after the rest
   SimulatedPlant plant_;
-  hal::EncoderSample next_reading_{};  // taken when the plant reached the coming tick
+  app::EncoderSample next_reading_{};  // taken when the plant reached the coming tick
   SimDac dac_{};
   SimEncoder encoder_{};
   SimTick tick_{};
@@ -221,6 +221,6 @@ class SimBoard {
   std::uint32_t applied_code_ = 0;
 };
 
-static_assert(hal::ServoBoard<SimBoard>);
+static_assert(app::ServoBoard<SimBoard>);
 
 }  // namespace nanoservo::sim

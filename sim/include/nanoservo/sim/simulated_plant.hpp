@@ -6,7 +6,7 @@
 // exception-free and libm-free so the MCU runs it unchanged.
 #include <cstdint>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/sim/actuator_model.hpp"
 #include "nanoservo/sim/discrete_stage.hpp"
 #include "nanoservo/sim/encoder_model.hpp"
@@ -45,7 +45,7 @@ class SimulatedPlant {
   }
 
   // The encoder reading at the current sampling instant n.
-  [[nodiscard]] constexpr hal::EncoderSample read_encoder() {
+  [[nodiscard]] constexpr app::EncoderSample read_encoder() {
     return encoder_.sample(position_m_, n_);
   }
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "bench_controllers.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/testing/bench_controllers.hpp"
 
 namespace nanoservo::bench_target {
 

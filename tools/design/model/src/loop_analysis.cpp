@@ -7,7 +7,7 @@
 #include "nanoservo/design/hinf/uncertainty_weight.hpp"
 #include "nanoservo/design/lti/state_space_ops.hpp"
 #include "nanoservo/design/model/stabilizer.hpp"
-#include "nanoservo/sim/stage_physics.hpp"
+#include "nanoservo/stage/stage_physics.hpp"
 
 namespace nanoservo::design::model {
 
@@ -185,10 +185,11 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
                                      const DiscreteDesign& design) {
   RobustnessFigures r;
   const RobustnessSpec& set = spec.robustness;
-  const sim::StageCoefficients nominal{spec.plant.a2, spec.plant.a1, spec.plant.a0, spec.plant.b0};
-  const sim::StagePhysics physics = sim::physics_from_coefficients(nominal);
+  const stage::StageCoefficients nominal{spec.plant.a2, spec.plant.a1, spec.plant.a0,
+                                         spec.plant.b0};
+  const stage::StagePhysics physics = stage::physics_from_coefficients(nominal);
   const double t = design.sample_time;
-  const auto plant_zpk = [&](const sim::StageCoefficients& g) {
+  const auto plant_zpk = [&](const stage::StageCoefficients& g) {
     return zoh_zpk(lti::TransferFunction::continuous_descending({g.b0}, {1.0, g.a2, g.a1, g.a0}),
                    t);
   };
@@ -203,7 +204,7 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
   bool load_chain = true;
   for (int i = 0; i < set.load_points; ++i) {
     const double load = set.load_max_kg * i / (set.load_points - 1);
-    const Zpk g = plant_zpk(sim::coefficients_with_load(load, physics));
+    const Zpk g = plant_zpk(stage::coefficients_with_load(load, physics));
     const double worst = record_worst(closed_loop_poles(loop_transfer(k, design, g)));
     r.loads_kg.push_back(load);
     r.load_max_real_rad_s.push_back(worst);
@@ -218,7 +219,7 @@ RobustnessFigures analyze_robustness(const DesignSpec& spec, const Zpk& k,
     const double scale =
         set.resonance_scale_min +
         (set.resonance_scale_max - set.resonance_scale_min) * i / (set.resonance_points - 1);
-    const Zpk g = plant_zpk(sim::coefficients_with_variation(scale, 1.0, physics));
+    const Zpk g = plant_zpk(stage::coefficients_with_variation(scale, 1.0, physics));
     const double worst = record_worst(closed_loop_poles(loop_transfer(k, design, g)));
     r.scales.push_back(scale);
     r.scale_max_real_rad_s.push_back(worst);

@@ -7,7 +7,7 @@
 // same modulo arithmetic (count_delta), so a wrap is invisible to the controller.
 #include <cstdint>
 
-#include "nanoservo/hal/concepts.hpp"
+#include "nanoservo/app/board.hpp"
 #include "nanoservo/hal/register_bus.hpp"
 #include "nanoservo/hal/stm32g4/registers.hpp"
 
@@ -51,12 +51,12 @@ class QuadratureEncoder {
   }
 
   // Index and error flags are sticky in SR until read here (rc_w0: write 0 to clear).
-  EncoderSample read() {
+  app::EncoderSample read() {
     const std::uint32_t count = Bus::read(kTimer + tim::kCnt);
     const std::uint32_t status = Bus::read(kTimer + tim::kSr);
     const std::uint32_t seen = status & (tim::kSrIdxf | tim::kSrTerrf | tim::kSrIerrf);
     if (seen != 0U) Bus::write(kTimer + tim::kSr, ~seen);
-    EncoderSample sample;
+    app::EncoderSample sample;
     sample.count = to_signed_count(count);
     sample.index_seen = (seen & tim::kSrIdxf) != 0U;
     // A transition error (both channels changed at once) means counts were lost.

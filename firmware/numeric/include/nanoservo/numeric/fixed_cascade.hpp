@@ -1,0 +1,119 @@
+#pragma once
+// A cascade whose layout (section count and kinds) is a template argument: the step is the
+// fully unrolled sequence of the kind-specific kernels, with no loop counter, no pointer
+// bookkeeping and no kind test. Same arithmetic, in the same order, as Cascade<Format>
+// (bit-identical results). configure() returns kBadLayout for coefficients of any other layout
+// and then changes nothing.
+#include <array>
+#include <cstdint>
+#include <utility>
+
+#include "nanoservo/numeric/cascade.hpp"
+#include "nanoservo/numeric/cascade_layout.hpp"
+#include "nanoservo/numeric/section_coefficients.hpp"
+
+namespace nanoservo::numeric {
+
+template <NumericFormat Format, CascadeLayout kLayout>
+class FixedCascade {
+ public:
+  using Section = typename FormatTraits<Format>::Section;
+  using Prepared = typename FormatTraits<Format>::Prepared;
+  using Coefficients = CascadeCoefficients<Section>;
+  static constexpr std::size_t kCount = kLayout.count;
+  static_assert(kCount <= kMaxSections);
+
+  constexpr QuantizeStatus configure(const Coefficients& c) {
+    if (!matches(kLayout, c)) return QuantizeStatus::kBadLayout;
+    const QuantizeStatus status = validate(c);
+    if (status != QuantizeStatus::kOk) return status;
+    for (std::size_t i = 0; i < kCount; ++i) sections_[i] = prepare(c.sections[i]);
+    if constexpr (std::same_as<Format, Q31> && kHostWideWords) {
+      narrow_ = true;
+      for (const auto& s : sections_)
+        narrow_ = narrow_ && (s.kind == SectionKind::kBiquad || s.narrow);
+    }
+    return QuantizeStatus::kOk;
+  }
+
+  constexpr void reset() {
+    for (auto& s : sections_) clear_state(s);
+  }
+
+  [[gnu::always_inline]] inline float step(float x) requires std::same_as<Format, F32> {
+    return step_f32(x, std::make_index_sequence<kCount>{});
+  }
+
+  [[gnu::always_inline]] inline std::int32_t step(
+      std::int32_t x, std::uint32_t& saturations) requires std::same_as<Format, Q31> {
+    return step_q31(x, saturations, std::make_index_sequence<kCount>{});
+  }
+
+  static constexpr std::size_t section_count() { return kCount; }
+
+ private:
+  // Always inlined, like every level down to the kernels: at -Os a helper with more than one
+  // caller (a lambda, say) otherwise becomes one call per block.
+  template <std::size_t... I>
+  [[gnu::always_inline]] inline float step_f32(float x, std::index_sequence<I...>) {
+    ((x = step_section_as<kLayout.kinds[I]>(sections_[I], x)), ...);
+    return x;
+  }
+
+  template <std::size_t... I>
+  [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t x, std::uint32_t& saturations,
+                                                      std::index_sequence<I...>) {
+    if constexpr (kHostWideWords) {
+      // Host form (section_q31.hpp): the sample stays int64 from section to section.
+      // One test per step picks the δ kernels: the narrow form when every δ section of the
+      // cascade allows it (the generated designs do), else the general one.
+      std::int64_t w = x;
+      if (!kHasDelta || narrow_) {
+        ((w = step_chained<kLayout.kinds[I], true>(sections_[I], w, saturations)), ...);
+      } else {
+        ((w = step_chained<kLayout.kinds[I], false>(sections_[I], w, saturations)), ...);
+      }
+      return static_cast<std::int32_t>(w);
+    } else {
+      ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+      return x;
+    }
+  }
+
+  template <SectionKind kKind>
+  [[gnu::always_inline]] static std::int32_t step_q31_as(PreparedSectionQ31& s, std::int32_t x,
+                                                         std::uint32_t& saturations) {
+    if constexpr (kKind == SectionKind::kBiquad) {
+      return step_biquad_q31_inline(s, x, saturations);
+    } else {
+      return step_delta_q31_inline<Q31Rounding::kNearest, kKind == SectionKind::kDelta2>(
+          s, x, saturations);
+    }
+  }
+
+  static constexpr bool kHasDelta = [] {
+    for (std::size_t i = 0; i < kCount; ++i) {
+      if (kLayout.kinds[i] != SectionKind::kBiquad) return true;
+    }
+    return false;
+  }();
+
+  std::array<Prepared, kCount> sections_{};
+  // Host form only (no member on the MCU): every δ section has narrow exponents.
+  struct NoFlag {};
+  [[no_unique_address]] std::conditional_t<kHostWideWords, bool, NoFlag> narrow_{};
+};
+
+// The cascade type of one block: run-time Cascade for kAnyControllerLayout, else unrolled.
+template <NumericFormat Format, bool kFixed, CascadeLayout kLayout>
+struct CascadeSelect {
+  using type = FixedCascade<Format, kLayout>;
+};
+template <NumericFormat Format, CascadeLayout kLayout>
+struct CascadeSelect<Format, false, kLayout> {
+  using type = Cascade<Format>;
+};
+template <NumericFormat Format, bool kFixed, CascadeLayout kLayout>
+using CascadeFor = typename CascadeSelect<Format, kFixed, kLayout>::type;
+
+}  // namespace nanoservo::numeric
