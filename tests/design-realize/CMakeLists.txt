@@ -5,7 +5,8 @@ add_executable(design_realize_tests
   realization_test.cpp
   node_scaling_test.cpp
   delta_system_test.cpp)
-target_link_libraries(design_realize_tests PRIVATE nanoservo_realize GTest::gtest_main nanoservo_host_flags)
+target_link_libraries(design_realize_tests PRIVATE nanoservo_realize nanoservo_generated GTest::gtest_main
+                      nanoservo_host_flags)
 gtest_discover_tests(design_realize_tests TEST_PREFIX "design." DISCOVERY_TIMEOUT 30)
 
 # The generated header is written at build time and compiled into a test that compares it with

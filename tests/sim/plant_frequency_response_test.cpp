@@ -23,7 +23,7 @@ constexpr double kSampleTime = 5.0e-5;
 
 std::complex<double> zoh_reference(const nanoservo::stage::StageCoefficients& g, double omega) {
   // Poles: the real root (Newton, as in the physics header) and the complex pair.
-  const double pe = detail::real_pole_magnitude(g);
+  const double pe = nanoservo::stage::detail::real_pole_magnitude(g);
   const double b = g.a2 - pe;
   const double c = g.a0 / pe;
   const Complex disc = std::sqrt(Complex(b * b - 4.0 * c, 0.0));
