@@ -6,6 +6,11 @@ find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format clang-format-14 REQUIRED
 add_test(NAME format.firmware_and_hal
   COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT_EXECUTABLE}
           -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.cmake)
+# Host, simulator and board functions stay short enough to change safely: fails listing every
+# definition longer than 80 lines (file:line: name is N lines).
+add_test(NAME format.function_length
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/format/check_function_length.cmake)
 add_subdirectory(design-lti)
 add_subdirectory(design-hinf)
 add_subdirectory(design-realize)
