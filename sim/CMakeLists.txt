@@ -35,7 +35,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_package(nlohmann_json 3.10 REQUIRED)
   target_sources(nanoservo_sim_runner PRIVATE src/runner/outputs.cpp src/runner/report.cpp
                  src/runner/report_linear_loop.cpp src/runner/report_sweeps.cpp
-                 src/runner/report_loop_shape.cpp src/runner/report_depth_sweep.cpp)
+                 src/runner/report_loop_shape.cpp src/runner/report_depth_sweep.cpp
+                 src/runner/report_paper_tables.cpp)
   # The report's linear robustness column: realize's δ-form sections and loop, model's ZOH.
   target_link_libraries(nanoservo_sim_runner PUBLIC nlohmann_json::nlohmann_json nanoservo_plot
                         PRIVATE nanoservo_design)
