@@ -88,6 +88,240 @@ bool valid_symbol_name(const std::string& name) {
   });
 }
 
+// [design]: the name that names the generated files, and a description.
+void read_design_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("design");
+  spec.name = t.string_value("name");
+  if (!valid_symbol_name(spec.name)) {
+    t.fail("name", "'" + spec.name +
+                       "' must start with a letter and hold only letters, digits, '-' and '_'");
+  }
+  spec.description = t.string_or("description", "");
+  t.reject_unknown_keys();
+}
+
+// [plant]: the identified stage G(s) = b0/(s³ + a2 s² + a1 s + a0), which must be stable.
+void read_plant_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("plant");
+  spec.plant.a2 = t.number_value("a2");
+  spec.plant.a1 = t.number_value("a1");
+  spec.plant.a0 = t.number_value("a0");
+  spec.plant.b0 = t.number_value("b0");
+  t.reject_unknown_keys();
+  check_plant(t, spec.plant);
+}
+
+// [sampling]: the loop rate and whether the computation takes one sample.
+void read_sampling_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("sampling");
+  spec.sampling.rate_hz = t.positive("rate_hz");
+  spec.sampling.computation_delay = t.boolean_or("computation_delay", true);
+  t.reject_unknown_keys();
+  if (spec.sampling.rate_hz < 1000.0 || spec.sampling.rate_hz > 1.0e6) {
+    t.fail("rate_hz",
+           "must be between 1 kHz and 1 MHz, got " + format_number(spec.sampling.rate_hz));
+  }
+}
+
+// [reference]: the tracked sinusoid, within 1 Hz to 0.2·fs ([sampling] is read first).
+void read_reference_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("reference");
+  spec.reference.frequency_hz = t.positive("frequency_hz");
+  spec.reference.amplitude_m = t.positive("amplitude_m");
+  spec.reference.offset_m = t.number_value("offset_m");
+  t.reject_unknown_keys();
+  const double f = spec.reference.frequency_hz;
+  const double fs = spec.sampling.rate_hz;
+  if (f >= 0.5 * fs) {
+    t.fail("frequency_hz", format_number(f) + " Hz is at or above the Nyquist frequency " +
+                               format_number(0.5 * fs) + " Hz");
+  }
+  if (f < 1.0 || f > 0.2 * fs) {
+    t.fail("frequency_hz", format_number(f) +
+                               " Hz is outside the supported range 1 Hz to 0.2·fs = " +
+                               format_number(0.2 * fs) + " Hz");
+  }
+}
+
+// [actuator]: the saturation bounds σ1 < σ2 and the DAC resolution.
+void read_actuator_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("actuator");
+  spec.actuator.sigma1_v = t.number_value("sigma1_v");
+  spec.actuator.sigma2_v = t.number_value("sigma2_v");
+  spec.actuator.dac_bits = static_cast<int>(t.integer_or("dac_bits", 8, 32, 20));
+  t.reject_unknown_keys();
+  if (!(spec.actuator.sigma1_v < spec.actuator.sigma2_v)) {
+    t.fail("sigma1_v", "σ1 = " + format_number(spec.actuator.sigma1_v) +
+                           " V must be below σ2 = " + format_number(spec.actuator.sigma2_v) + " V");
+  }
+}
+
+// [sensor], optional: the encoder count and noise.
+void read_sensor_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("sensor");
+  spec.sensor.resolution_m = t.positive("resolution_m");
+  spec.sensor.noise_rms_m = t.number_or("noise_rms_m", 0.0);
+  if (spec.sensor.noise_rms_m < 0.0) t.fail("noise_rms_m", "must not be negative");
+  t.reject_unknown_keys();
+}
+
+// [weights]: the mixed-sensitivity weights W1 and W2.
+void read_weights_table(TableReader& top, DesignSpec& spec) {
+  TableReader weights = top.table("weights");
+  spec.w1 = read_weight(weights.table("w1"));
+  spec.w2 = read_weight(weights.table("w2"));
+  weights.reject_unknown_keys();
+}
+
+// [uncertainty]: the multiplicative uncertainty weight (40).
+void read_uncertainty_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("uncertainty");
+  spec.uncertainty.k0 = t.positive("k0");
+  spec.uncertainty.alpha_s = t.positive("alpha_s");
+  spec.uncertainty.alpha2 = t.number_value("alpha2");
+  spec.uncertainty.alpha1 = t.number_value("alpha1");
+  spec.uncertainty.alpha0 = t.number_value("alpha0");
+  t.reject_unknown_keys();
+  // Only |W(jω)| enters (6) and (39), so W need not be stable (the paper's (40) is not:
+  // α2·α1 < α0 puts a pole pair in the right half plane). Poles on the jω axis would make
+  // the bound infinite there and are refused.
+  const auto& u = spec.uncertainty;
+  for (const auto& p : roots_of({1.0, u.alpha2, u.alpha1, u.alpha0})) {
+    if (std::abs(p.real()) <= 1e-9 * std::max(std::abs(p), 1e-300)) {
+      t.fail("alpha0", "W(s) (40) has a pole on the jω axis at s = " + format_number(p.real()) +
+                           " + j" + format_number(p.imag()) + " rad/s");
+    }
+  }
+}
+
+// [antiwindup]: the Popov search ranges (38) and the β of Fig. 10 ([uncertainty] is read
+// first: the two α_s must agree).
+void read_antiwindup_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("antiwindup");
+  spec.antiwindup.alpha_s = t.positive("alpha_s");
+  spec.antiwindup.gamma_min = t.number_value("gamma_min");
+  spec.antiwindup.gamma_max = t.number_value("gamma_max");
+  spec.antiwindup.beta_min_s = t.positive("beta_min_s");
+  spec.antiwindup.beta_max_s = t.positive("beta_max_s");
+  spec.antiwindup.fig10_betas_s = t.numbers("fig10_betas_s");
+  t.reject_unknown_keys();
+  const auto& a = spec.antiwindup;
+  // (38): Popov holds for the form (37) iff γ > −1/k, k = 1.
+  if (!(a.gamma_min > -1.0)) {
+    t.fail("gamma_min", "must exceed −1/k = −1 so that the Popov condition (38) can hold");
+  }
+  if (!(a.gamma_max > a.gamma_min)) t.fail("gamma_max", "must exceed gamma_min");
+  if (!(a.beta_max_s > a.beta_min_s)) t.fail("beta_max_s", "must exceed beta_min_s");
+  for (double b : a.fig10_betas_s) {
+    if (!(b > 0.0)) t.fail("fig10_betas_s", "every β must be positive, got " + format_number(b));
+  }
+  if (std::abs(a.alpha_s - spec.uncertainty.alpha_s) > 1e-12 * a.alpha_s) {
+    t.fail("alpha_s", "must equal [uncertainty] alpha_s: (40) is chosen so that 1 + αs cancels");
+  }
+}
+
+// [stabilizer]: the method and, for H∞, its settings ([sampling] is read first).
+void read_stabilizer_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("stabilizer");
+  const std::string method = t.string_value("method");
+  if (method == "hinf") {
+    spec.stabilizer.method = StabilizerMethod::kHinf;
+  } else if (method == "paper-shape") {
+    spec.stabilizer.method = StabilizerMethod::kPaperShape;
+  } else {
+    t.fail("method", "'" + method + "' is not one of: hinf, paper-shape");
+  }
+  spec.stabilizer.paper_shape_zero_real_rad_s = t.number_or("paper_shape_zero_real_rad_s", -50.0);
+  if (!(spec.stabilizer.paper_shape_zero_real_rad_s < 0.0)) {
+    t.fail("paper_shape_zero_real_rad_s", "must be negative (a left-half-plane zero pair)");
+  }
+  HinfSettings& s = spec.stabilizer.hinf;
+  const std::string mode = t.string_or("mode", "paper");
+  if (mode == "paper") {
+    s.mode = RobustnessMode::kPaper;
+  } else if (mode == "robust") {
+    s.mode = RobustnessMode::kRobust;
+  } else if (mode == "resonance-term") {
+    s.mode = RobustnessMode::kResonanceTerm;
+  } else {
+    t.fail("mode", "'" + mode + "' is not one of: paper, robust, resonance-term");
+  }
+  s.epsilon = t.positive_or("epsilon", s.epsilon);
+  s.rho = t.number_or("rho", s.rho);
+  if (s.rho < 0.0) t.fail("rho", "must not be negative, got " + format_number(s.rho));
+  s.w3 = t.number_or("w3", s.w3);
+  if (s.w3 < 0.0) t.fail("w3", "must not be negative, got " + format_number(s.w3));
+  s.zeta = t.positive_or("zeta", s.zeta);
+  if (!(s.zeta < 1.0)) t.fail("zeta", "must be below 1 (a light synthesis-only damping of Λ)");
+  s.pade_order = static_cast<int>(t.integer_or("pade_order", 1, 6, s.pade_order));
+  s.gamma_factor = t.number_or("gamma_factor", s.gamma_factor);
+  if (!(s.gamma_factor >= 1.0) || !(s.gamma_factor <= 10.0)) {
+    t.fail("gamma_factor", "must be in [1, 10] (γ ≥ γ_opt), got " + format_number(s.gamma_factor));
+  }
+  s.robust_g0 = t.positive_or("robust_g0", s.robust_g0);
+  s.robust_hz = t.positive_or("robust_hz", s.robust_hz);
+  if (!(s.robust_hz < 0.5 * spec.sampling.rate_hz)) {
+    t.fail("robust_hz", "must be below the Nyquist frequency, got " + format_number(s.robust_hz));
+  }
+  s.robust_zeta = t.positive_or("robust_zeta", s.robust_zeta);
+  s.robust_margin = t.positive_or("robust_margin", s.robust_margin);
+  if (!(s.robust_margin <= 1.0)) {
+    t.fail("robust_margin",
+           "must be in (0, 1] (the synthesis bound ‖W_Δ T‖∞ ≤ 1/(1 + margin)), got " +
+               format_number(s.robust_margin));
+  }
+  s.robust_fit_sections =
+      static_cast<int>(t.integer_or("robust_fit_sections", 1, 3, s.robust_fit_sections));
+  s.harmonic_gain = t.number_or("harmonic_gain", s.harmonic_gain);
+  if (!(s.harmonic_gain >= 0.0) || !(s.harmonic_gain <= 100.0)) {
+    t.fail("harmonic_gain", "must be in [0, 100] (0 switches the harmonic weight off), got " +
+                                format_number(s.harmonic_gain));
+  }
+  t.reject_unknown_keys();
+}
+
+// [robustness], optional: the load and resonance grid of the robustness check.
+void read_robustness_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("robustness");
+  RobustnessSpec& r = spec.robustness;
+  r.load_max_kg = t.number_or("load_max_kg", r.load_max_kg);
+  if (r.load_max_kg < 0.0 || r.load_max_kg > 10.0) t.fail("load_max_kg", "must be in [0, 10] kg");
+  r.resonance_scale_min = t.positive_or("resonance_scale_min", r.resonance_scale_min);
+  r.resonance_scale_max = t.positive_or("resonance_scale_max", r.resonance_scale_max);
+  if (!(r.resonance_scale_min <= 1.0 && r.resonance_scale_max >= 1.0)) {
+    t.fail("resonance_scale_min", "the range must contain 1 (the nominal stage)");
+  }
+  r.load_points = static_cast<int>(t.integer_or("load_points", 2, 1000, r.load_points));
+  r.resonance_points =
+      static_cast<int>(t.integer_or("resonance_points", 2, 1000, r.resonance_points));
+  t.reject_unknown_keys();
+}
+
+// [paper], optional: the paper's printed K and θ blocks, for comparison.
+void read_paper_table(TableReader& top, DesignSpec& spec) {
+  TableReader paper = top.table("paper");
+  if (paper.has("printed_k")) {
+    TableReader t = paper.table("printed_k");
+    PrintedStabilizer k;
+    k.numerator = t.numbers("numerator");
+    k.denominator = t.numbers("denominator");
+    k.gamma_opt = t.positive("gamma_opt");
+    t.reject_unknown_keys();
+    if (degree_of(k.numerator) > degree_of(k.denominator)) t.fail("numerator", "improper K");
+    spec.printed_k = k;
+  }
+  if (paper.has("printed_theta")) {
+    TableReader t = paper.table("printed_theta");
+    PrintedAntiwindup p;
+    p.theta1_gain = t.number_value("theta1_gain");
+    p.theta1_numerator = t.numbers("theta1_numerator");
+    p.theta2_numerator = t.numbers("theta2_numerator");
+    p.denominator = t.numbers("denominator");
+    t.reject_unknown_keys();
+    spec.printed_theta = p;
+  }
+  paper.reject_unknown_keys();
+}
 }  // namespace
 
 std::uint64_t fnv1a64(const std::string& bytes) {
@@ -127,219 +361,18 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
         "weights", "uncertainty", "antiwindup", "stabilizer", "robustness", "paper"};
     if (known.count(std::string(key.str())) == 0) fail_top(std::string(key.str()), "unknown table");
   }
-
-  {
-    TableReader t = top.table("design");
-    spec.name = t.string_value("name");
-    if (!valid_symbol_name(spec.name)) {
-      t.fail("name", "'" + spec.name +
-                         "' must start with a letter and hold only letters, digits, '-' and '_'");
-    }
-    spec.description = t.string_or("description", "");
-    t.reject_unknown_keys();
-  }
-  {
-    TableReader t = top.table("plant");
-    spec.plant.a2 = t.number_value("a2");
-    spec.plant.a1 = t.number_value("a1");
-    spec.plant.a0 = t.number_value("a0");
-    spec.plant.b0 = t.number_value("b0");
-    t.reject_unknown_keys();
-    check_plant(t, spec.plant);
-  }
-  {
-    TableReader t = top.table("sampling");
-    spec.sampling.rate_hz = t.positive("rate_hz");
-    spec.sampling.computation_delay = t.boolean_or("computation_delay", true);
-    t.reject_unknown_keys();
-    if (spec.sampling.rate_hz < 1000.0 || spec.sampling.rate_hz > 1.0e6) {
-      t.fail("rate_hz",
-             "must be between 1 kHz and 1 MHz, got " + format_number(spec.sampling.rate_hz));
-    }
-  }
-  {
-    TableReader t = top.table("reference");
-    spec.reference.frequency_hz = t.positive("frequency_hz");
-    spec.reference.amplitude_m = t.positive("amplitude_m");
-    spec.reference.offset_m = t.number_value("offset_m");
-    t.reject_unknown_keys();
-    const double f = spec.reference.frequency_hz;
-    const double fs = spec.sampling.rate_hz;
-    if (f >= 0.5 * fs) {
-      t.fail("frequency_hz", format_number(f) + " Hz is at or above the Nyquist frequency " +
-                                 format_number(0.5 * fs) + " Hz");
-    }
-    if (f < 1.0 || f > 0.2 * fs) {
-      t.fail("frequency_hz", format_number(f) +
-                                 " Hz is outside the supported range 1 Hz to 0.2·fs = " +
-                                 format_number(0.2 * fs) + " Hz");
-    }
-  }
-  {
-    TableReader t = top.table("actuator");
-    spec.actuator.sigma1_v = t.number_value("sigma1_v");
-    spec.actuator.sigma2_v = t.number_value("sigma2_v");
-    spec.actuator.dac_bits = static_cast<int>(t.integer_or("dac_bits", 8, 32, 20));
-    t.reject_unknown_keys();
-    if (!(spec.actuator.sigma1_v < spec.actuator.sigma2_v)) {
-      t.fail("sigma1_v", "σ1 = " + format_number(spec.actuator.sigma1_v) +
-                             " V must be below σ2 = " + format_number(spec.actuator.sigma2_v) +
-                             " V");
-    }
-  }
-  if (top.has("sensor")) {
-    TableReader t = top.table("sensor");
-    spec.sensor.resolution_m = t.positive("resolution_m");
-    spec.sensor.noise_rms_m = t.number_or("noise_rms_m", 0.0);
-    if (spec.sensor.noise_rms_m < 0.0) t.fail("noise_rms_m", "must not be negative");
-    t.reject_unknown_keys();
-  }
-  {
-    TableReader weights = top.table("weights");
-    spec.w1 = read_weight(weights.table("w1"));
-    spec.w2 = read_weight(weights.table("w2"));
-    weights.reject_unknown_keys();
-  }
-  {
-    TableReader t = top.table("uncertainty");
-    spec.uncertainty.k0 = t.positive("k0");
-    spec.uncertainty.alpha_s = t.positive("alpha_s");
-    spec.uncertainty.alpha2 = t.number_value("alpha2");
-    spec.uncertainty.alpha1 = t.number_value("alpha1");
-    spec.uncertainty.alpha0 = t.number_value("alpha0");
-    t.reject_unknown_keys();
-    // Only |W(jω)| enters (6) and (39), so W need not be stable (the paper's (40) is not:
-    // α2·α1 < α0 puts a pole pair in the right half plane). Poles on the jω axis would make
-    // the bound infinite there and are refused.
-    const auto& u = spec.uncertainty;
-    for (const auto& p : roots_of({1.0, u.alpha2, u.alpha1, u.alpha0})) {
-      if (std::abs(p.real()) <= 1e-9 * std::max(std::abs(p), 1e-300)) {
-        t.fail("alpha0", "W(s) (40) has a pole on the jω axis at s = " + format_number(p.real()) +
-                             " + j" + format_number(p.imag()) + " rad/s");
-      }
-    }
-  }
-  {
-    TableReader t = top.table("antiwindup");
-    spec.antiwindup.alpha_s = t.positive("alpha_s");
-    spec.antiwindup.gamma_min = t.number_value("gamma_min");
-    spec.antiwindup.gamma_max = t.number_value("gamma_max");
-    spec.antiwindup.beta_min_s = t.positive("beta_min_s");
-    spec.antiwindup.beta_max_s = t.positive("beta_max_s");
-    spec.antiwindup.fig10_betas_s = t.numbers("fig10_betas_s");
-    t.reject_unknown_keys();
-    const auto& a = spec.antiwindup;
-    // (38): Popov holds for the form (37) iff γ > −1/k, k = 1.
-    if (!(a.gamma_min > -1.0)) {
-      t.fail("gamma_min", "must exceed −1/k = −1 so that the Popov condition (38) can hold");
-    }
-    if (!(a.gamma_max > a.gamma_min)) t.fail("gamma_max", "must exceed gamma_min");
-    if (!(a.beta_max_s > a.beta_min_s)) t.fail("beta_max_s", "must exceed beta_min_s");
-    for (double b : a.fig10_betas_s) {
-      if (!(b > 0.0)) t.fail("fig10_betas_s", "every β must be positive, got " + format_number(b));
-    }
-    if (std::abs(a.alpha_s - spec.uncertainty.alpha_s) > 1e-12 * a.alpha_s) {
-      t.fail("alpha_s", "must equal [uncertainty] alpha_s: (40) is chosen so that 1 + αs cancels");
-    }
-  }
-  {
-    TableReader t = top.table("stabilizer");
-    const std::string method = t.string_value("method");
-    if (method == "hinf") {
-      spec.stabilizer.method = StabilizerMethod::kHinf;
-    } else if (method == "paper-shape") {
-      spec.stabilizer.method = StabilizerMethod::kPaperShape;
-    } else {
-      t.fail("method", "'" + method + "' is not one of: hinf, paper-shape");
-    }
-    spec.stabilizer.paper_shape_zero_real_rad_s = t.number_or("paper_shape_zero_real_rad_s", -50.0);
-    if (!(spec.stabilizer.paper_shape_zero_real_rad_s < 0.0)) {
-      t.fail("paper_shape_zero_real_rad_s", "must be negative (a left-half-plane zero pair)");
-    }
-    HinfSettings& s = spec.stabilizer.hinf;
-    const std::string mode = t.string_or("mode", "paper");
-    if (mode == "paper") {
-      s.mode = RobustnessMode::kPaper;
-    } else if (mode == "robust") {
-      s.mode = RobustnessMode::kRobust;
-    } else if (mode == "resonance-term") {
-      s.mode = RobustnessMode::kResonanceTerm;
-    } else {
-      t.fail("mode", "'" + mode + "' is not one of: paper, robust, resonance-term");
-    }
-    s.epsilon = t.positive_or("epsilon", s.epsilon);
-    s.rho = t.number_or("rho", s.rho);
-    if (s.rho < 0.0) t.fail("rho", "must not be negative, got " + format_number(s.rho));
-    s.w3 = t.number_or("w3", s.w3);
-    if (s.w3 < 0.0) t.fail("w3", "must not be negative, got " + format_number(s.w3));
-    s.zeta = t.positive_or("zeta", s.zeta);
-    if (!(s.zeta < 1.0)) t.fail("zeta", "must be below 1 (a light synthesis-only damping of Λ)");
-    s.pade_order = static_cast<int>(t.integer_or("pade_order", 1, 6, s.pade_order));
-    s.gamma_factor = t.number_or("gamma_factor", s.gamma_factor);
-    if (!(s.gamma_factor >= 1.0) || !(s.gamma_factor <= 10.0)) {
-      t.fail("gamma_factor",
-             "must be in [1, 10] (γ ≥ γ_opt), got " + format_number(s.gamma_factor));
-    }
-    s.robust_g0 = t.positive_or("robust_g0", s.robust_g0);
-    s.robust_hz = t.positive_or("robust_hz", s.robust_hz);
-    if (!(s.robust_hz < 0.5 * spec.sampling.rate_hz)) {
-      t.fail("robust_hz", "must be below the Nyquist frequency, got " + format_number(s.robust_hz));
-    }
-    s.robust_zeta = t.positive_or("robust_zeta", s.robust_zeta);
-    s.robust_margin = t.positive_or("robust_margin", s.robust_margin);
-    if (!(s.robust_margin <= 1.0)) {
-      t.fail("robust_margin",
-             "must be in (0, 1] (the synthesis bound ‖W_Δ T‖∞ ≤ 1/(1 + margin)), got " +
-                 format_number(s.robust_margin));
-    }
-    s.robust_fit_sections =
-        static_cast<int>(t.integer_or("robust_fit_sections", 1, 3, s.robust_fit_sections));
-    s.harmonic_gain = t.number_or("harmonic_gain", s.harmonic_gain);
-    if (!(s.harmonic_gain >= 0.0) || !(s.harmonic_gain <= 100.0)) {
-      t.fail("harmonic_gain", "must be in [0, 100] (0 switches the harmonic weight off), got " +
-                                  format_number(s.harmonic_gain));
-    }
-    t.reject_unknown_keys();
-  }
-  if (top.has("robustness")) {
-    TableReader t = top.table("robustness");
-    RobustnessSpec& r = spec.robustness;
-    r.load_max_kg = t.number_or("load_max_kg", r.load_max_kg);
-    if (r.load_max_kg < 0.0 || r.load_max_kg > 10.0) t.fail("load_max_kg", "must be in [0, 10] kg");
-    r.resonance_scale_min = t.positive_or("resonance_scale_min", r.resonance_scale_min);
-    r.resonance_scale_max = t.positive_or("resonance_scale_max", r.resonance_scale_max);
-    if (!(r.resonance_scale_min <= 1.0 && r.resonance_scale_max >= 1.0)) {
-      t.fail("resonance_scale_min", "the range must contain 1 (the nominal stage)");
-    }
-    r.load_points = static_cast<int>(t.integer_or("load_points", 2, 1000, r.load_points));
-    r.resonance_points =
-        static_cast<int>(t.integer_or("resonance_points", 2, 1000, r.resonance_points));
-    t.reject_unknown_keys();
-  }
-  if (top.has("paper")) {
-    TableReader paper = top.table("paper");
-    if (paper.has("printed_k")) {
-      TableReader t = paper.table("printed_k");
-      PrintedStabilizer k;
-      k.numerator = t.numbers("numerator");
-      k.denominator = t.numbers("denominator");
-      k.gamma_opt = t.positive("gamma_opt");
-      t.reject_unknown_keys();
-      if (degree_of(k.numerator) > degree_of(k.denominator)) t.fail("numerator", "improper K");
-      spec.printed_k = k;
-    }
-    if (paper.has("printed_theta")) {
-      TableReader t = paper.table("printed_theta");
-      PrintedAntiwindup p;
-      p.theta1_gain = t.number_value("theta1_gain");
-      p.theta1_numerator = t.numbers("theta1_numerator");
-      p.theta2_numerator = t.numbers("theta2_numerator");
-      p.denominator = t.numbers("denominator");
-      t.reject_unknown_keys();
-      spec.printed_theta = p;
-    }
-    paper.reject_unknown_keys();
-  }
+  read_design_table(top, spec);
+  read_plant_table(top, spec);
+  read_sampling_table(top, spec);
+  read_reference_table(top, spec);
+  read_actuator_table(top, spec);
+  if (top.has("sensor")) read_sensor_table(top, spec);
+  read_weights_table(top, spec);
+  read_uncertainty_table(top, spec);
+  read_antiwindup_table(top, spec);
+  read_stabilizer_table(top, spec);
+  if (top.has("robustness")) read_robustness_table(top, spec);
+  if (top.has("paper")) read_paper_table(top, spec);
   return spec;
 }
 
