@@ -74,7 +74,8 @@ std::string fixed(double v, int digits) {
   return s.str();
 }
 
-void run(const Options& o) {
+// Every option the run depends on, checked before anything is staged or run.
+void check_options(const Options& o) {
   // !(x > 0) and isfinite also refuse NaN, which every comparison lets through.
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!positive(o.loop_rate_hz)) {
@@ -94,35 +95,61 @@ void run(const Options& o) {
   if (!executable_found(o.qemu)) {
     throw UserError("--qemu " + o.qemu + ": no such executable (on PATH or as a path)");
   }
-  StagedOutputDir out(o.out);
-  const bt::Tools tools{o.qemu, o.nm, o.objdump};
+}
 
+// Each image runs about 45 s under QEMU's per-instruction trace: say what is running.
+void progress(const Options& o, const std::string& line) {
+  if (!o.quiet) std::fprintf(stderr, "bench: %s\n", line.c_str());
+}
+
+// Both benchmark images under QEMU, each with the zero-wait-state and the flash-miss cycle model.
+std::vector<bt::ImageResult> run_images(const Options& o, const fs::path& scratch) {
+  const bt::Tools tools{o.qemu, o.nm, o.objdump};
   const std::vector<bt::ImageSpec> specs{
       {"cortex-m4f", "mps2-an386", bt::Core::kCortexM4, o.m4f_image, "--m4f-image"},
       {"cortex-m3", "mps2-an385", bt::Core::kCortexM3, o.m3_image, "--m3-image"}};
   // Both images are checked before either runs, so a missing one fails at once.
   for (const auto& spec : specs) bt::require_image(spec);
-  // Each image runs about 45 s under QEMU's per-instruction trace: say what is running.
-  const auto progress = [&](const std::string& line) {
-    if (!o.quiet) std::fprintf(stderr, "bench: %s\n", line.c_str());
-  };
   std::vector<bt::ImageResult> images;
   for (const auto& spec : specs) {
-    progress(spec.target + " (" + spec.machine + "): " + spec.elf.string() +
-             " under QEMU, one trace line per instruction ...");
+    progress(o, spec.target + " (" + spec.machine + "): " + spec.elf.string() +
+                    " under QEMU, one trace line per instruction ...");
     const bt::CycleModel fast{spec.core, o.refill_cycles, 0};
     const bt::CycleModel miss{spec.core, o.refill_cycles, o.flash_wait_states};
-    images.push_back(bt::run_image(spec, tools, fast, miss, out.staging()));
+    images.push_back(bt::run_image(spec, tools, fast, miss, scratch));
   }
-  if (!o.skip_host)
-    progress("host: Google Benchmark, " + fixed(o.host_min_time_s, 3) + " s per case ...");
-  const std::map<std::string, double> host =
-      o.skip_host ? std::map<std::string, double>{} : bt::host_ns_per_step(o.host_min_time_s);
+  return images;
+}
 
-  const double budget_cycles_170 = kBudgetClockHz / o.loop_rate_hz;
+// The host's ns per step (Google Benchmark), none with --skip-host.
+std::map<std::string, double> run_host_benchmark(const Options& o) {
+  if (!o.skip_host)
+    progress(o, "host: Google Benchmark, " + fixed(o.host_min_time_s, 3) + " s per case ...");
+  return o.skip_host ? std::map<std::string, double>{} : bt::host_ns_per_step(o.host_min_time_s);
+}
+
+// bench.json's arrays and bench.txt's text, filled section by section.
+struct BenchReport {
   json rows = json::array();
   json comparisons = json::array();
+  json injected = json::array();
+  json stages = json::array();
   std::ostringstream table;
+};
+
+constexpr const char* kComparisonDefinition =
+    "robust step = one noinline TrackingController<F32, layout of the benchmarked design>::step "
+    "call (K, internal model, saturation, dead zone, theta1, theta2, signal stores, nonfinite "
+    "probe, mode test, call/return), counted between the markers; compared with a plain "
+    "df2T float32 cascade (5 vmul + 4 vadd per section in a loop over the sections, block size "
+    "1, arm_biquad_cascade_df2T_f32 style, clean room) of as many sections as the robust step "
+    "executes (K + internal model + theta1 + theta2), counted the same way. Both regions include "
+    "reading their volatile inputs and writing the volatile result; the empty-region marker "
+    "overhead is subtracted from both.";
+
+void write_table_header(const std::vector<bt::ImageResult>& images, const Options& o,
+                        std::ostringstream& table) {
+  const double budget_cycles_170 = kBudgetClockHz / o.loop_rate_hz;
   table << "nanoservo bench: instructions per control step (QEMU "
         << "-singlestep -d exec,nochain"
         << ", exact dynamic count), cycles estimated from the Cortex-M3/M4 TRM timings\n";
@@ -135,78 +162,97 @@ void run(const Options& o) {
         << std::setw(12) << "max kHz" << std::setw(8) << "code B" << std::setw(8) << "stack"
         << std::setw(8) << "static"
         << "\n";
+}
+
+// One configuration's row and table line: the larger of the unsaturated and the saturated
+// step's cycles against the budget.
+void add_budget_row(const bt::ImageResult& image, const std::string& numeric, const std::string& aw,
+                    const Options& o, BenchReport& r) {
+  const double budget_cycles_170 = kBudgetClockHz / o.loop_rate_hz;
+  json& rows = r.rows;
+  std::ostringstream& table = r.table;
+  const auto* unsat = find_case(image, numeric, aw, false);
+  const auto* sat = find_case(image, numeric, aw, true);
+  if (unsat == nullptr || sat == nullptr) {
+    throw std::runtime_error(image.spec.target + ": missing case " + numeric + "/" + aw);
+  }
+  const std::uint64_t cycles = std::max(unsat->cycles, sat->cycles);
+  const std::uint64_t cycles_miss = std::max(unsat->cycles_flash_miss, sat->cycles_flash_miss);
+  json budget = json::object();
+  for (double mhz : o.clocks_mhz)
+    budget[fixed(mhz, 0) + "MHz"] =
+        100.0 * static_cast<double>(cycles) * o.loop_rate_hz / (mhz * 1.0e6);
+  // 50% headroom: the step may use at most half of the period.
+  const double max_rate_hz = 0.5 * kBudgetClockHz / static_cast<double>(cycles);
+  json row = {
+      {"target", image.spec.target},
+      {"machine", image.spec.machine},
+      {"numeric", numeric},
+      {"aw", aw},
+      {"instructions_per_step", unsat->instructions},
+      {"instructions_per_step_saturated", sat->instructions},
+      {"constant_instruction_count", unsat->instructions == sat->instructions},
+      {"saturated_case_saturated", sat->output_saturated},
+      {"unsaturated_case_unsaturated", !unsat->output_saturated},
+      {"est_cycles_per_step", cycles},
+      {"est_cycles_per_step_flash_miss", cycles_miss},
+      {"budget_pct_at_170mhz", 100.0 * static_cast<double>(cycles) / budget_cycles_170},
+      {"budget_pct_at_170mhz_flash_miss",
+       100.0 * static_cast<double>(cycles_miss) / budget_cycles_170},
+      {"budget_pct_by_clock", budget},
+      {"max_loop_rate_hz_50pct_headroom_at_170mhz", max_rate_hz},
+      {"code_bytes", unsat->code_bytes},
+      {"stack_bytes_robust_step",
+       image.figures.count("stack " + numeric) ? image.figures.at("stack " + numeric) : 0U},
+      {"static_ram_bytes",
+       image.figures.count("static " + numeric) ? image.figures.at("static " + numeric) : 0U},
+      {"host_ns_per_step", nullptr}};
+  rows.push_back(row);
+  table << std::left << std::setw(11) << image.spec.target << std::setw(5) << numeric
+        << std::setw(8) << aw << std::right << std::setw(8) << unsat->instructions << std::setw(8)
+        << sat->instructions << std::setw(7)
+        << (unsat->instructions == sat->instructions ? "yes" : "NO") << std::setw(9) << cycles
+        << std::setw(10) << cycles_miss << std::setw(9)
+        << fixed(100.0 * static_cast<double>(cycles) / budget_cycles_170, 2) << std::setw(12)
+        << fixed(max_rate_hz / 1000.0, 1) << std::setw(8) << unsat->code_bytes << std::setw(8)
+        << row["stack_bytes_robust_step"].get<std::uint32_t>() << std::setw(8)
+        << row["static_ram_bytes"].get<std::uint32_t>() << "\n";
+}
+
+// The plain cascades the image ran for comparison, each with its count on a saturating input.
+void add_cascade_comparisons(const bt::ImageResult& image, json& comparisons) {
+  for (const auto& c : image.cases) {
+    if (c.kind != "cascade" || c.saturated) continue;
+    const bt::CaseResult* large = nullptr;
+    for (const auto& d : image.cases)
+      if (d.kind == "cascade" && d.saturated && d.numeric == c.numeric && d.sections == c.sections)
+        large = &d;
+    comparisons.push_back({{"target", image.spec.target},
+                           {"kernel", c.numeric},
+                           {"sections", c.sections},
+                           {"instructions_per_step", c.instructions},
+                           {"instructions_per_step_large_input", large ? large->instructions : 0U},
+                           {"est_cycles_per_step", c.cycles},
+                           {"code_bytes", c.code_bytes}});
+  }
+}
+
+void add_budget_rows(const std::vector<bt::ImageResult>& images, const Options& o, BenchReport& r) {
   for (const auto& image : images) {
     for (const std::string numeric : {"f32", "q31"}) {
       for (const std::string aw : {"none", "wp", "robust"}) {
-        const auto* unsat = find_case(image, numeric, aw, false);
-        const auto* sat = find_case(image, numeric, aw, true);
-        if (unsat == nullptr || sat == nullptr) {
-          throw std::runtime_error(image.spec.target + ": missing case " + numeric + "/" + aw);
-        }
-        const std::uint64_t cycles = std::max(unsat->cycles, sat->cycles);
-        const std::uint64_t cycles_miss =
-            std::max(unsat->cycles_flash_miss, sat->cycles_flash_miss);
-        json budget = json::object();
-        for (double mhz : o.clocks_mhz)
-          budget[fixed(mhz, 0) + "MHz"] =
-              100.0 * static_cast<double>(cycles) * o.loop_rate_hz / (mhz * 1.0e6);
-        // 50% headroom: the step may use at most half of the period.
-        const double max_rate_hz = 0.5 * kBudgetClockHz / static_cast<double>(cycles);
-        json row = {
-            {"target", image.spec.target},
-            {"machine", image.spec.machine},
-            {"numeric", numeric},
-            {"aw", aw},
-            {"instructions_per_step", unsat->instructions},
-            {"instructions_per_step_saturated", sat->instructions},
-            {"constant_instruction_count", unsat->instructions == sat->instructions},
-            {"saturated_case_saturated", sat->output_saturated},
-            {"unsaturated_case_unsaturated", !unsat->output_saturated},
-            {"est_cycles_per_step", cycles},
-            {"est_cycles_per_step_flash_miss", cycles_miss},
-            {"budget_pct_at_170mhz", 100.0 * static_cast<double>(cycles) / budget_cycles_170},
-            {"budget_pct_at_170mhz_flash_miss",
-             100.0 * static_cast<double>(cycles_miss) / budget_cycles_170},
-            {"budget_pct_by_clock", budget},
-            {"max_loop_rate_hz_50pct_headroom_at_170mhz", max_rate_hz},
-            {"code_bytes", unsat->code_bytes},
-            {"stack_bytes_robust_step",
-             image.figures.count("stack " + numeric) ? image.figures.at("stack " + numeric) : 0U},
-            {"static_ram_bytes",
-             image.figures.count("static " + numeric) ? image.figures.at("static " + numeric) : 0U},
-            {"host_ns_per_step", nullptr}};
-        rows.push_back(row);
-        table << std::left << std::setw(11) << image.spec.target << std::setw(5) << numeric
-              << std::setw(8) << aw << std::right << std::setw(8) << unsat->instructions
-              << std::setw(8) << sat->instructions << std::setw(7)
-              << (unsat->instructions == sat->instructions ? "yes" : "NO") << std::setw(9) << cycles
-              << std::setw(10) << cycles_miss << std::setw(9)
-              << fixed(100.0 * static_cast<double>(cycles) / budget_cycles_170, 2) << std::setw(12)
-              << fixed(max_rate_hz / 1000.0, 1) << std::setw(8) << unsat->code_bytes << std::setw(8)
-              << row["stack_bytes_robust_step"].get<std::uint32_t>() << std::setw(8)
-              << row["static_ram_bytes"].get<std::uint32_t>() << "\n";
+        add_budget_row(image, numeric, aw, o, r);
       }
     }
-    for (const auto& c : image.cases) {
-      if (c.kind != "cascade" || c.saturated) continue;
-      const bt::CaseResult* large = nullptr;
-      for (const auto& d : image.cases)
-        if (d.kind == "cascade" && d.saturated && d.numeric == c.numeric &&
-            d.sections == c.sections)
-          large = &d;
-      comparisons.push_back(
-          {{"target", image.spec.target},
-           {"kernel", c.numeric},
-           {"sections", c.sections},
-           {"instructions_per_step", c.instructions},
-           {"instructions_per_step_large_input", large ? large->instructions : 0U},
-           {"est_cycles_per_step", c.cycles},
-           {"code_bytes", c.code_bytes}});
-    }
+    add_cascade_comparisons(image, r.comparisons);
   }
-  // The robust step with a test signal injected ahead of the saturation (step(r, y, d), the
-  // paper's interference): its own rows, so the plain rows above stay the budget figures.
-  json injected = json::array();
+}
+
+// The robust step with a test signal injected ahead of the saturation (step(r, y, d), the
+// paper's interference): its own rows, so the plain rows above stay the budget figures.
+void add_injected_steps(const std::vector<bt::ImageResult>& images, BenchReport& r) {
+  json& injected = r.injected;
+  std::ostringstream& table = r.table;
   for (const auto& image : images) {
     for (const std::string numeric : {"f32", "q31"}) {
       const auto* unsat = find_case(image, numeric, "robust+d", false);
@@ -237,9 +283,13 @@ void run(const Options& o) {
           << " saturated), plain step " << row["plain_step_instructions"].get<std::uint64_t>()
           << "\n";
   }
-  // Per-stage counts (each block of the step alone, and one section of each kind alone; every
-  // stage region also reads a volatile input and writes a volatile sink).
-  json stages = json::array();
+}
+
+// Per-stage counts (each block of the step alone, and one section of each kind alone; every
+// stage region also reads a volatile input and writes a volatile sink).
+void add_stages(const std::vector<bt::ImageResult>& images, BenchReport& r) {
+  json& stages = r.stages;
+  std::ostringstream& table = r.table;
   for (const auto& image : images) {
     for (const auto& c : image.cases) {
       if (c.kind != "stage") continue;
@@ -249,16 +299,6 @@ void run(const Options& o) {
                         {"instructions", c.instructions}});
     }
   }
-  const std::string comparison_definition =
-      "robust step = one noinline TrackingController<F32, layout of the benchmarked design>::step "
-      "call (K, internal model, saturation, dead zone, theta1, theta2, signal stores, nonfinite "
-      "probe, mode test, call/return), counted between the markers; compared with a plain "
-      "df2T float32 cascade (5 vmul + 4 vadd per section in a loop over the sections, block size "
-      "1, arm_biquad_cascade_df2T_f32 style, clean room) of as many sections as the robust step "
-      "executes (K + internal model + theta1 + theta2), counted the same way. Both regions include "
-      "reading their volatile inputs and writing the volatile result; the empty-region marker "
-      "overhead is subtracted from both.";
-  table << "\ncomparison: " << comparison_definition << "\n";
   if (!stages.empty()) {
     table << "\nper stage (stand-alone, incl. ~2 instructions of volatile input/output):\n";
     for (const auto& st : stages) {
@@ -268,6 +308,9 @@ void run(const Options& o) {
             << st["instructions"].get<std::uint64_t>() << " instructions\n";
     }
   }
+}
+
+void add_host_rows(const std::map<std::string, double>& host, const Options& o, json& rows) {
   for (const std::string numeric : {"f32", "q31"}) {
     for (const std::string aw : {"none", "wp", "robust"}) {
       const auto found = host.find(numeric + "/" + aw);
@@ -282,6 +325,9 @@ void run(const Options& o) {
                       {"host_budget_pct", 100.0 * found->second * 1.0e-9 * o.loop_rate_hz}});
     }
   }
+}
+
+void write_cascade_table(const json& comparisons, std::ostringstream& table) {
   table << "\nplain cascades for comparison (clean-room arm_biquad_cascade_df2T_f32 / "
            "arm_biquad_cas_df1_32x64_q31 style, block size 1):\n";
   for (const auto& c : comparisons) {
@@ -293,11 +339,19 @@ void run(const Options& o) {
           << " with saturating input), est. " << c["est_cycles_per_step"].get<std::uint64_t>()
           << " cycles\n";
   }
+}
+
+void write_host_table(const std::map<std::string, double>& host, std::ostringstream& table) {
   if (!host.empty()) {
     table << "\nhost (Google Benchmark, this machine):\n";
     for (const auto& [key, ns] : host)
       table << "  " << std::left << std::setw(12) << key << fixed(ns, 1) << " ns/step\n";
   }
+}
+
+// The cycle model's assumptions, and the instructions it has no timing for.
+void write_assumptions(const std::vector<bt::ImageResult>& images, const Options& o,
+                       std::ostringstream& table) {
   std::set<std::string> unknown;
   for (const auto& image : images)
     unknown.insert(image.unknown_mnemonics.begin(), image.unknown_mnemonics.end());
@@ -313,7 +367,10 @@ void run(const Options& o) {
     for (const auto& m : unknown) table << " " << m;
     table << "\n";
   }
+}
 
+json report_json(const std::vector<bt::ImageResult>& images, const Options& o,
+                 const BenchReport& r) {
   json report = {
       {"method",
        "qemu-system-arm " +
@@ -325,25 +382,49 @@ void run(const Options& o) {
       {"loop_rate_hz", o.loop_rate_hz},
       {"refill_cycles", o.refill_cycles},
       {"flash_wait_states", o.flash_wait_states},
-      {"rows", rows},
-      {"comparisons", comparisons},
-      {"comparison_definition", comparison_definition},
-      {"stages", stages},
-      {"injected_steps", injected},
+      {"rows", r.rows},
+      {"comparisons", r.comparisons},
+      {"comparison_definition", kComparisonDefinition},
+      {"stages", r.stages},
+      {"injected_steps", r.injected},
       {"marker_overhead_instructions",
        {{"cortex-m4f", images[0].calibration_instructions},
         {"cortex-m3", images[1].calibration_instructions}}}};
+  return report;
+}
+
+// bench.json and bench.txt into the staged folder, then the folder into place.
+void write_outputs(const json& report, const std::string& text, StagedOutputDir& out,
+                   const Options& o) {
   {
     std::ofstream json_file(out.path("bench.json"));
     json_file << report.dump(2) << "\n";
     std::ofstream text_file(out.path("bench.txt"));
-    text_file << table.str();
+    text_file << text;
     if (!json_file || !text_file) throw UserError("--out " + o.out.string() + ": cannot write");
   }
   out.commit();
-  std::fputs(table.str().c_str(), stdout);
+  std::fputs(text.c_str(), stdout);
   std::printf("\nwrote %s and %s\n", (o.out / "bench.json").string().c_str(),
               (o.out / "bench.txt").string().c_str());
+}
+
+void run(const Options& o) {
+  check_options(o);
+  StagedOutputDir out(o.out);
+  const std::vector<bt::ImageResult> images = run_images(o, out.staging());
+  const std::map<std::string, double> host = run_host_benchmark(o);
+  BenchReport r;
+  write_table_header(images, o, r.table);
+  add_budget_rows(images, o, r);
+  add_injected_steps(images, r);
+  r.table << "\ncomparison: " << kComparisonDefinition << "\n";
+  add_stages(images, r);
+  add_host_rows(host, o, r.rows);
+  write_cascade_table(r.comparisons, r.table);
+  write_host_table(host, r.table);
+  write_assumptions(images, o, r.table);
+  write_outputs(report_json(images, o, r), r.table.str(), out, o);
 }
 
 }  // namespace
