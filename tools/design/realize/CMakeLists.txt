@@ -6,6 +6,7 @@ add_library(nanoservo_realize STATIC
   src/structure.cpp
   src/delta_system.cpp
   src/loop_simulation.cpp
+  src/block_scaling.cpp
   src/controller_realization.cpp
   src/codegen.cpp)
 # The firmware headers are public (the tables are firmware types). This is host code: it gets the

@@ -7,11 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "block_scaling.hpp"
 #include "loop_simulation.hpp"
 #include "nanoservo/design/realize/delta_system.hpp"
 
 namespace nanoservo::design::realize {
 namespace {
+
+using detail::fmt;
+using detail::pow2_ceil;
 
 constexpr std::array<const char*, 5> kBlockNames = {"k", "internal_model", "theta1", "theta2",
                                                     "theta2_wp"};
@@ -20,21 +24,6 @@ constexpr std::array<const char*, 5> kInputs = {"e", "u_lin - u_d", "u_tilde", "
 constexpr std::array<const char*, 5> kOutputs = {"u_lin", "u", "u_d (next sample)",
                                                  "y_d (next sample)", "y_d (next sample, W-P)"};
 constexpr double kMicro = 1e6;  // m -> µm
-// Re-plans of the sections (splits, gain moves, re-pairings) before realize stops trying.
-constexpr int kMaxReplanAttempts = 16;
-
-double pow2_ceil(double v) {
-  if (!(v > 0.0)) return 1.0;
-  return std::exp2(std::ceil(std::log2(v)));
-}
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
-
 // Firmware units and the stored form (z·θ for the θ blocks).
 CleanZpk prepare_block(const lti::ZeroPoleGain& zpk, std::size_t index) {
   CleanZpk c = clean_zpk(zpk, kBlockNames[index]);
@@ -49,66 +38,6 @@ CleanZpk prepare_block(const lti::ZeroPoleGain& zpk, std::size_t index) {
     c.delay -= 1;
   }
   return c;
-}
-
-// L1 norms of every node (impulse response of the prefix) for the prefixes whose poles are all
-// at least kL1PoleMargin inside the circle; -1 where not applicable.
-std::vector<double> prefix_l1_norms(const BlockPlan& plan) {
-  std::vector<double> l1(plan.sections.size(), -1.0);
-  double rho = 0.0;
-  std::size_t applicable = 0;
-  for (const SectionPlan& s : plan.sections) {
-    if (1.0 - unit_circle_distance(s) > 1.0 - kL1PoleMargin) break;
-    rho = std::max(rho, 1.0 - unit_circle_distance(s));
-    ++applicable;
-  }
-  if (applicable == 0) return l1;
-  BlockPlan prefix;
-  prefix.sections.assign(plan.sections.begin(),
-                         plan.sections.begin() + static_cast<std::ptrdiff_t>(applicable));
-  detail::DoubleCascade cascade = detail::exact_cascade(prefix);
-  // Until the slowest mode has decayed by e^-40 (ρ^N < 4e-18), at least 64 samples.
-  const std::size_t n = std::max<std::size_t>(
-      64, static_cast<std::size_t>(
-              std::ceil(40.0 / std::max(-std::log(std::max(rho, 1e-300)), 1e-300))) +
-              8);
-  std::vector<double> sums(applicable, 0.0);
-  for (std::size_t k = 0; k < std::min<std::size_t>(n, 4000000); ++k) {
-    double x = k == 0 ? 1.0 : 0.0;
-    for (std::size_t i = 0; i < applicable; ++i) {
-      x = cascade.sections[i].step(x);
-      sums[i] += std::abs(x);
-    }
-  }
-  for (std::size_t i = 0; i < applicable; ++i) l1[i] = sums[i];
-  return l1;
-}
-
-// Section gains of the normalized cascade (node full scales in[0..S]) and per format.
-SectionPlan normalized(const SectionPlan& s, double fs_in, double fs_out) {
-  SectionPlan t = s;
-  t.gain = s.gain * fs_in / fs_out;
-  return t;
-}
-
-constexpr double kGainNudge = 1.0 - 0x1p-10;
-
-// A pole- and zero-free section of unit physical gain at the end of the block: its normalized
-// gain is the power of two between the node in front of it and the block output.
-void append_gain_section(BlockPlan& plan) {
-  SectionPlan gain;
-  gain.gain = 1.0;
-  plan.sections.push_back(gain);
-}
-
-// Whether some candidate structure of the section quantizes into the Q31 format's range.
-bool q31_gain_fits(const SectionPlan& s) {
-  for (SectionKind kind : candidate_structures(s)) {
-    SectionQ31 q;
-    if (numeric::quantize(section_coefficients(s, kind), q) == numeric::QuantizeStatus::kOk)
-      return true;
-  }
-  return false;
 }
 
 double frequency_hz_of(double omega, double fs) {
@@ -366,17 +295,17 @@ void verify_format(ControllerRealization& out, const RealizationOptions& o, Form
     v.failures.push_back(std::string(name) + ": non-finite values on the reference run");
 }
 
-}  // namespace
-
-ControllerRealization realize_controller(const RealizationInput& input,
-                                         const RealizationOptions& options) {
+// The input the realization needs: a sample rate, σ1 < σ2, a delay and a SISO plant.
+void check_input(const RealizationInput& input) {
   if (!(input.sample_rate_hz > 0.0) || !(input.sigma1_v < input.sigma2_v) ||
       input.computation_delay_samples < 0 || input.plant.A.rows() == 0 ||
       input.plant.B.cols() != 1 || input.plant.C.rows() != 1) {
     throw std::invalid_argument("realize: bad sample rate, saturation bounds, delay or plant");
   }
-  ControllerRealization out;
-  out.input = input;
+}
+
+// Every block in firmware units (prepare_block) and its sections' pairing and order.
+std::array<BlockPlan, 5> plan_blocks(const RealizationInput& input, ControllerRealization& out) {
   const std::array<const lti::ZeroPoleGain*, 5> models = {
       &input.blocks.k, &input.blocks.internal_model, &input.blocks.theta1, &input.blocks.theta2,
       &input.blocks.theta2_wp};
@@ -392,306 +321,155 @@ ControllerRealization realize_controller(const RealizationInput& input,
       throw std::invalid_argument(std::string("block ") + kBlockNames[b] + ": " + e.what());
     }
   }
-  const detail::MeasurementModel sensor{input.sensor_resolution_m * kMicro,
-                                        input.sensor_noise_rms_m * kMicro, 1};
-  const double measurement_bound_um =
-      input.sensor_resolution_m * kMicro +
-      options.measurement_sigmas * input.sensor_noise_rms_m * kMicro;
-  const std::array<detail::ReferenceRun, 2> starts = {
-      detail::reference_run(input, detail::RampShape::kRaisedCosine),
-      detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
-  // Per block: its last section's gain was moved below its power of two; its unholdable real
-  // pair was re-paired (a full block).
-  std::array<bool, kBlockNames.size()> nudged{};
-  std::array<bool, kBlockNames.size()> paired_apart{};
-  for (int attempt = 0;; ++attempt) {
-    // Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
-    // reference part of the node bounds (b).
-    std::vector<detail::DoubleRunResult> runs;
-    for (const detail::ReferenceRun& start : starts) {
-      for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
-        runs.push_back(detail::run_double_loop(input, plans, mode, start));
-      }
+  return plans;
+}
+
+// Double-precision loop runs (robust and W-P, both starts) give the signal peaks and the
+// reference part of the node bounds (b).
+std::vector<detail::DoubleRunResult> double_runs(
+    const RealizationInput& input, const std::array<BlockPlan, 5>& plans,
+    const std::array<detail::ReferenceRun, 2>& starts) {
+  std::vector<detail::DoubleRunResult> runs;
+  for (const detail::ReferenceRun& start : starts) {
+    for (AntiwindupMode mode : {AntiwindupMode::kRobust, AntiwindupMode::kWestonPostlethwaite}) {
+      runs.push_back(detail::run_double_loop(input, plans, mode, start));
     }
-    const detail::DoubleRunResult& robust = runs[0];
-    out.double_max_tracking_error_um = robust.max_tracking_error_last_period_um;
-    const auto peak = [&](double detail::SignalPeaks::*m) {
-      double v = 0.0;
-      for (const detail::DoubleRunResult& run : runs) v = std::max(v, run.peaks.*m);
-      return v;
-    };
-    if (!(peak(&detail::SignalPeaks::u) < 1e6) || !(peak(&detail::SignalPeaks::y) < 1e9)) {
-      throw std::invalid_argument(
-          "realize: the unquantized loop diverges on the reference (|u| reached " +
-          fmt(peak(&detail::SignalPeaks::u)) + " V); the blocks do not form a stable loop");
-    }
-    const std::array<std::vector<double>, 2> measurement_l1 =
-        closed_loop_measurement_l1(input, plans);
-    const double error_bound_floor_um =
-        std::max(options.min_error_bound_um, options.signal_margin * peak(&detail::SignalPeaks::e));
-    const double error_bound_um = std::max(options.error_bound_um, error_bound_floor_um);
-    const double excess_bound_floor_v =
-        std::max(options.min_saturation_excess_bound_v,
-                 options.signal_margin * peak(&detail::SignalPeaks::u_tilde));
-    const double excess_bound_v = std::max(options.saturation_excess_bound_v, excess_bound_floor_v);
-    ControllerScaling scaling;
-    const double m = options.signal_margin;
-    scaling.position_full_scale_um = static_cast<float>(std::max(
-        128.0, pow2_ceil(m * std::max({peak(&detail::SignalPeaks::r), peak(&detail::SignalPeaks::y),
-                                       peak(&detail::SignalPeaks::y_lin),
-                                       peak(&detail::SignalPeaks::y_d)}))));
-    scaling.error_full_scale_um =
-        static_cast<float>(std::max(8.0, pow2_ceil(m * peak(&detail::SignalPeaks::e))));
-    // σ2 must be strictly below the full scale (the firmware's Q31 range is [-1, 1)).
-    const double vpeak =
-        std::max({std::abs(input.sigma1_v), std::abs(input.sigma2_v), peak(&detail::SignalPeaks::u),
-                  peak(&detail::SignalPeaks::u_lin), peak(&detail::SignalPeaks::u_tilde),
-                  peak(&detail::SignalPeaks::u_d)});
-    scaling.voltage_full_scale_v = static_cast<float>(pow2_ceil(m * vpeak));
-    const std::array<double, 5> in_fs = {scaling.error_full_scale_um, scaling.voltage_full_scale_v,
-                                         scaling.voltage_full_scale_v, scaling.voltage_full_scale_v,
-                                         scaling.voltage_full_scale_v};
-    const std::array<double, 5> out_fs = {
-        scaling.voltage_full_scale_v, scaling.voltage_full_scale_v, scaling.voltage_full_scale_v,
-        scaling.position_full_scale_um, scaling.position_full_scale_um};
-    bool split = false;
-    for (std::size_t b = 0; b < 5 && !split; ++b) {
-      BlockReport& rep = out.blocks[b];
-      rep.input_full_scale = in_fs[b];
-      rep.output_full_scale = out_fs[b];
-      rep.sections.clear();
-      const std::vector<double> l1 = prefix_l1_norms(plans[b]);
-      const std::size_t count = plans[b].sections.size();
-      // The stated bound of the block's input for rule (a): K's error and θ's excess start at
-      // the options (or the simulated peaks, if larger) and are halved while the block's gains
-      // do not fit, down to the floor; the bound used is reported (design.json).
-      double input_bound = b == 0 ? error_bound_um : b == 1 ? in_fs[b] : excess_bound_v;
-      const double floor_bound = b == 0   ? error_bound_floor_um
-                                 : b == 1 ? in_fs[b]
-                                          : excess_bound_floor_v;
-      std::vector<double> node_fs;
-      std::vector<SectionReport> sections;
-      for (bool fits = false; !fits && !split;) {
-        node_fs.assign(count + 1, 0.0);
-        node_fs[0] = in_fs[b];
-        sections.clear();
-        fits = true;
-        for (std::size_t i = 0; i < count; ++i) {
-          SectionReport s;
-          s.plan = plans[b].sections[i];
-          for (const detail::DoubleRunResult& run : runs)
-            s.node_peak = std::max(s.node_peak, run.node_peaks[b][i]);
-          s.l1_applicable = l1[i] >= 0.0;
-          s.node_l1_bound = s.l1_applicable ? l1[i] * in_fs[b] : 0.0;
-          s.block_output = i + 1 == count;
-          if (s.l1_applicable && b == 0) {
-            // K's input e is clipped only at the error full scale, and K's high-frequency gain
-            // times that would already exceed u_lin's full scale; its nodes hold the L1 norm
-            // times the stated error bound (or the simulated error peak, if larger), and the
-            // closed-loop bound (b) with its margin if that is larger still.
-            s.node_l1_bound = l1[i] * input_bound;
-            s.node_measurement_l1 = measurement_l1[b][i];
-            const double closed = s.node_peak + (std::isfinite(s.node_measurement_l1)
-                                                     ? s.node_measurement_l1 * measurement_bound_um
-                                                     : 0.0);
-            s.node_bound = std::max(s.node_l1_bound, options.node_margin * closed);
-            node_fs[i + 1] = pow2_ceil(s.node_bound);
-          } else if (s.l1_applicable) {
-            // Internal model: u_lin − u_d is saturated at the voltage full scale. θ blocks: ũ is
-            // bounded by the stated excess bound.
-            s.node_l1_bound = l1[i] * input_bound;
-            s.node_bound = s.node_l1_bound;
-            node_fs[i + 1] = pow2_ceil(s.node_bound);
-          } else if (b < 2) {
-            s.node_measurement_l1 = measurement_l1[b][i];
-            // An unstable loop has no closed-loop bound; it is refused, scale by the peak.
-            s.node_bound = std::isfinite(s.node_measurement_l1)
-                               ? s.node_peak + s.node_measurement_l1 * measurement_bound_um
-                               : s.node_peak;
-            node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
-          } else {
-            // θ blocks have stable poles (NOTES §3): (a) applies unless a pole is within
-            // kL1PoleMargin of the circle, which leaves only the simulated peak.
-            s.node_bound = s.node_peak;
-            node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
-          }
-          if (s.block_output) {
-            if (!s.l1_applicable || s.node_bound > out_fs[b]) s.node_bound = s.node_peak;
-            node_fs[i + 1] = out_fs[b];
-          }
-          sections.push_back(s);
-        }
-        // Gains that do not fit the Q31 formats move toward the OUTPUT: a section whose
-        // normalized coefficients are out of range, or (a Q31 biquad shares one exponent, the
-        // CMSIS postShift, between its gain-scaled numerator and its denominator) whose poles
-        // lose the root tolerance to a large gain, coarsens its output node by powers of two.
-        // A coarser node cannot overflow; no node is made finer than its bound.
-        for (std::size_t i = 0; i < count; ++i) {
-          const bool last = i + 1 == count;
-          const auto raised = [&](double factor) {
-            return normalized(sections[i].plan, node_fs[i], node_fs[i + 1] * factor);
-          };
-          if (last) {
-            const SectionPlan& plan = sections[i].plan;
-            if (!q31_gain_fits(raised(1.0)) && plan.poles.size() == 2 &&
-                plan.poles[0].imag() == 0.0 && count < kMaxSections &&
-                attempt < kMaxReplanAttempts) {
-              split_section(plans[b], i);
-              split = true;
-              break;
-            }
-            // Non-first sections have unit physical gain, so the last one's normalized gain is
-            // a power of two, and 2^k needs exponent k + 1 (a mantissa holds at most 2^31 − 1):
-            // gain 4 is just outside the δ range |c| < 4 and costs a biquad one bit of its
-            // poles. Moving a factor 1 − 2^-10 into the section in front (whose output node
-            // still holds its bound / (1 − 2^-10)) takes the gain below the power of two.
-            const bool meets_now =
-                choose_structure(raised(1.0), Format::kQ31, options.tolerance).meets;
-            if (!meets_now && i >= 1 && !nudged[b] && attempt < kMaxReplanAttempts) {
-              SectionPlan t = raised(1.0);
-              t.gain *= kGainNudge;
-              if (choose_structure(t, Format::kQ31, options.tolerance).meets) {
-                plans[b].sections[i].gain *= kGainNudge;
-                plans[b].sections[i - 1].gain /= kGainNudge;
-                nudged[b] = true;
-                split = true;
-                break;
-              }
-            }
-            if (!q31_gain_fits(raised(1.0)) && b != 1 && 0.5 * input_bound >= floor_bound) {
-              input_bound *= 0.5;
-              fits = false;
-              break;
-            }
-            // The block output's full scale is fixed (ControllerScaling), so the last section
-            // takes whatever gain its input node leaves it. When that gain costs its poles the
-            // root tolerance (a δ coefficient reaches 4, or a biquad's postShift eats the bits of
-            // a1, a2 near z = 1), a pure power-of-two gain section is appended: the section in
-            // front becomes an inner one whose output node is coarsened until it meets the
-            // tolerance, and the gain section, without poles or zeros, is exact in both formats.
-            if (!plan.poles.empty() && count < kMaxSections && attempt < kMaxReplanAttempts &&
-                !meets_now) {
-              append_gain_section(plans[b]);
-              split = true;
-              break;
-            }
-            if (!q31_gain_fits(raised(1.0))) {
-              throw std::invalid_argument(
-                  std::string("block ") + kBlockNames[b] +
-                  ": its last section's gain does not fit "
-                  "the Q31 formats with every node at its bound (output full scale " +
-                  fmt(out_fs[b]) + ", input node full scale " + fmt(node_fs[i]) + ", input bound " +
-                  fmt(input_bound) + ")");
-            }
-            break;
-          }
-          double factor = 1.0;
-          while (factor < 0x1p60 &&
-                 !choose_structure(raised(factor), Format::kQ31, options.tolerance).meets) {
-            factor *= 2.0;
-          }
-          if (!(factor < 0x1p60)) {
-            factor = 1.0;
-            while (factor < 0x1p60 && !q31_gain_fits(raised(factor))) factor *= 2.0;
-          }
-          node_fs[i + 1] *= factor;
-        }
-      }
-      if (split) break;
-      rep.input_bound = input_bound;
-      std::vector<double> scales{in_fs[b]};
-      for (std::size_t i = 0; i < count; ++i) {
-        rep.sections.push_back(sections[i]);
-        scales.push_back(node_fs[i + 1]);
-      }
-      const std::size_t total = rep.sections.size();
-      for (std::size_t i = 0; i < total; ++i) {
-        SectionReport& s = rep.sections[i];
-        s.node_full_scale = scales[i + 1];
-        const SectionPlan q = normalized(s.plan, scales[i], scales[i + 1]);
-        SectionPlan f = q;
-        if (i == 0) f.gain /= scales[0];
-        if (i + 1 == total) f.gain *= scales[total];
-        s.f32 = choose_structure(f, Format::kF32, options.tolerance);
-        s.q31 = choose_structure(q, Format::kQ31, options.tolerance);
-        const bool fails = !s.f32.meets || !s.q31.meets;
-        if (fails && s.plan.poles.size() == 2 && s.plan.poles[0].imag() == 0.0 &&
-            total < kMaxSections && attempt < kMaxReplanAttempts) {
-          split_section(plans[b], i);
-          split = true;
-          break;
-        }
-        // No section left to split into: pair each of the two poles with a distant real pole.
-        if (fails && total == kMaxSections && !paired_apart[b] && attempt < kMaxReplanAttempts &&
-            pair_apart(plans[b], i)) {
-          paired_apart[b] = true;
-          nudged[b] = false;  // the gains were reset to the front section
-          split = true;
-          break;
-        }
-      }
-    }
-    if (split) continue;
-    // Keep the physical gain of each section (the plan), not the normalized one, in the report.
-    out.f32 = {};
-    out.q31 = {};
-    for (ControllerF32* c : {&out.f32}) {
-      c->k = cascade_of<SectionF32>(out.blocks[0], Format::kF32);
-      c->internal_model = cascade_of<SectionF32>(out.blocks[1], Format::kF32);
-      c->theta1 = cascade_of<SectionF32>(out.blocks[2], Format::kF32);
-      c->theta2 = cascade_of<SectionF32>(out.blocks[3], Format::kF32);
-      c->theta2_wp = cascade_of<SectionF32>(out.blocks[4], Format::kF32);
-    }
-    out.q31.k = cascade_of<SectionQ31>(out.blocks[0], Format::kQ31);
-    out.q31.internal_model = cascade_of<SectionQ31>(out.blocks[1], Format::kQ31);
-    out.q31.theta1 = cascade_of<SectionQ31>(out.blocks[2], Format::kQ31);
-    out.q31.theta2 = cascade_of<SectionQ31>(out.blocks[3], Format::kQ31);
-    out.q31.theta2_wp = cascade_of<SectionQ31>(out.blocks[4], Format::kQ31);
-    for (auto* c : {&out.f32.sigma1_v}) *c = static_cast<float>(input.sigma1_v);
-    out.f32.sigma2_v = out.q31.sigma2_v = static_cast<float>(input.sigma2_v);
-    out.q31.sigma1_v = static_cast<float>(input.sigma1_v);
-    out.f32.sample_rate_hz = out.q31.sample_rate_hz = static_cast<float>(input.sample_rate_hz);
-    out.f32.scaling = out.q31.scaling = scaling;
-    // Open-loop noise gains to the block output.
-    for (BlockReport& b : out.blocks) {
-      for (Format f : {Format::kF32, Format::kQ31}) {
-        const std::vector<DeltaElement> elements = realized_elements(b, f);
-        const DeltaLoop open = interconnect(elements, false);
-        for (std::size_t i = 0; i < b.sections.size(); ++i) {
-          const Eigen::Index last = static_cast<Eigen::Index>(b.sections.size() - 1);
-          const Eigen::Index col = static_cast<Eigen::Index>(i);
-          const double g =
-              std::sqrt(h2_squared(open.a_delta, open.b_noise.col(col), open.c_out.row(last),
-                                   open.d_noise.block(last, col, 1, 1)));
-          (f == Format::kF32 ? b.sections[i].noise_gain_f32 : b.sections[i].noise_gain_q31) = g;
-        }
-      }
-    }
-    // Designed (unquantized) Lemma 2 residual, from the plans.
-    out.designed_lemma2_max_rel_residual =
-        lemma2_residual(input, options, [&](std::size_t b, double w) {
-          return evaluate(plans[b], w);
-        }).excluding_band;
-    for (BlockReport& b : out.blocks) {
-      for (Format f : {Format::kF32, Format::kQ31}) {
-        double worst = 0.0;
-        for (double w : analysis_grid(input.sample_rate_hz)) {
-          if (std::abs(frequency_hz_of(w, input.sample_rate_hz) -
-                       input.internal_model_frequency_hz) <
-              options.lemma2_band_fraction * input.internal_model_frequency_hz)
-            continue;
-          const Complex designed = evaluate(b.model, w);
-          const double e = std::abs(realized_response(b, f, w) / designed - 1.0);
-          if (std::isfinite(e)) worst = std::max(worst, e);
-        }
-        (f == Format::kF32 ? b.realized_max_rel_error_f32 : b.realized_max_rel_error_q31) = worst;
-      }
-    }
-    out.designed_closed_loop_max_radius = designed_closed_loop_radius(input, plans);
-    verify_format(out, options, Format::kF32, robust.u, starts, sensor);
-    verify_format(out, options, Format::kQ31, robust.u, starts, sensor);
-    break;
   }
+  return runs;
+}
+
+double peak_of(const std::vector<detail::DoubleRunResult>& runs, double detail::SignalPeaks::*m) {
+  double v = 0.0;
+  for (const detail::DoubleRunResult& run : runs) v = std::max(v, run.peaks.*m);
+  return v;
+}
+
+// The controller's signal full scales from the runs' peaks (ControllerScaling).
+ControllerScaling signal_full_scales(const RealizationInput& input,
+                                     const RealizationOptions& options,
+                                     const std::vector<detail::DoubleRunResult>& runs) {
+  const auto peak = [&](double detail::SignalPeaks::*m) { return peak_of(runs, m); };
+  ControllerScaling scaling;
+  const double m = options.signal_margin;
+  scaling.position_full_scale_um = static_cast<float>(std::max(
+      128.0, pow2_ceil(m * std::max({peak(&detail::SignalPeaks::r), peak(&detail::SignalPeaks::y),
+                                     peak(&detail::SignalPeaks::y_lin),
+                                     peak(&detail::SignalPeaks::y_d)}))));
+  scaling.error_full_scale_um =
+      static_cast<float>(std::max(8.0, pow2_ceil(m * peak(&detail::SignalPeaks::e))));
+  // σ2 must be strictly below the full scale (the firmware's Q31 range is [-1, 1)).
+  const double vpeak =
+      std::max({std::abs(input.sigma1_v), std::abs(input.sigma2_v), peak(&detail::SignalPeaks::u),
+                peak(&detail::SignalPeaks::u_lin), peak(&detail::SignalPeaks::u_tilde),
+                peak(&detail::SignalPeaks::u_d)});
+  scaling.voltage_full_scale_v = static_cast<float>(pow2_ceil(m * vpeak));
+  return scaling;
+}
+
+// The attempt's runs and what the node bounds take from them: the closed-loop measurement gains
+// (b), the stated input bounds of (a) with their floors, and the full scales of the signals.
+detail::AttemptBounds attempt_bounds(const RealizationInput& input,
+                                     const RealizationOptions& options,
+                                     const std::array<BlockPlan, 5>& plans,
+                                     const std::array<detail::ReferenceRun, 2>& starts) {
+  detail::AttemptBounds a;
+  a.runs = double_runs(input, plans, starts);
+  const auto peak = [&](double detail::SignalPeaks::*m) { return peak_of(a.runs, m); };
+  if (!(peak(&detail::SignalPeaks::u) < 1e6) || !(peak(&detail::SignalPeaks::y) < 1e9)) {
+    throw std::invalid_argument(
+        "realize: the unquantized loop diverges on the reference (|u| reached " +
+        fmt(peak(&detail::SignalPeaks::u)) + " V); the blocks do not form a stable loop");
+  }
+  a.measurement_l1 = closed_loop_measurement_l1(input, plans);
+  a.measurement_bound_um = input.sensor_resolution_m * kMicro +
+                           options.measurement_sigmas * input.sensor_noise_rms_m * kMicro;
+  a.error_bound_floor_um =
+      std::max(options.min_error_bound_um, options.signal_margin * peak(&detail::SignalPeaks::e));
+  a.error_bound_um = std::max(options.error_bound_um, a.error_bound_floor_um);
+  a.excess_bound_floor_v = std::max(options.min_saturation_excess_bound_v,
+                                    options.signal_margin * peak(&detail::SignalPeaks::u_tilde));
+  a.excess_bound_v = std::max(options.saturation_excess_bound_v, a.excess_bound_floor_v);
+  a.scaling = signal_full_scales(input, options, a.runs);
+  const ControllerScaling& scaling = a.scaling;
+  a.in_fs = {scaling.error_full_scale_um, scaling.voltage_full_scale_v,
+             scaling.voltage_full_scale_v, scaling.voltage_full_scale_v,
+             scaling.voltage_full_scale_v};
+  a.out_fs = {scaling.voltage_full_scale_v, scaling.voltage_full_scale_v,
+              scaling.voltage_full_scale_v, scaling.position_full_scale_um,
+              scaling.position_full_scale_um};
+  return a;
+}
+
+// The firmware tables from the realized sections, with the saturation bounds, the sample rate
+// and the signal full scales.
+void store_tables(ControllerRealization& out, const RealizationInput& input,
+                  const ControllerScaling& scaling) {
+  // Keep the physical gain of each section (the plan), not the normalized one, in the report.
+  out.f32 = {};
+  out.q31 = {};
+  for (ControllerF32* c : {&out.f32}) {
+    c->k = cascade_of<SectionF32>(out.blocks[0], Format::kF32);
+    c->internal_model = cascade_of<SectionF32>(out.blocks[1], Format::kF32);
+    c->theta1 = cascade_of<SectionF32>(out.blocks[2], Format::kF32);
+    c->theta2 = cascade_of<SectionF32>(out.blocks[3], Format::kF32);
+    c->theta2_wp = cascade_of<SectionF32>(out.blocks[4], Format::kF32);
+  }
+  out.q31.k = cascade_of<SectionQ31>(out.blocks[0], Format::kQ31);
+  out.q31.internal_model = cascade_of<SectionQ31>(out.blocks[1], Format::kQ31);
+  out.q31.theta1 = cascade_of<SectionQ31>(out.blocks[2], Format::kQ31);
+  out.q31.theta2 = cascade_of<SectionQ31>(out.blocks[3], Format::kQ31);
+  out.q31.theta2_wp = cascade_of<SectionQ31>(out.blocks[4], Format::kQ31);
+  for (auto* c : {&out.f32.sigma1_v}) *c = static_cast<float>(input.sigma1_v);
+  out.f32.sigma2_v = out.q31.sigma2_v = static_cast<float>(input.sigma2_v);
+  out.q31.sigma1_v = static_cast<float>(input.sigma1_v);
+  out.f32.sample_rate_hz = out.q31.sample_rate_hz = static_cast<float>(input.sample_rate_hz);
+  out.f32.scaling = out.q31.scaling = scaling;
+}
+
+// Open-loop noise gains to the block output.
+void open_loop_noise_gains(ControllerRealization& out) {
+  for (BlockReport& b : out.blocks) {
+    for (Format f : {Format::kF32, Format::kQ31}) {
+      const std::vector<DeltaElement> elements = realized_elements(b, f);
+      const DeltaLoop open = interconnect(elements, false);
+      for (std::size_t i = 0; i < b.sections.size(); ++i) {
+        const Eigen::Index last = static_cast<Eigen::Index>(b.sections.size() - 1);
+        const Eigen::Index col = static_cast<Eigen::Index>(i);
+        const double g =
+            std::sqrt(h2_squared(open.a_delta, open.b_noise.col(col), open.c_out.row(last),
+                                 open.d_noise.block(last, col, 1, 1)));
+        (f == Format::kF32 ? b.sections[i].noise_gain_f32 : b.sections[i].noise_gain_q31) = g;
+      }
+    }
+  }
+}
+
+// The designed (unquantized) Lemma 2 residual from the plans, and each block's realized response
+// against its model outside the f0 band.
+void response_errors(ControllerRealization& out, const RealizationInput& input,
+                     const RealizationOptions& options, const std::array<BlockPlan, 5>& plans) {
+  out.designed_lemma2_max_rel_residual =
+      lemma2_residual(input, options, [&](std::size_t b, double w) {
+        return evaluate(plans[b], w);
+      }).excluding_band;
+  for (BlockReport& b : out.blocks) {
+    for (Format f : {Format::kF32, Format::kQ31}) {
+      double worst = 0.0;
+      for (double w : analysis_grid(input.sample_rate_hz)) {
+        if (std::abs(frequency_hz_of(w, input.sample_rate_hz) - input.internal_model_frequency_hz) <
+            options.lemma2_band_fraction * input.internal_model_frequency_hz)
+          continue;
+        const Complex designed = evaluate(b.model, w);
+        const double e = std::abs(realized_response(b, f, w) / designed - 1.0);
+        if (std::isfinite(e)) worst = std::max(worst, e);
+      }
+      (f == Format::kF32 ? b.realized_max_rel_error_f32 : b.realized_max_rel_error_q31) = worst;
+    }
+  }
+}
+
+// Every reason to refuse the tables; accepted when there is none.
+void collect_refusals(ControllerRealization& out) {
   if (!(out.designed_closed_loop_max_radius < 1.0)) {
     out.refusals.push_back("the unquantized closed loop is already unstable (max |z| = " +
                            fmt(out.designed_closed_loop_max_radius) +
@@ -708,6 +486,40 @@ ControllerRealization realize_controller(const RealizationInput& input,
     out.refusals.push_back("f32: Lemma 2 residual " + fmt(out.verify_f32.lemma2_max_rel_residual) +
                            " > 1e-3 outside the f0 band");
   out.accepted = out.refusals.empty();
+}
+
+}  // namespace
+
+ControllerRealization realize_controller(const RealizationInput& input,
+                                         const RealizationOptions& options) {
+  check_input(input);
+  ControllerRealization out;
+  out.input = input;
+  detail::Replan replan;
+  replan.plans = plan_blocks(input, out);
+  const detail::MeasurementModel sensor{input.sensor_resolution_m * kMicro,
+                                        input.sensor_noise_rms_m * kMicro, 1};
+  const std::array<detail::ReferenceRun, 2> starts = {
+      detail::reference_run(input, detail::RampShape::kRaisedCosine),
+      detail::reference_run(input, detail::RampShape::kLinear, options.min_linear_ramp_s)};
+  for (;; ++replan.attempt) {
+    const detail::AttemptBounds bounds = attempt_bounds(input, options, replan.plans, starts);
+    const detail::DoubleRunResult& robust = bounds.runs[0];
+    out.double_max_tracking_error_um = robust.max_tracking_error_last_period_um;
+    bool replanned = false;
+    for (std::size_t b = 0; b < 5 && !replanned; ++b) {
+      replanned = detail::scale_block(b, bounds, options, replan, out.blocks[b]);
+    }
+    if (replanned) continue;
+    store_tables(out, input, bounds.scaling);
+    open_loop_noise_gains(out);
+    response_errors(out, input, options, replan.plans);
+    out.designed_closed_loop_max_radius = designed_closed_loop_radius(input, replan.plans);
+    verify_format(out, options, Format::kF32, robust.u, starts, sensor);
+    verify_format(out, options, Format::kQ31, robust.u, starts, sensor);
+    break;
+  }
+  collect_refusals(out);
   return out;
 }
 
