@@ -39,7 +39,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   # The report's linear robustness column: realize's δ-form sections and loop, model's ZOH.
   target_link_libraries(nanoservo_sim_runner PUBLIC nlohmann_json::nlohmann_json nanoservo_plot
                         PRIVATE nanoservo_design)
-  # The report's "Q31 against float32": issue 5's 10 % (or 1 nm) rule on every pair of runs.
+  # The report's "Q31 against float32": the 10 % (or 1 nm) rule on every pair of runs
+  # (tools/design/README.md, "Acceptance bounds").
   target_sources(nanoservo_sim_runner PRIVATE src/runner/report_format_rule.cpp)
 
   # `nanoservo sim`

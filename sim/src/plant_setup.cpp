@@ -125,8 +125,8 @@ DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time
 BoucWenParameters hysteresis_preset(const std::string& name) {
   BoucWenParameters p{};
   // B = Gamma = 0.24 /V; A sets the width. With h ahead of the electrical pole, (31), the loop
-  // width saturates as A grows for a small B (B = Gamma = 0.12 /V, NOTES §6's 0.0055 /V for a
-  // 0-150 V stage rescaled to this stage's ~6.9 V drive, cannot reach 6 %: 5.85 % at A = 0.8),
+  // width saturates as A grows for a small B (B = Gamma = 0.12 /V cannot reach 6 %: 5.85 % at
+  // A = 0.8; tools/design/README.md, "Bouc-Wen placement"),
   // so B and Gamma are twice that. A was chosen by the calibration in
   // tests/sim/hysteresis_test.cpp, which measures the loop width of each preset through the
   // simulated plant.

@@ -1,5 +1,5 @@
 # Bad input to every `nanoservo` subcommand: one clear error naming the offending item,
-# non-zero exit, no output written (issue 2).
+# non-zero exit, no output written (tools/design/README.md, "Acceptance bounds").
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_input.sh)
 set(fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(out ${CMAKE_CURRENT_BINARY_DIR}/bad-input-out)

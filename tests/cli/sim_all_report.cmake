@@ -13,7 +13,7 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  # The Q31 table2 run without antiwindup is stopped by the supervisor; the
                  # report must say so next to its "diverged" verdict.
                  "run without antiwindup counts as diverged because the supervisor latched"
-                 # Issue 5's Q31-against-f32 rule on every pair (report_format_rule.cpp), and
+                 # The Q31-against-f32 rule on every pair (report_format_rule.cpp), and
                  # Table I's clip counts.
                  "## Q31 against float32" "**Summary:** " "| table1-5hz | nominal | robust | paper |"
                  "| f32 clipped σ1 / σ2, sat[u]_m |"

@@ -1,5 +1,5 @@
-// The mixed-sensitivity problem (10) with the paper's weights (35)–(36): reproduces the review
-// synthesis of NOTES §9 and the printed K of section IV.
+// The mixed-sensitivity problem (10) with the paper's weights (35)–(36): its optimum, the
+// printed K of section IV, and the remedies of tools/design/README.md, "Synthesis".
 #include "nanoservo/design/hinf/mixed_sensitivity.hpp"
 
 #include <gtest/gtest.h>
@@ -38,9 +38,9 @@ double slowest_closed_loop_real_part(const MixedSensitivitySpec& s, const StateS
   return worst;
 }
 
-TEST(MixedSensitivity, GammaOptOfThePaperWeightsMatchesReviewSynthesis) {
-  // NOTES §9: γ_opt ≈ 1.65e-5, 1.68e-5 with ε = 1e-9 (ζ = 1e-4). The bisection tolerance is
-  // 1e-4; the review values are given to 3 digits, hence 1%.
+TEST(MixedSensitivity, GammaOptOfThePaperWeights) {
+  // γ_opt ≈ 1.65e-5 with ε = 1e-11 and 1.68e-5 with ε = 1e-9 (ζ = 1e-4; tools/design/README.md,
+  // "Printed K"). The bisection tolerance is 1e-4; the values are stated to 3 digits, hence 1%.
   MixedSensitivitySpec s = paper_spec(50.0);
   s.control_regularization = 1e-9;
   const auto d9 = synthesize_stabilizer(s);
@@ -56,7 +56,8 @@ TEST(MixedSensitivity, GammaOptOfThePaperWeightsMatchesReviewSynthesis) {
 }
 
 TEST(MixedSensitivity, PrintedKIsTheCentralControllerAtItsStatedGamma) {
-  // NOTES §9: at γ = 3.28e-5 with ε = 3.8e-9 the central controller reproduces the printed K.
+  // At γ = 3.28e-5 with ε = 3.8e-9 the central controller reproduces the printed K
+  // (tools/design/README.md, "Printed K").
   // The printed coefficients carry 3 significant figures (±0.5%), ε is known to 2: 1%.
   MixedSensitivitySpec s = paper_spec(50.0);
   s.control_regularization = 3.8e-9;
@@ -78,7 +79,7 @@ TEST(MixedSensitivity, PrintedKIsTheCentralControllerAtItsStatedGamma) {
 
 TEST(MixedSensitivity, PlainDesignCancelsTheInternalModelPoles) {
   // Without the input-disturbance channel the filter Riccati is trivial and K cancels the
-  // ζ-damped G_A poles: a closed-loop mode sits at −ζω0 (NOTES §9).
+  // ζ-damped G_A poles: a closed-loop mode sits at −ζω0 (tools/design/README.md, "Synthesis").
   MixedSensitivitySpec s = paper_spec(50.0);
   const auto d = synthesize_stabilizer(s);
   ASSERT_TRUE(d.ok) << d.reason;
@@ -88,7 +89,8 @@ TEST(MixedSensitivity, PlainDesignCancelsTheInternalModelPoles) {
 }
 
 TEST(MixedSensitivity, InputDisturbanceChannelDampsTheSlowPair) {
-  // NOTES §9: ρ = 0.1 gives a slowest mode near −79 rad/s at 50 Hz and −159 rad/s at 5 Hz.
+  // tools/design/README.md, "Synthesis": ρ = 0.1 gives a slowest mode near −79 rad/s at 50 Hz and
+  // −159 rad/s at 5 Hz.
   for (const double hz : {50.0, 5.0}) {
     MixedSensitivitySpec s = paper_spec(hz);
     s.input_disturbance_weight = 0.1;

@@ -1,5 +1,5 @@
-// ARE solver against known answers and residual checks (issue 3: "the ARE solver against a
-// residual check").
+// ARE solver against known answers and residual checks (tools/design/README.md, "Acceptance
+// bounds").
 #include "nanoservo/design/hinf/riccati.hpp"
 
 #include <gtest/gtest.h>

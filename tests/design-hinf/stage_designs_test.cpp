@@ -1,5 +1,5 @@
 // The shipped stabilizers, judged in the 20 kHz discrete loop (ZOH plant, one-sample delay,
-// internal-model unit A_d/Λ_d) against the bounds of issue 3.
+// internal-model unit A_d/Λ_d) against the bounds of tools/design/README.md, "Acceptance bounds".
 #include "nanoservo/design/hinf/stage_designs.hpp"
 
 #include <gtest/gtest.h>
@@ -64,7 +64,7 @@ TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheResonanceTermDoes) 
   const StageDesign paper = design(50.0, Mode::kPaper);
   ASSERT_TRUE(paper.synthesis.ok) << paper.synthesis.reason;
   const auto rp = check_robustness(paper.discrete.controller, p.plant, w0);
-  EXPECT_FALSE(rp.loads_0_to_200g_stable);  // NOTES §7: the paper's W2 asks for no robustness
+  EXPECT_FALSE(rp.loads_0_to_200g_stable);  // the paper's W2 asks for no robustness
   EXPECT_LT(rp.max_stable_load_kg, 0.2);
 
   const StageDesign robust = design(50.0, Mode::kResonanceTerm);
@@ -77,11 +77,11 @@ TEST(StageDesigns, PaperWeightsDoNotSurviveTheLoadRangeButTheResonanceTermDoes) 
   EXPECT_GE(rr.max_stable_resonance_scale, 1.2 - 1e-9);
 }
 
-// NOTES §8: table1-50hz's L2 ≤ 160 nm needs |S(3f)| ≈ 0.2. The optional harmonic channel
-// (harmonic_gain = 1: W_h peaks at |W1(jkω0)| at 2f and 3f) gets there: measured in the 20 kHz
-// loop |S(2f)| 0.101, |S(3f)| 0.209, ‖S‖∞ 1.74 (paper weights: 0.112, 0.256, 2.01), at the cost
-// of a larger γ and controller gain above 2 kHz (1.5e7 against 1.2e7 V/m). Bounds: the
-// measured values plus 5 %.
+// table1-50hz's L2 ≤ 160 nm needs |S(3f)| ≈ 0.2 (tools/design/README.md, "Harmonic weight"). The
+// optional harmonic channel (harmonic_gain = 1: W_h peaks at |W1(jkω0)| at 2f and 3f) gets there:
+// measured in the 20 kHz loop |S(2f)| 0.101, |S(3f)| 0.209, ‖S‖∞ 1.74 (paper weights: 0.112,
+// 0.256, 2.01), at the cost of a larger γ and controller gain above 2 kHz (1.5e7 against 1.2e7
+// V/m). Bounds: the measured values plus 5 %.
 TEST(StageDesigns, HarmonicChannelLowersTheSensitivityAtTheHarmonics) {
   const PaperData p;
   StageDesignSettings s;
@@ -145,7 +145,8 @@ TEST(StageDesigns, RobustModeIsCertifiedOnTheGridAndByTheSmallGainBound) {
   EXPECT_TRUE(rr.loads_0_to_200g_stable) << rr.max_stable_load_kg;
   EXPECT_LE(rr.min_stable_resonance_scale, 0.8 + 1e-9);
   EXPECT_GE(rr.max_stable_resonance_scale, 1.2 - 1e-9);
-  // The paper-weight design on the same certificate: far from robust (NOTES §7).
+  // The paper-weight design on the same certificate: far from robust
+  // (tools/design/README.md, "Loop shape and robustness").
   const StageDesign paper = design(50.0, Mode::kPaper);
   ASSERT_TRUE(paper.synthesis.ok);
   EXPECT_GT(

@@ -53,7 +53,8 @@ TEST(UncertaintyWeight, ContinuousEnvelopeIsTheMaxOfTheClosedFormOverTheSet) {
     // The split reproduces the identified cubic to rounding (stage_physics.hpp).
     EXPECT_NEAR(e.magnitude[i], expected, 1e-9 * (1.0 + expected)) << w[i] / (2 * kPi) << " Hz";
   }
-  // NOTES §9: the worst case is about 1.25 near 350 Hz and 1.49 near 500 Hz (r = 0.8 and 1.2).
+  // The worst case is about 1.25 near 350 Hz and 1.49 near 500 Hz (r = 0.8 and 1.2;
+  // tools/design/README.md, "Loop shape and robustness").
   EXPECT_NEAR(e.magnitude[1], 1.25, 0.05);
   EXPECT_NEAR(e.magnitude[3], 1.49, 0.05);
 }

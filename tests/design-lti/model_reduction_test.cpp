@@ -24,7 +24,8 @@ StateSpace from_descending(const std::vector<double>& num, const std::vector<dou
 }
 
 // A controller-like stiff system: W1-like slow double pole, a 50 Hz lightly damped pair, a
-// mid-band lead and two ε-regularization-like fast poles (2e4 and 8e4 rad/s, NOTES §9).
+// mid-band lead and two ε-regularization-like fast poles (2e4 and 8e4 rad/s,
+// tools/design/README.md, "Synthesis").
 StateSpace stiff_controller_like() {
   const double w0 = 100.0 * kPi;
   StateSpace sys = from_descending({85.0}, {1.0, 0.02, 1e-4});

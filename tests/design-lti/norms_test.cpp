@@ -114,8 +114,8 @@ TEST(HinfNorm, DiscreteFirstOrderIsOneOverOneMinusAbsP) {
 }
 
 TEST(HinfNorm, StiffPaperSystemAgreesWithADenseSweep) {
-  // W1 (poles at -0.01), G_A with ζ = 1e-4 on Λ (NOTES §1, §9) and a fast 1e5 rad/s pole:
-  // seven decades in one system.
+  // W1 (poles at -0.01), G_A with ζ = 1e-4 on Λ (tools/design/README.md, "Synthesis") and a fast
+  // 1e5 rad/s pole: seven decades in one system.
   const double w0 = 100.0 * kPi;
   const StateSpace w1 = to_state_space(testing::paper_w1());
   const StateSpace ga = second_order(w0, 1e-4, 5.13e5);

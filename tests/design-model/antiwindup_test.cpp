@@ -15,26 +15,28 @@ const DesignSpec& paper50() {
   return spec;
 }
 
-TEST(InternalModel, Lemma1HoldsWithTheNotesSignConvention) {
+TEST(InternalModel, Lemma1HoldsWithOneMinusFEqualToLambdaOverA) {
   const ContinuousDesign d = make_continuous_design(paper50());
   // 1 − F is formed as 1 − F1·F2 where F1·F2 → 1: near 1e5 rad/s |A/Λ| ≈ 1e5, so rounding is
   // amplified by that much; 1e3 ulps of headroom on top.
   EXPECT_LT(lemma1_residual(d), 1e3 * 2.2e-16 * 1e5);
-  // F2 = (Λ − A)/B: degree 3 (improper, NOTES §3), leading coefficient −1/b0.
+  // F2 = (Λ − A)/B: degree 3 (improper, tools/design/README.md, "Improper F2"), leading coefficient
+  // −1/b0.
   EXPECT_EQ(d.f2_polynomial.degree(), 3);
   EXPECT_NEAR(d.f2_polynomial.leading_coefficient(), -1.0 / 5.13e5, 1e-20);
   // F(∞) = 1: biproper with unit feedthrough.
   EXPECT_NEAR(d.f.frequency_response(1e9).real(), 1.0, 1e-6);
 }
 
-TEST(PrintedK, ClosedLoopIsUnstableAsInNotes1) {
+TEST(PrintedK, ClosedLoopIsUnstable) {
   const ContinuousDesign d = make_continuous_design(paper50());
   const PrintedKCheck check = check_printed_k(paper50(), d);
   ASSERT_TRUE(check.present);
   EXPECT_FALSE(check.stable);
   ASSERT_EQ(check.closed_loop_poles.size(), 8u);
-  // NOTES §1 (60-digit arithmetic): +0.1746 ± j314.80. Double precision with polished roots
-  // of a degree-8 polynomial spanning 1e29: the pair is simple and separated, so 1e-3 rad/s.
+  // The unstable pair +0.1746 ± j314.80 (tools/design/README.md, "Printed K"). Double precision
+  // with polished roots of a degree-8 polynomial spanning 1e29: the pair is simple and separated,
+  // so 1e-3 rad/s.
   EXPECT_NEAR(check.closed_loop_poles[0].real(), 0.1746, 1e-3);
   EXPECT_NEAR(std::abs(check.closed_loop_poles[0].imag()), 314.80, 5e-3);
   for (std::size_t i = 2; i < check.closed_loop_poles.size(); ++i) {

@@ -1,6 +1,6 @@
-// Plants, references and sample rates nobody tuned the tool for (issue 3): a stage with a 20 %
-// lower resonance, references 5-200 Hz, fs 10/20/50 kHz. The tool must either ship a design
-// that is verified, or refuse with one clear reason.
+// Plants, references and sample rates nobody tuned the tool for (tools/design/README.md,
+// "Acceptance bounds"): a stage with a 20 % lower resonance, references 5-200 Hz, fs 10/20/50 kHz.
+// The tool must either ship a design that is verified, or refuse with one clear reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +67,7 @@ TEST_P(DesignGrid, ShipsAVerifiedDesignOrRefusesWithAReason) {
     // acceptance flag: poles inside the circle, exact internal model, Lemma 2, both formats.
     EXPECT_TRUE(r.loop.stable);
     EXPECT_LT(r.loop.max_pole_radius, 1.0);
-    // Issue 3: no shipped loop keeps a mode slower than τ = 20 ms (−50 rad/s).
+    // No shipped loop keeps a mode slower than τ = 20 ms (−50 rad/s).
     EXPECT_LE(r.loop.slowest_time_constant_s, kMaxSlowestTimeConstantS);
     EXPECT_LE(r.loop.slowest_pole_real_rad_s, -50.0);
     EXPECT_LT(r.loop.s_at_reference, 1e-6);
@@ -104,7 +104,8 @@ std::string grid_text(double reference_hz) {
 }
 
 // A K whose slowest mode is slower than τ = 20 ms is refused with that reason: the paper-shape
-// stand-in (NOTES §7, a 50 Hz K) at 200 Hz keeps a mode at about −41 rad/s.
+// stand-in (tools/design/README.md, "Paper-shape stand-in", a 50 Hz K) at 200 Hz keeps a mode at
+// about −41 rad/s.
 TEST(DesignGridAnchor, TooSlowAModeIsRefusedWithTheReason) {
   DesignSpec spec = parse_design_text(grid_text(200.0), "grid.toml");
   spec.stabilizer.method = StabilizerMethod::kPaperShape;

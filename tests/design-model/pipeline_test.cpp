@@ -17,7 +17,8 @@ void expect_verified(const DesignResult& r) {
   // The shipped loop (double precision, ZOH plant, computation delay).
   EXPECT_TRUE(r.loop.stable);
   EXPECT_LT(r.loop.max_pole_radius, 1.0);
-  // Issue 3: slowest mode decays with τ ≤ 20 ms (the printed K's slow pair near ω0 is gone).
+  // Slowest mode decays with τ ≤ 20 ms (tools/design/README.md, "Acceptance bounds"; the printed
+  // K's slow pair near ω0 is gone).
   EXPECT_LE(r.loop.slowest_time_constant_s, 0.020);
   // Exact internal model: S vanishes at ω0 up to the rounding of e^{±jω0T}.
   EXPECT_LT(r.loop.s_at_reference, 1e-9);
@@ -40,9 +41,10 @@ void expect_verified(const DesignResult& r) {
   EXPECT_TRUE(std::isfinite(r.noise.dac_rms_v_per_lsb));
 }
 
-// Issue 3: the shipped paper-weight loop is at least as good as the loop the paper intended (the
-// printed K with its right-half-plane zero pair moved into the left half plane: ‖S‖∞ 2.07-2.17,
-// |S(j2ω0)| ≈ 0.111, |S(j3ω0)| ≈ 0.253), measured on the discrete loop with the delay.
+// The shipped paper-weight loop is at least as good as the loop the paper intended (the printed
+// K with its right-half-plane zero pair moved into the left half plane: |S(j2ω0)| ≈ 0.111,
+// |S(j3ω0)| ≈ 0.256), measured on the discrete loop with the delay (tools/design/README.md,
+// "Acceptance bounds").
 void expect_paper_loop_shape(const DesignResult& r) {
   EXPECT_LE(r.loop.max_sensitivity, 2.2);
   EXPECT_LE(r.loop.s_at_2f, 0.12);
@@ -69,8 +71,9 @@ TEST(Pipeline, Paper50HzShipsAVerifiedDesign) {
     EXPECT_FALSE(r.stabilizer.fallback_reason.empty());
     EXPECT_FALSE(r.rejected_hinf_reason.empty());
   }
-  // NOTES §7, an honest negative result: the paper weights ask for no robustness, and the
-  // paper-mode design does not hold the 0-200 g set (measured 110 g; 5 g grid steps).
+  // An honest negative result (tools/design/README.md, "Loop shape and robustness"): the paper
+  // weights ask for no robustness, and the paper-mode design does not hold the 0-200 g set
+  // (measured 110 g; 5 g grid steps).
   EXPECT_GE(r.robustness.max_stable_load_kg, 0.0);
   EXPECT_LT(r.robustness.max_stable_load_kg, 0.2);
   EXPECT_FALSE(r.robustness.certified);
@@ -152,7 +155,7 @@ void expect_robust(const DesignResult& r) {
 TEST(Pipeline, Robust50HzHoldsTheWholeSet) {
   const DesignResult r = design("paper-50hz-robust.toml");
   expect_robust(r);
-  // What it gives up at 50 Hz (issue 3's loop-shape bounds are for the paper-mode design):
+  // What it gives up at 50 Hz (the loop-shape bounds are for the paper-mode design):
   // the harmonics' sensitivity roughly doubles, bounded here so that a regression shows.
   EXPECT_GT(r.loop.s_at_3f, r.paper_mode_loop->s_at_3f);
   EXPECT_LT(r.loop.s_at_3f, 0.55);
@@ -163,7 +166,8 @@ TEST(Pipeline, Robust5HzHoldsTheWholeSet) {
 }
 
 // A robust-mode file never ships a loop that is not certified over its set: the paper-shape
-// stand-in (45 g, NOTES §7) is refused with the reason instead of shipped as a fallback.
+// stand-in (45 g, tools/design/README.md, "Paper-shape stand-in") is refused with the reason
+// instead of shipped as a fallback.
 TEST(Pipeline, RobustModeRefusesAnUncertifiedStabilizer) {
   DesignSpec spec =
       parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/paper-50hz-robust.toml");
@@ -179,11 +183,11 @@ TEST(Pipeline, RobustModeRefusesAnUncertifiedStabilizer) {
   }
 }
 
-// NOTES §7 in the discrete loop: the paper-shape stand-in keeps the printed K's loop shape.
-// The continuous figures are |S(2f)| = 0.111, |S(3f)| = 0.254 and a slowest mode of −51 rad/s;
-// the 20 kHz loop adds 1.5 samples of lag (4° at 150 Hz), which moves |S| there by about
-// |T|·4°·|S| ≈ 0.01, the tolerance used.
-TEST(Pipeline, PaperShapeFallbackReproducesNotes7) {
+// tools/design/README.md, "Paper-shape stand-in", in the discrete loop: the stand-in keeps the
+// printed K's loop shape. The continuous figures are |S(2f)| = 0.111, |S(3f)| = 0.254 and a slowest
+// mode of −51 rad/s; the 20 kHz loop adds 1.5 samples of lag (4° at 150 Hz), which moves |S| there
+// by about |T|·4°·|S| ≈ 0.01, the tolerance used.
+TEST(Pipeline, PaperShapeFallbackKeepsThePrintedLoopShape) {
   DesignSpec spec = parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/paper-50hz.toml");
   spec.stabilizer.method = StabilizerMethod::kPaperShape;
   spec.robustness.load_points = 9;
@@ -194,7 +198,7 @@ TEST(Pipeline, PaperShapeFallbackReproducesNotes7) {
   EXPECT_NEAR(r.loop.s_at_2f, 0.111, 0.01);
   EXPECT_NEAR(r.loop.s_at_3f, 0.254, 0.01);
   EXPECT_NEAR(r.loop.slowest_pole_real_rad_s, -51.0, 1.0);
-  // NOTES §7: this loop shape fails once the resonance drops by 10 % (+80 rad/s at 0.90).
+  // This loop shape fails once the resonance drops by a few per cent (0.96 on the design grid).
   EXPECT_GT(r.robustness.resonance_scale_min, 0.85);
   EXPECT_LT(r.robustness.max_stable_load_kg, 0.2);
   const nlohmann::json j = design_json(r);
@@ -202,7 +206,7 @@ TEST(Pipeline, PaperShapeFallbackReproducesNotes7) {
   EXPECT_TRUE(j["stabilizer"]["fallback"].get<bool>());
 }
 
-// Every key of issue 3's Interface is in design.json.
+// Every key of the interface the other tools read is in design.json.
 TEST(Pipeline, DesignJsonHasEveryInterfaceKey) {
   DesignSpec spec = parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/paper-50hz.toml");
   spec.robustness.load_points = 5;

@@ -1,5 +1,6 @@
 # Regenerates a checked-in controller header with `nanoservo design` and fails on any byte
-# difference (issue 3: generated code is deterministic, checked in, and diffed).
+# difference (generated code is deterministic,
+# checked in, and diffed: tools/design/README.md, "Acceptance bounds").
 #   -DNANOSERVO=<program> -DDESIGN=<file.toml> -DCHECKED_IN=<header> -DWORK=<scratch dir>
 # With -DUPDATE=ON it copies the regenerated header over the checked-in one instead.
 file(REMOVE_RECURSE "${WORK}")

@@ -1,7 +1,8 @@
 // The Q31 node-scaling rule (controller_realization.hpp): every internal node's full scale holds
 // a stated bound, the bounds are real worst cases (a sign-matched input drives the node to
 // its L1 bound without overflow), and the shipped paper tables take a full error-bound sample
-// without saturating (the 5 Hz table of session 1 saturated K on the first 20 nm error sample).
+// without saturating (a 5 Hz table scaled for the simulated peak only saturated K on the first 20
+// nm error sample).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -131,8 +132,8 @@ TEST(NodeScaling, SignMatchedWorstCaseInputReachesTheBoundWithoutOverflow) {
   }
 }
 
-// Defect 1 of session 2: the shipped 5 Hz Q31 table saturated K's third section on the first
-// tracking sample (e = 20 nm). Now a whole error-bound sample (2 µm) followed by a few more
+// A 5 Hz Q31 table scaled for the simulated peak only saturated K's third section on the first
+// tracking sample (e = 20 nm). A whole error-bound sample (2 µm) followed by a few more
 // passes every node of K and the internal model without a clamp, in both shipped designs.
 // Mode none: the impulse drives u below σ1 by several volts, an excess beyond the θ filters'
 // stated 1 V (they are checked on their own above).

@@ -1,9 +1,10 @@
 #pragma once
 // A complete discrete loop for the realize tests, built from the paper's data without the model
 // pipeline: the identified plant (33) under ZOH, the internal model at f0 (exact on the unit
-// circle), the paper-shape stabilizer of NOTES §7 (printed K with its right-half-plane zero pair
-// moved to −50 ± j314.8 rad/s) by prewarped Tustin, θ̃1 (37) with α = 1/(200π), β = 1/(400π),
-// γ = 3.78 under ZOH, θ1 = θ̃1 Λ_d/A_d and θ2 = G_m (1 + θ̃1) in z (NOTES §3).
+// circle), the paper-shape stabilizer (tools/design/README.md, "Paper-shape stand-in"; printed K
+// with its right-half-plane zero pair moved to −50 ± j314.8 rad/s) by prewarped Tustin, θ̃1 (37)
+// with α = 1/(200π), β = 1/(400π), γ = 3.78 under ZOH, θ1 = θ̃1 Λ_d/A_d and θ2 = G_m (1 + θ̃1) in z
+// (tools/design/README.md, "Discrete realization").
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -103,7 +104,7 @@ inline PaperLoop paper_loop(double f0_hz, double fs_hz, double sigma2_v = 10.0,
   im.zeros = gd.poles;
   im.poles = {std::polar(1.0, w0 * t), std::polar(1.0, -w0 * t), C(0.0, 0.0)};
 
-  // Paper-shape K (NOTES §7). Printed K in s, then the RHP zero pair mirrored to −50.
+  // Paper-shape K. Printed K in s, then the RHP zero pair mirrored to −50.
   const lti::Polynomial knum =
       lti::Polynomial::from_descending({2.47e7, 5.04e10, 1.31e15, 1.70e18, 1.29e20, 1.68e23});
   const lti::Polynomial kden =

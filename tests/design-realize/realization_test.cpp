@@ -164,7 +164,7 @@ namespace nanoservo::design::realize {
 namespace {
 
 TEST(RealizeController, SaturatingReferenceKeepsTheKernelsInRange) {
-  // σ2 = 6.75 V is below the ≈ 6.86 V the 100 µm peak needs (NOTES §8): the actuator saturates
+  // σ2 = 6.75 V is below the ≈ 6.86 V the 100 µm peak needs: the actuator saturates
   // every period and θ1, θ2 run. The Q31 node scales still hold (no kernel saturation) and both
   // formats track like the double-precision loop: the quantized tables change the tracking error
   // by far less than 1 % of its 1.35 µm (rounding noise is ~1e-5 µm here).

@@ -1,4 +1,4 @@
-// SOS pairing invariants (issue 3: "SOS pairing invariants").
+// SOS pairing invariants (tools/design/README.md, "Acceptance bounds").
 #include <gtest/gtest.h>
 
 #include <algorithm>

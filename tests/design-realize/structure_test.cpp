@@ -1,4 +1,5 @@
-// Structure choice after quantization (NOTES §4): near-DC poles, the internal model.
+// Structure choice after quantization (tools/design/README.md, "Word length"): near-DC poles, the
+// internal model.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,7 +26,7 @@ TEST(RealizeStructure, NearDcPairIsNeverOneBiquad) {
   for (SectionKind k : candidate_structures(s)) EXPECT_NE(k, SectionKind::kBiquad);
   for (Format f : {Format::kF32, Format::kQ31}) {
     EXPECT_EQ(choose_structure(s, f, {}).kind, SectionKind::kDelta2) << format_name(f);
-    // The measurement agrees with the rule: as a biquad the pair is lost (NOTES §4).
+    // The measurement agrees with the rule: as a biquad the pair is lost.
     const SectionChoice biquad = evaluate_structure(s, SectionKind::kBiquad, f, {});
     EXPECT_GT(biquad.pole_error, 1e-2) << format_name(f);
   }
@@ -52,7 +53,7 @@ TEST(RealizeStructure, DeltaSectionsHoldPolesAtOneMinus5e7) {
               f == Format::kF32 ? SectionKind::kDelta1 : SectionKind::kDelta1);
   }
   // A first-order direct form keeps 1 − p only to the absolute resolution of a1 near −1:
-  // float32 2^-24 absolute → ~6 % of 5e-7 (NOTES §4: "about 5 %"), Q31 2^-31 → ~0.05 %.
+  // float32 2^-24 absolute → ~6 % of 5e-7, Q31 2^-31 → ~0.05 %.
   const SectionChoice df_f32 = evaluate_structure(first, SectionKind::kBiquad, Format::kF32, {});
   EXPECT_GT(df_f32.pole_error, 1e-2);
   const SectionChoice df_q31 = evaluate_structure(first, SectionKind::kBiquad, Format::kQ31, {});
@@ -91,15 +92,15 @@ TEST(RealizeStructure, InternalModelFrequencyWithinTargets) {
     // evaluation (1e-15 relative).
     EXPECT_LE(std::abs(e32), f0 * (0.5 * kF32Unit + 1e-14)) << f0;
     EXPECT_LE(std::abs(e31), f0 * (0.5 * kQ31Unit + 1e-14)) << f0;
-    EXPECT_LE(std::abs(e32), 1e-3);  // issue 3 target, f32: 1 mHz
-    EXPECT_LE(std::abs(e31), 1e-4);  // issue 3 target, Q31: 0.1 mHz
+    EXPECT_LE(std::abs(e32), 1e-3);  // target, f32: 1 mHz
+    EXPECT_LE(std::abs(e31), 1e-4);  // target, Q31: 0.1 mHz
     std::printf("IM %g Hz at 20 kHz: f32 error %.3e mHz, q31 error %.3e mHz\n", f0, e32 * 1e3,
                 e31 * 1e3);
   }
 }
 
 TEST(RealizeStructure, InternalModelAsBiquadWouldMissTheTarget) {
-  // NOTES §4: a float32 biquad with a2 = 1, a1 = −2cos ω0T realizes 50.0029 Hz.
+  // A float32 biquad with a2 = 1, a1 = −2cos ω0T realizes 50.0029 Hz.
   SectionPlan s;
   const double theta = 2.0 * std::numbers::pi * 50.0 / 2e4;
   s.poles = {std::polar(1.0, theta), std::polar(1.0, -theta)};

@@ -189,10 +189,10 @@ void print(const char* what, const IdentityResult& r) {
 // Long-double shadows and propagation: 2^-64 per operation through ||G_A||_1 over 1 s
 // (~1e6 for the undamped internal model) on signals of ~10: ~1e-12; 1e-9 µm leaves margin.
 constexpr long double kUnexplainedToleranceUm = 1e-9L;
-// The encoder resolves 1.2 nm (NOTES §8). The Q31 residual stays below it over 1 s; the float32
-// one need not: G_A's undamped internal-model poles integrate θ1's float rounding (2^-24 of
-// volts) without bound in this open-loop identity, which the stable closed loop never sees. The
-// float32 residual is reported, and it is fully explained by rounding.
+// The encoder resolves 1.2 nm (tools/design/README.md, "Encoder"). The Q31 residual stays below it
+// over 1 s; the float32 one need not: G_A's undamped internal-model poles integrate θ1's float
+// rounding (2^-24 of volts) without bound in this open-loop identity, which the stable closed loop
+// never sees. The float32 residual is reported, and it is fully explained by rounding.
 constexpr long double kEncoderResolutionUm = 1.2e-3L;
 
 template <class Format>

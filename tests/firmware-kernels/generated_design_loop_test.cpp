@@ -172,7 +172,8 @@ TEST(GeneratedDesignLoop, Paper50HzLemma2WhileSaturated) {
       f32_nm, saturated_f32, q31_nm, saturated_q31);
   EXPECT_GT(saturated_f32, 100U);  // saturation really is active
   EXPECT_GT(saturated_q31, 100U);
-  // The 1.2 nm encoder step is what the loop can resolve at all (NOTES §8).
+  // The 1.2 nm encoder step is what the loop can resolve at all (tools/design/README.md,
+  // "Encoder").
   EXPECT_LE(q31_nm, 1.2);
   EXPECT_LE(f32_nm, 1.2);
 }

@@ -1,6 +1,6 @@
-// The 50 Hz internal model as a kDelta2 section keeps its frequency (NOTES §4): measured from
-// the free recursion of the kernels over 10^6 samples (2500 periods), against the frequency
-// its quantized coefficients realize and the quantization bound.
+// The 50 Hz internal model as a kDelta2 section keeps its frequency (tools/design/README.md, "Word
+// length"): measured from the free recursion of the kernels over 10^6 samples (2500 periods),
+// against the frequency its quantized coefficients realize and the quantization bound.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,7 +99,7 @@ TEST(InternalModel, Q31DeltaKeepsFiftyHertz) {
 }
 
 // The same resonator as a float32 direct-form biquad (a1 = -2cos ω0T rounded, a2 = 1) is off
-// by ~3 mHz (NOTES §4): the error the δ form removes.
+// by ~3 mHz: the error the δ form removes.
 TEST(InternalModel, Float32BiquadMissesFiftyHertz) {
   const double a1 = -2 * std::cos(2 * kPi * kF0 / kFs);
   SectionF32 q;

@@ -32,7 +32,8 @@ SectionDouble resonant_biquad() {
           {w * w / n, 2 * w * w / n, w * w / n, 2 * (w * w - 1) / n, (1 - w / q + w * w) / n}};
 }
 
-// One real pole at z = 1 - 5e-7 with unit DC gain (W1's double pole region, NOTES §4).
+// One real pole at z = 1 - 5e-7 with unit DC gain (W1's double pole region,
+// tools/design/README.md, "Word length").
 SectionDouble slow_pole() {
   return {SectionKind::kDelta1, {0.0, 5e-7, 5e-7, 0.0, 0.0}};
 }
@@ -232,9 +233,9 @@ TEST(SlowPole, StepResponseStaysAccurate) {
   EXPECT_NEAR(static_cast<double>(mf.max_output), 0.5 * (1 - std::exp(-0.5)), 1e-3);
 }
 
-// Pairing W1's poles 1 - 2.5e-7 and 1 - 5e-7 in one direct-form biquad (NOTES §4): float32
-// a1, a2 put a root outside the unit circle, Q31 with postShift 1 makes it an integrator.
-// This is why those poles must be δ sections.
+// Pairing W1's poles 1 - 2.5e-7 and 1 - 5e-7 in one direct-form biquad (tools/design/README.md,
+// "Word length"): float32 a1, a2 put a root outside the unit circle, Q31 with postShift 1 makes it
+// an integrator. This is why those poles must be δ sections.
 TEST(SlowPole, DirectFormBiquadPairFails) {
   const long double p1 = 1 - 2.5e-7L, p2 = 1 - 5e-7L;
   const SectionDouble d{

@@ -19,16 +19,15 @@ add_executable(sim_tests
   depth_sweep_test.cpp
   outputs_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
-# Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
-# the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
-# turn red the day a target is met (then drop them from this list). Measured figures and reasons
-# are in the issue notes: table1-5hz Q31 e_m 17.8 nm vs f32 26.0 nm (a max statistic set at
-# the reference minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise
-# seeds 1-8 f32 gives 13.1-29.6 nm and Q31 15.6-29.3 nm, medians over 64 seeds 19.45 and
-# 19.35 nm, sim/README.md), and without
-# antiwindup the table2 loop settles into a bounded orbit
-# instead of diverging (Fig. 17 not reproduced). The 5 Hz Q31 accumulator-saturation fault at
-# t = 10 ms is fixed (realize).
+# Known shortfalls against the tracking targets with the shipped designs
+# (tools/design/README.md, "Acceptance bounds"). The tests keep the bounds unchanged; they are
+# registered with WILL_FAIL so CI stays usable, and they turn red the day a target is met (then
+# drop them from this list). Measured figures and reasons are in sim/README.md, "Known
+# shortfalls": table1-5hz Q31 e_m 17.8 nm vs f32 26.0 nm (a max statistic set at the reference
+# minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise seeds 1-8 f32 gives
+# 13.1-29.6 nm and Q31 15.6-29.3 nm, medians over 64 seeds 19.46 and 19.35 nm), and without
+# antiwindup the table2 loop settles into a bounded orbit instead of diverging (Fig. 17 not
+# reproduced).
 set(sim_known_shortfalls
   TrackingTargets.TableOneAt5HzQ31MatchesF32
   TrackingTargets.TableTwoWithoutAntiwindupDiverges)

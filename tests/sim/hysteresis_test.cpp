@@ -1,5 +1,6 @@
 // Open-loop hysteresis of the stage presets, measured through the simulated plant with a
-// quasi-static 1 Hz full-stroke drive (issue 5: paper 6 % +- 0.5 %, stress 12 % +- 1 %).
+// quasi-static 1 Hz full-stroke drive (paper 6 % +- 0.5 %, stress 12 % +- 1 %;
+// tools/design/README.md, "Acceptance bounds").
 #include <gtest/gtest.h>
 
 #include <algorithm>

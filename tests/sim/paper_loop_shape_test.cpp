@@ -1,8 +1,9 @@
 // Fig. 17 and Table I with the paper's loop shape (sim/README.md, "Fig. 17"): the generated
 // paper_50hz_paper_shape controller (tools/designs/paper-50hz-paper-shape.toml: the printed K
-// with its right-half-plane zero pair moved to -50 +- j314.8 rad/s, NOTES §7) on the unchanged
-// scenarios, beside the shipped paper_50hz. With the one-sample delay its discrete loop has a
-// 6.3 dB gain margin and |S|max 3.5, against 9.7 dB and 1.74 for the shipped design.
+// with its right-half-plane zero pair moved to -50 +- j314.8 rad/s, tools/design/README.md,
+// "Paper-shape stand-in") on the unchanged scenarios, beside the shipped paper_50hz. With the
+// one-sample delay its discrete loop has a 6.3 dB gain margin and |S|max 3.5, against 9.7 dB
+// and 1.74 for the shipped design.
 //
 // The question was whether the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges
 // (no divergence at sigma2 = 6.75 V) is a property of the shipped design's larger margin. It is
@@ -28,7 +29,7 @@ namespace {
 constexpr const char* kPaperShape = "paper_50hz_paper_shape";
 constexpr const char* kShipped = "paper_50hz";
 
-// Issue 5's divergence limit (|e| > 20 um after t0); an orbit well inside it is bounded.
+// The divergence limit (|e| > 20 um after t0); an orbit well inside it is bounded.
 constexpr double kDivergenceLimitNm = 20000.0;
 
 bool have_controllers() {
@@ -104,8 +105,8 @@ TEST(PaperLoopShape, DivergesAtAShallowerSaturationThanTheShippedLoop) {
   EXPECT_LT(robust.e_m_nm, 0.5 * kDivergenceLimitNm);
 }
 
-// NOTES §8: with the one-sample delay the paper's loop shape misses issue 5's Table I L2 bound
-// (reference loop 444 nm / 166 nm), which is why the project ships a better K. Measured here
+// With the one-sample delay the paper's loop shape misses Table I's L2 bound, which is why the
+// project ships a better K (tools/design/README.md, "Computation delay"). Measured here
 // 451.2 / 175.7 nm (f32) and 450.9 / 175.4 nm (Q31): L2 10 % beyond its 160 nm bound. e_m sits
 // on its 450 nm bound (0.2 % beyond), inside what the noise seed moves it, so only L2 is
 // asserted. The shipped design meets both (TrackingTargets).

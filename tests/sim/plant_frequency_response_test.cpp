@@ -65,7 +65,7 @@ Complex simulated_response(int sub_steps, double omega) {
 }
 
 TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
-  // Issue 5: within 0.05 dB and 0.5 degrees up to 5 kHz.
+  // Within 0.05 dB and 0.5 degrees up to 5 kHz.
   constexpr double kMaxDb = 0.05;
   constexpr double kMaxDeg = 0.5;
   double worst_db = 0.0, worst_deg = 0.0;

@@ -1,4 +1,4 @@
-// Issue 5's "Q31 within 10 % (or 1 nm) of float32" rule as report.md applies it, and the
+// The "Q31 within 10 % (or 1 nm) of float32" rule as report.md applies it, and the
 // metrics.json keys its evidence rests on (where e_m was reached, the window samples clipped at
 // σ1 and σ2): against the trace of the same run, sample by sample.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The report's Fig. 14 / Fig. 19 sections (issue 5): the linear robustness certificate computed
+// The report's Fig. 14 / Fig. 19 sections: the linear robustness certificate computed
 // from the shipped controllers' realized coefficients must agree with the design tool's grid
 // (design.json robustness figures), it must predict the simulation (case by case on the
 // `linear` stage; on the hysteretic `paper` stage for the cases unstable at every frozen

@@ -49,7 +49,7 @@
 namespace nanoservo::sim {
 namespace {
 
-// Issue 5's divergence limit (|e| > 20 um after t0).
+// The divergence limit (|e| > 20 um after t0).
 constexpr double kDivergenceLimitNm = 20000.0;
 
 // The supervisor's encoder-jump limit as a stage speed, from its defaults (1.2 nm counts, the
@@ -156,7 +156,7 @@ TEST(SaturationEvent, WithoutAntiwindupAFastStartUpTripsTheEncoderJumpLimitWhere
     const Metrics gentle = run_event(aw, {}).metrics;
     EXPECT_FALSE(fast.diverged) << fast.divergence;
     EXPECT_TRUE(fast.fault.empty()) << fast.fault;
-    EXPECT_LE(fast.e_m_nm, 1600.0);  // Table II bounds (issue 5)
+    EXPECT_LE(fast.e_m_nm, 1600.0);  // Table II bounds
     EXPECT_LE(fast.l2_nm, 400.0);
     if (aw == "robust") {
       EXPECT_LE(fast.sat_u_m_v, 0.08);

@@ -22,7 +22,7 @@ TEST(Scenario, BuiltinsParseAndAreComplete) {
   }
 }
 
-TEST(Scenario, TableTwoIsTheIssuesSaturationCase) {
+TEST(Scenario, TableTwoIsTheSaturationCase) {
   const Scenario s = load_scenario("table2-saturation");
   EXPECT_DOUBLE_EQ(s.actuator.sigma2_v, 6.75);
   EXPECT_DOUBLE_EQ(s.actuator.sigma1_v, 0.0);

@@ -38,7 +38,8 @@ TEST(StagePhysics, LoadLowersResonanceKeepsStaticGain) {
   EXPECT_NEAR(loaded.b0 / loaded.a0, nominal.b0 / nominal.a0, 1e-18);
   const double wn2_ratio = (loaded.a0 / kIdentifiedPhysics.electrical_pole_rad_s) /
                            (nominal.a0 / kIdentifiedPhysics.electrical_pole_rad_s);
-  // NOTES §7: 200 g on ~0.5 kg is a resonance scale of about 0.84.
+  // 200 g on ~0.5 kg is a resonance scale of about 0.84 (tools/design/README.md, "Loop shape and
+  // robustness").
   EXPECT_NEAR(std::sqrt(wn2_ratio), 0.844, 0.001);
 }
 

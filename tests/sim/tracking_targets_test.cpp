@@ -1,7 +1,6 @@
-// Issue 5's tracking targets on the built-in scenarios with the generated controllers, in
-// float32 and Q31. The bounds are the issue's (from a double-precision reference loop with the
-// paper's loop shape), never adjusted to what the runs give. Each run is one 2 s scenario
-// (1 s window); the figures go to the test log.
+// The tracking targets on the built-in scenarios with the generated controllers, in float32 and
+// Q31. The bounds are the project's (tools/design/README.md, "Acceptance bounds"), never adjusted
+// to what the runs give. Each run is one 2 s scenario (1 s window); the figures go to the test log.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -75,7 +74,7 @@ std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
   if (!var##_opt) GTEST_SKIP() << "no generated controller in firmware/generated yet"; \
   const Outcome& var = *var##_opt
 
-// Issue 5: Q31 within 10 % (or 1 nm) of float32.
+// Q31 within 10 % (or 1 nm) of float32.
 void expect_q31_close(const Outcome& o) {
   EXPECT_LE(std::abs(o.q31.e_m_nm - o.f32.e_m_nm), std::max(1.0, 0.1 * o.f32.e_m_nm));
   EXPECT_LE(std::abs(o.q31.l2_nm - o.f32.l2_nm), std::max(1.0, 0.1 * o.f32.l2_nm));
@@ -111,8 +110,8 @@ Scenario with_encoder(const std::string& name) {
   return s;
 }
 
-// The reference loop's 0.5 nm (NOTES §8, 50 Hz, hysteresis off) was computed with this
-// encoder; at 50 Hz the target holds with it too.
+// The 1.2 nm encoder instead of the scenario's ideal sensor (tools/design/README.md, "Encoder"): at
+// 50 Hz the target holds with it too.
 TEST(TrackingTargets, Fig12At50HzWithTheEncoder) {
   RUN_OR_SKIP(o, with_encoder("fig12-50hz"), "robust");
   expect_tracks(o.f32, 5.0, 0.0, "f32");
@@ -179,8 +178,9 @@ TEST(TrackingTargets, TableOneAt5HzRobust) {
   expect_tracks(o.q31, 60.0, 30.0, "q31");
 }
 
-// Issue 5's Q31-within-10 %-of-f32 rule for table1-5hz on its own, so the targets above guard
-// the Q31 table (it latched a saturation fault at t = 10 ms until session 2) while this stays
+// The Q31-within-10 %-of-f32 rule for table1-5hz on its own, so the targets above guard the
+// Q31 table (a Q31 table scaled for the simulated peak only latched a saturation fault at
+// t = 10 ms) while this stays
 // a known shortfall. e_m here is the largest of five reference minima, where the encoder-driven
 // DAC noise clips at σ1 = 0 V (the mechanism Fig12At5HzWithTheEncoder* asserts); which minimum
 // gets the worst clip pattern differs between the formats. On the (31) stage seed 1 gives f32
@@ -197,7 +197,7 @@ TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32) {
 // lowered by 10, 20 and 30 pm (a few float32 ulps at 50 µm; 100 times below the encoder count,
 // so physically the same run; the stroke check forbids raising it). A change that small moves
 // the 1.2 nm encoder's count edges, hence which reference minimum clips worst. Asserted: the
-// largest e_m of the four runs exceeds the smallest by more than issue 5's 10 %, so a single
+// largest e_m of the four runs exceeds the smallest by more than the rule's 10 %, so a single
 // run cannot decide the Q31-vs-f32 rule either way; L2 stays within the rule's 1 nm.
 TEST(TrackingTargets, TableOneAt5HzEmMovesMoreThanTenPercentUnderPicometreReferenceChanges) {
   double e_min = 1e300;
@@ -219,7 +219,7 @@ TEST(TrackingTargets, TableOneAt5HzEmMovesMoreThanTenPercentUnderPicometreRefere
   EXPECT_LE(l2_max - l2_min, 1.0);
 }
 
-// Issue 5's rule applied to the statistic a single run samples: table1-5hz over 64 noise seeds
+// The rule applied to the statistic a single run samples: table1-5hz over 64 noise seeds
 // (the same seed in both formats). With per-run e_m spreading about 23 % on the (31) stage
 // (standard deviation over seeds; 17 % on the stage before it), the medians of 64 runs carry a
 // standard error of about 1.25 * 23 % / 8 = 3.6 % each, so their difference resolves the 10 %
@@ -266,7 +266,7 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
     expect_tracks(m, 1600.0, 400.0, numeric);
     EXPECT_LE(m.sat_u_m_v, 0.08) << numeric;
     EXPECT_FALSE(w.diverged) << numeric;
-    // Issue 5: robust must not be worse than W-P by more than 10 % on any index.
+    // Robust must not be worse than W-P by more than 10 % on any index.
     EXPECT_LE(m.e_m_nm, 1.1 * w.e_m_nm) << numeric;
     EXPECT_LE(m.l2_nm, 1.1 * w.l2_nm) << numeric;
     EXPECT_LE(m.sat_u_m_v, 1.1 * w.sat_u_m_v + 1e-4) << numeric;  // 0.1 mV: ~10 DAC LSB
@@ -290,7 +290,7 @@ TEST(TrackingTargets, Fig19RobustDesignHoldsTableTwoBoundsUpTo200g) {
   }
 }
 
-// Issue 5's Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in
+// The Q31-within-10 %-of-f32 rule on the scenarios the tests above do not compare: W-P in
 // table2-saturation, and the perturbed stages of Figs. 14 and 19 where the loop still holds
 // its bounds (the nominal cases of both sweeps are table2-saturation itself). Loads of 125 g and
 // more make the linear loop unstable (design.json max_stable_load_g 110; the report's

@@ -1,6 +1,7 @@
 // Checks one claim on a bench.json written by `nanoservo bench` (see CMakeLists.txt). Every
 // value checked was measured in that run; nothing here is a stored number except the limits the
-// project sets (issue 6: <= 400 instructions, not above the plain df2T cascade).
+// project sets (<= 400 instructions, not above the plain df2T cascade;
+// tools/design/README.md, "Acceptance bounds").
 #include <cmath>
 #include <cstdio>
 #include <fstream>

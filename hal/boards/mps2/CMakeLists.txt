@@ -35,7 +35,8 @@ endfunction()
 add_subdirectory(tests)
 
 # Timing-benchmark image: `nanoservo bench` counts its instructions under QEMU. Compiled with
-# -O2 like the CMSIS-DSP reference figures (NOTES §8), whatever the build type.
+# -O2 whatever the build type, so that its counts compare with the plain cascades it measures
+# beside the step (tools/design/README.md, "MCU cost").
 nanoservo_add_mps2_image(nanoservo_bench_${NANOSERVO_MCU} SOURCES bench/bench_main.cpp)
 target_include_directories(nanoservo_bench_${NANOSERVO_MCU} PRIVATE bench)
 target_compile_options(nanoservo_bench_${NANOSERVO_MCU} PRIVATE -O2)

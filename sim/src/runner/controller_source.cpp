@@ -7,7 +7,7 @@
 #include "nanoservo/blob/describe_blob_error.hpp"
 #include "scenario.hpp"
 
-// The generated controllers (issue 3, codegen.hpp): nanoservo::generated::<name>::kControllerF32
+// The generated controllers (codegen.hpp): nanoservo::generated::<name>::kControllerF32
 // and kControllerQ31, checked in under firmware/generated. Until a design is generated the
 // program still builds, and asks for --controller instead.
 #if __has_include("nanoservo/generated/paper_50hz.hpp")

@@ -80,7 +80,8 @@ std::string ordering_paragraph(const std::map<Key, Entry>& runs, const std::stri
   out +=
       " Why the two stay close: both compensators use the nominal stage model, and then W-P "
       "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
-      "differs from the model (NOTES §8). In Table II that difference is the Bouc-Wen "
+      "differs from the model (tools/design/README.md, \"Antiwindup\"). In Table II that "
+      "difference is the Bouc-Wen "
       "hysteresis alone; the parameter and load sweeps below widen it.";
   return out;
 }
@@ -175,8 +176,9 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   std::vector<Job> jobs;
   for (const std::string& name : builtin_scenario_names()) {
     const Scenario s = load_scenario(name);
-    // Issue 5: the Fig. 12 and Table I/II scenarios also on the stress stage (12 % hysteresis;
-    // for Fig. 12 that adds the hysteresis its simulation leaves out).
+    // The Fig. 12 and Table I/II scenarios also on the stress stage (12 % hysteresis;
+    // tools/design/README.md, "Acceptance bounds"; for Fig. 12 that adds the hysteresis its
+    // simulation leaves out).
     std::vector<std::string> stages = {s.stage.preset};
     if ((s.stage.preset == "paper" || s.stage.preset == "linear") && s.cases.empty()) {
       stages.push_back("stress");
@@ -226,7 +228,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   std::map<Key, Entry> runs;
   nlohmann::json all = nlohmann::json::array();
   double simulated = 0.0, wall = 0.0;
-  double untraced_samples = 0.0, untraced_wall = 0.0;  // issue 5's throughput: trace writing off
+  // The throughput bound is for trace writing off.
+  double untraced_samples = 0.0, untraced_wall = 0.0;
   std::size_t done = 0;
   for (const Job& job : jobs) {
     const ControllerSet controllers =
@@ -505,7 +508,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
     md << "The runs without a trace (" << fixed(untraced_samples, 0)
        << " samples): " << fixed(untraced_wall * 1e9 / untraced_samples, 1)
        << " ns per simulated sample of wall time, loop bookkeeping and metrics included "
-          "(issue 5: ≤ 100 ns; Google Benchmark figures: tools/bench/sim).\n";
+          "(bound ≤ 100 ns, tools/design/README.md, \"Acceptance bounds\"; Google Benchmark "
+          "figures: tools/bench/sim).\n";
   }
   std::ofstream(dir / "report.md") << md.str();
   return md.str();

@@ -19,7 +19,8 @@ const std::string kScenario = "table2-saturation";
 // leaves the position range below 6.48 V on the (31) stage, sim/README.md "Fig. 17").
 constexpr int kGridFirstCentivolt = 645;
 constexpr int kGridLastCentivolt = 685;  // 6.85 V, above the crest demand (~6.83 V)
-// Issue 5's divergence limit (run.cpp: |e| > 20 µm after t0).
+// The divergence limit (run.cpp: |e| > 20 µm after t0; tools/design/README.md, "Acceptance
+// bounds").
 constexpr double kDivergenceLimitNm = 20000.0;
 
 std::string volts(double v) {
@@ -358,7 +359,7 @@ DepthSweep run_depth_sweep(const DepthRunObserver& observer) {
   sweep.grid = depth_grid(base.actuator.sigma2_v);
   {
     Scenario unsaturated = base;
-    unsaturated.actuator.sigma2_v = ActuatorSpec{}.sigma2_v;  // 10 V, the DAC's top (issue 5)
+    unsaturated.actuator.sigma2_v = ActuatorSpec{}.sigma2_v;  // 10 V, the DAC's top
     RunRequest request;
     request.keep_trace = false;
     sweep.crest_demand_v =

@@ -1,11 +1,13 @@
 #pragma once
-// report.md's "Fig. 17: saturation-depth sweep" (issue 5: `none` must reproduce Fig. 17, diverge
-// or oscillate without bound). table2-saturation runs again with σ2 over a grid around the
-// scenario's 6.75 V, each antiwindup mode in f32 and Q31 with the scenario's controller, and
-// `none` f32 once more with the supervisor's encoder-jump and travel limits out of reach and the
-// run going on past |e| > 20 µm. The section shows, from those runs, how deep the saturation
-// must be before each mode fails, and whether what stops `none` there is an unbounded
-// oscillation or the supervisor stopping a bounded windup orbit (sim/README.md, "Fig. 17").
+// report.md's "Fig. 17: saturation-depth sweep" (the scenario's target: without antiwindup the loop
+// must diverge or oscillate without bound, as in Fig. 17; tools/design/README.md, "Acceptance
+// bounds").
+// table2-saturation runs again with σ2 over a grid around the scenario's 6.75 V, each antiwindup
+// mode in f32 and Q31 with the scenario's controller, and `none` f32 once more with the
+// supervisor's encoder-jump and travel limits out of reach and the run going on past |e| > 20 µm.
+// The section shows, from those runs, how deep the saturation must be before each mode fails, and
+// whether what stops `none` there is an unbounded oscillation or the supervisor stopping a bounded
+// windup orbit (sim/README.md, "Fig. 17").
 #include <filesystem>
 #include <functional>
 #include <string>

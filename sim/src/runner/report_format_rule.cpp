@@ -163,7 +163,7 @@ std::vector<FormatPair> format_pairs(const RunTable& runs) {
 std::string format_rule_markdown(const RunTable& runs) {
   const std::vector<FormatPair> pairs = format_pairs(runs);
   std::ostringstream md;
-  md << "\n## Q31 against float32 (issue 5: within 10 % or 1 nm)\n\n"
+  md << "\n## Q31 against float32 (within 10 % or 1 nm)\n\n"
      << "Every scenario, case, antiwindup mode and stage that ran in both formats. An index meets "
         "the rule when |q31 − f32| ≤ max(0.10 |f32|, 1 nm); Δ is (q31 − f32) / |f32|. A pair in "
         "which either run diverged or faulted is not comparable.\n\n"

@@ -1,8 +1,9 @@
 #pragma once
-// Issue 5's rule for the fixed-point build, "the Q31 figures must be within 10 % (or 1 nm) of
-// the float32 ones", applied to e_m and L2[e] of every (scenario, case, antiwindup mode, stage)
-// that `nanoservo sim --all` runs in both formats, and the report section that shows it with
-// the evidence of each miss (where e_m sits, how many window samples clipped).
+// The rule for the fixed-point build (tools/design/README.md, "Acceptance bounds"), "the Q31
+// figures must be within 10 % (or 1 nm) of the float32 ones", applied to e_m and L2[e] of every
+// (scenario, case, antiwindup mode, stage) that `nanoservo sim --all` runs in both formats, and the
+// report section that shows it with the evidence of each miss (where e_m sits, how many window
+// samples clipped).
 #include <string>
 #include <vector>
 

@@ -1,9 +1,9 @@
 #pragma once
-// The linear robustness certificate next to the simulated sweeps (issue 5): is the LINEAR
-// discrete closed loop of Fig. 3 with ũ = 0 stable for a perturbed stage? That loop is the
-// shipped controller's realized K and internal model A_d/Λ_d (the dequantized f32 or Q31
-// sections, as the firmware runs them), the one-sample computation delay and the ZOH of the
-// perturbed stage (stage_physics.hpp: load and resonance/damping variation), with no
+// The linear robustness certificate next to the simulated sweeps (tools/design/README.md, "Loop
+// shape and robustness"): is the LINEAR discrete closed loop of Fig. 3 with ũ = 0 stable for a
+// perturbed stage? That loop is the shipped controller's realized K and internal model A_d/Λ_d (the
+// dequantized f32 or Q31 sections, as the firmware runs them), the one-sample computation delay and
+// the ZOH of the perturbed stage (stage_physics.hpp: load and resonance/damping variation), with no
 // saturation and no hysteresis. With ũ = 0 the antiwindup paths θ1, θ2 carry nothing, so the
 // answer is the same for every antiwindup mode: where this loop is unstable, no antiwindup
 // scheme can hold the bounds. The math is the design library's (realize's δ-form sections and

@@ -66,7 +66,8 @@ std::string paper_loop_shape_markdown(const RunTable& runs, const std::string& o
   md << "\n## Fig. 17 beside the paper's loop shape\n\n"
      << "table2-saturation and table1-50hz again, with the generated `" << kPaperLoopShapeController
      << "` controller (tools/designs/paper-50hz-paper-shape.toml: the printed K with its "
-        "right-half-plane zero pair moved to −50 ± j314.8 rad/s, NOTES §7; a comparison, never "
+        "right-half-plane zero pair moved to −50 ± j314.8 rad/s, tools/design/README.md, "
+        "\"Paper-shape stand-in\"; a comparison, never "
         "shipped), beside the report's controller ("
      << own_controller << "). Paper stage, no interference.\n\n"
      << "| run | index | report's controller f32 | report's controller q31 | paper loop shape "
@@ -91,14 +92,15 @@ std::string paper_loop_shape_markdown(const RunTable& runs, const std::string& o
   md << "\n**Without antiwindup at σ2 = " << fixed(load_scenario(kTable2).actuator.sigma2_v, 2)
      << " V (f32).** The report's controller " << outcome(own) << "; the paper's loop shape "
      << outcome(paper) << "." << conclusion(own, paper) << "\n\n"
-     << "Issue 5's targets with the paper's loop shape (f32 / q31): table2-saturation robust "
+     << "The scenarios' targets with the paper's loop shape (f32 / q31): table2-saturation robust "
      << checks_text(runs, {kTable2, kPaperLoopShapeLabel, "robust", "f32", "paper"}) << " / "
      << checks_text(runs, {kTable2, kPaperLoopShapeLabel, "robust", "q31", "paper"})
      << "; table1-50hz robust "
      << checks_text(runs, {kTable1, kPaperLoopShapeLabel, "robust", "f32", "paper"}) << " / "
      << checks_text(runs, {kTable1, kPaperLoopShapeLabel, "robust", "q31", "paper"})
-     << " (NOTES §8 expects this loop shape to miss Table I's L2 bound with the one-sample "
-        "delay: the reason the project ships a better K).\n";
+     << " (with the one-sample delay this loop shape misses Table I's L2 bound, "
+        "tools/design/README.md, \"Computation delay\": the reason the project ships a "
+        "better K).\n";
   return md.str();
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The report's Fig. 14 / Fig. 19 sections (issue 5): per perturbed case the simulated indices of
+// The report's Fig. 14 / Fig. 19 sections: per perturbed case the simulated indices of
 // each antiwindup mode next to the linear robustness certificate of the shipped controller
 // (report_linear_loop.hpp), the largest case each mode still holds, and the conclusion on the
 // paper's claim "robust AW within the bounds up to 200 g, W-P oscillates above 150 g".

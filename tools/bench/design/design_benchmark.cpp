@@ -1,4 +1,5 @@
-// The whole design (issue 3: < 2 s on this 2-core machine), and its main stages.
+// The whole design (< 2 s on a 2-core machine, tools/design/README.md, "Acceptance bounds"), and
+// its main stages.
 #include <benchmark/benchmark.h>
 
 #include "nanoservo/design/model/pipeline.hpp"

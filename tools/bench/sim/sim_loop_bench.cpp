@@ -1,6 +1,7 @@
-// Throughput of the whole simulated closed loop (issue 5: >= 500x real time, <= 100 ns per
-// simulated 20 kHz sample, trace writing off): ServoApp<SimBoard, Format> with the firmware's
-// step, the stage with Bouc-Wen hysteresis, DAC and encoder model with noise.
+// Throughput of the whole simulated closed loop (>= 500x real time, <= 100 ns per simulated
+// 20 kHz sample, trace writing off; tools/design/README.md, "Acceptance bounds"):
+// ServoApp<SimBoard, Format> with the firmware's step, the stage with Bouc-Wen hysteresis, DAC and
+// encoder model with noise.
 //   build/<dir>/bin/sim_loop_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 //
@@ -95,10 +96,10 @@ BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, F32)->Arg(0)->Arg(1)->Arg(2)->ArgNa
 BENCHMARK_TEMPLATE(BM_ClosedLoopFixedLayout, Q31)->Arg(0)->Arg(1)->Arg(2)->ArgName("aw");
 
 // BM_ClosedLoopFixedLayout with the plant stepped after the firmware step (the board's
-// kByFirmware latch, the order before session 6; same results). A filter that matches both,
+// kByFirmware latch; same results). A filter that matches both,
 // e.g. 'BM_ClosedLoopFixedLayout(PlantAfterStep)?<' with --benchmark_min_time=0.1, runs the two
 // orders back to back in one process: on this VM, whose speed changes every few seconds, that
-// pairs them better than alternating binaries does (sim/README.md, Throughput, session 6).
+// pairs them better than alternating binaries does (sim/README.md, "Throughput").
 template <class Format>
 void BM_ClosedLoopFixedLayoutPlantAfterStep(benchmark::State& state) {
   closed_loop<FixedLayoutApp<Format>, DacLatch::kByFirmware>(state);

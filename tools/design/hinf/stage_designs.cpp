@@ -56,10 +56,10 @@ MixedSensitivitySpec stage_spec(const lti::TransferFunction& plant, double omega
   if (settings.harmonic_gain > 0.0) {
     lti::TransferFunction wh = lti::TransferFunction::constant(0.0);
     // Mixed sensitivity places closed-loop poles at the weight's lightly damped poles (as it
-    // does at the internal model's, NOTES §7), so each harmonic term decays at least 1.25×
-    // faster than the slowest mode allowed. Where that needs ζh > 0.5 the term is no longer
-    // selective (low references: the harmonics sit where W1 already keeps S small) and is left
-    // out rather than turned into a broadband weight.
+    // does at the internal model's; tools/design/README.md, "Harmonic weight"), so each harmonic
+    // term decays at least 1.25× faster than the slowest mode allowed. Where that needs ζh > 0.5
+    // the term is no longer selective (low references: the harmonics sit where W1 already keeps S
+    // small) and is left out rather than turned into a broadband weight.
     const double min_decay_rad_s = 1.25 / settings.max_time_constant_s;
     bool any = false;
     for (const int k : {2, 3}) {
@@ -190,11 +190,11 @@ StageDesign design_stage_stabilizer(const lti::TransferFunction& plant, double o
                                     const lti::TransferFunction& w1,
                                     const lti::TransferFunction& w2,
                                     const StageDesignSettings& settings) {
-  // ρ is what damps the internal-model pair (NOTES §9); the damping it buys falls with ω0
-  // (W1 ∝ 1/ω² weighs the disturbance response at ω0 less): ρ = 0.1 gives −159 rad/s at 5 Hz,
-  // −79 at 50 Hz and −20 at 200 Hz, and ρ = 0.4 gives −81 at 200 Hz. So when the slowest mode
-  // misses the time-constant bound, ρ is doubled (up to max_rho_doublings times) and the whole
-  // design repeated; a design that meets the bound at the stated ρ is never touched.
+  // ρ is what damps the internal-model pair (tools/design/README.md, "Synthesis"); the damping it
+  // buys falls with ω0 (W1 ∝ 1/ω² weighs the disturbance response at ω0 less): ρ = 0.1 gives −159
+  // rad/s at 5 Hz, −79 at 50 Hz and −20 at 200 Hz, and ρ = 0.4 gives −81 at 200 Hz. So when the
+  // slowest mode misses the time-constant bound, ρ is doubled (up to max_rho_doublings times) and
+  // the whole design repeated; a design that meets the bound at the stated ρ is never touched.
   StageDesignSettings s = settings;
   StageDesign out;
   for (int k = 0;; ++k) {

@@ -1,5 +1,5 @@
 # realize: second-order sections, structure choice, Q31 scaling, quantization, verification and
-# code generation (issue 3, items 6-7).
+# code generation (README.md).
 add_library(nanoservo_realize STATIC
   src/section_plan.cpp
   src/section_math.cpp

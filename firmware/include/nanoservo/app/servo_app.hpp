@@ -5,7 +5,8 @@
 // on_tick(), once per control tick, in this order (cycle stamps between the stages, as moteus
 // does, readable from last_cycles()/max_cycles() and as telemetry channels):
 //   0. tick.begin_step(); DAC latch of the code written in the previous tick (LDAC at the tick
-//      instant: a fixed one-sample computation delay, NOTES §8), when LatchTiming::kNextTick;
+//      instant: a fixed one-sample computation delay, tools/design/README.md, "Computation delay"),
+//      when LatchTiming::kNextTick;
 //   1. encoder: read, wrap-safe count → position_counts → y (unit_conversion.hpp);
 //   2. checks: supervisor.begin_sample (overrun, signal lost, jump, travel limits, arming);
 //   3. reference: r = reference.next() (on the first tracking sample: rest := y, start ramp);

@@ -2,8 +2,9 @@
 // The control structure of Fig. 3: stabilizer K, internal-model unit, actuator saturation (11),
 // dead zone (12) and the antiwindup filters θ1, θ2 (26), (37), one step per sample.
 //
-// Step order (NOTES §3, coefficients.hpp), with u_d and y_d the values the θ filters produced
-// at the end of the previous step (they store z·θ, so there is no algebraic loop):
+// Step order (tools/design/README.md, "Discrete realization"; coefficients.hpp), with u_d and y_d
+// the values the θ filters produced at the end of the previous step (they store z·θ, so there is no
+// algebraic loop):
 //   y_lin = y + y_d                      (Fig. 3, the disturbance-filter correction)
 //   e     = r - y_lin
 //   u_lin = K e

@@ -4,7 +4,8 @@
 //
 // When `nanoservo design` has generated the paper design's tables
 // (firmware/generated/nanoservo/generated/paper_50hz.hpp) those are used. Until then a
-// stand-in with the structure the design produces (NOTES §3, §4) is used and reported as such:
+// stand-in with the structure the design produces (tools/design/README.md, "Improper F2" and "Word
+// length") is used and reported as such:
 //   K          4 sections: 2 biquads + 2 first-order δ sections for the poles at z ≈ 1 - 5e-7
 //   internal   1 δ2 section, the 50 Hz internal model on the unit circle
 //   θ1         3 biquads (5th-order θ1 (26))

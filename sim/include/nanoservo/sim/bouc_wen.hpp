@@ -1,5 +1,6 @@
 #pragma once
-// Rate-independent Bouc-Wen hysteresis (NOTES §6), the H(q) of (31):
+// Rate-independent Bouc-Wen hysteresis (tools/design/README.md, "Bouc-Wen placement"), the H(q) of
+// (31):
 //
 //   dh = A dv - B |dv| h - Gamma dv |h|          (n = 1)
 //

@@ -1,5 +1,6 @@
 #pragma once
-// Open-loop hysteresis measurement through the simulated plant (issue 5's preset definition):
+// Open-loop hysteresis measurement through the simulated plant (the presets' definition,
+// tools/design/README.md, "Acceptance bounds"):
 // a quasi-static 1 Hz raised-cosine drive over the full stroke, loop width = the largest
 // vertical gap between the descending and ascending branches at equal drive, as a fraction
 // of the output range.

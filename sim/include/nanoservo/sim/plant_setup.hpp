@@ -18,8 +18,9 @@ inline constexpr double kStrokeM = 100.0e-6;  // 0-100 um (Sec. III-A)
 // electrical pole does not see the mechanics) are kept exactly zero.
 DiscreteStageMatrices discretize(const StagePhysics& physics, double sample_time_s, int sub_steps);
 
-// Stage presets (issue 5): `paper` (loop width 6 % of the output range for a quasi-static
-// full-stroke drive), `stress` (12 %), and `linear` (hysteresis off).
+// Stage presets (tools/design/README.md, "Bouc-Wen placement"): `paper` (loop width 6 % of the
+// output range for a quasi-static full-stroke drive), `stress` (12 %), and `linear` (hysteresis
+// off).
 BoucWenParameters hysteresis_preset(const std::string& name);  // throws std::invalid_argument
 
 // The identification in Sec. III-B measured the real stage, hysteresis included, so the

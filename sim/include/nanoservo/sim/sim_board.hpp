@@ -24,7 +24,7 @@
 // as stepping at end_tick(); what changes is the program order. The plant's period n depends
 // on the code of tick n-1 only, and stepped before the firmware step of tick n (instead of
 // after it) its arithmetic overlaps the controller's dependency chain of tick n in the
-// processor (sim/README.md "Throughput", session 6). Only for firmware that latches at the
+// processor (sim/README.md, "Throughput"). Only for firmware that latches at the
 // start of its step: with kEndOfStep the plant would get each code one period late.
 // kByFirmware (the default) steps at end_tick() with whatever the step latched, for any latch
 // timing.

@@ -22,7 +22,8 @@
 // directly, so the split below takes the identified poles as they are and refers the coupling
 // into them (a cascade with the same G(s)).
 //
-// The documented split (NOTES §7): the identified cubic factors exactly into
+// The documented split (test StagePhysics.DocumentedSplit; tools/design/README.md, "Loop shape and
+// robustness"): the identified cubic factors exactly into
 //   p_e   = 5033.79 rad/s (801.2 Hz)          electrical pole
 //   wn    = 2644.38 rad/s (420.87 Hz), zeta = 0.14677   mechanical mode
 // The stiffness at the platform is the stack stiffness through the bridge: a displacement

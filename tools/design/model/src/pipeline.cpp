@@ -15,7 +15,8 @@ std::string fixed(double v, int digits = 4) {
 }
 
 // The discrete loop must be stable, and its slowest mode fast enough that the design is usable
-// (issue 3: ≤ 20 ms); a K that fails either is not shipped.
+// (≤ 20 ms, tools/design/README.md, "Acceptance bounds"); a K that fails either is not
+// shipped.
 std::string loop_problem(const LoopFigures& f) {
   if (!f.stable) {
     return "discrete closed loop unstable (largest pole radius " + fixed(f.max_pole_radius, 9) +
@@ -162,7 +163,7 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   if (!problem.empty() && !first.fallback) {
     r.rejected_hinf_reason = "H-infinity K (gamma = " + fixed(first.gamma) + "): " + problem;
     say("refusing the H-infinity K: " + problem);
-    say("trying the paper-shape fallback (NOTES §7)");
+    say("trying the paper-shape fallback (tools/design/README.md, \"Paper-shape stand-in\")");
     DesignSpec fallback_spec = spec;
     fallback_spec.stabilizer.method = StabilizerMethod::kPaperShape;
     StabilizerResult fallback = design_stabilizer(fallback_spec, r.continuous, r.discrete);

@@ -226,8 +226,8 @@ json design_json(const DesignResult& r) {
       {"resonance_scales", numbers(rb.scales)},
       {"resonance_max_real_rad_s", numbers(rb.scale_max_real_rad_s)}};
   if (r.paper_mode_loop && r.paper_mode_robustness && r.stabilizer.robust) {
-    // Issue 3: what the robust design gives up, next to the paper-weight design built with
-    // the same settings (the robust mode's starting point).
+    // What the robust design gives up (tools/design/README.md, "Loop shape and robustness"), next
+    // to the paper-weight design built with the same settings (the robust mode's starting point).
     const LoopFigures& p = *r.paper_mode_loop;
     const RobustnessFigures& pr = *r.paper_mode_robustness;
     const auto pair = [](double robust, double paper) {

@@ -40,8 +40,9 @@ StabilizerResult paper_shape(const DesignSpec& spec, const ContinuousDesign& des
 // eigenvalue solver returns it split into a pair −0.01 ± j1.9e-5 (the O(√ε) splitting of a
 // repeated root). Left complex, that pair maps to z = 1 − 5e-7 ± j1e-9, which realize must treat
 // as one complex section that neither a Q31 biquad nor a δ2 section can hold; as the double real
-// root it is, realize splits it into two first-order δ sections (NOTES §4). A pair is taken as
-// a split repeated root only when its damping ratio exceeds 1 − 5e-5 (|Im| ≤ 1e-2 |Re|).
+// root it is, realize splits it into two first-order δ sections (tools/design/README.md, "Word
+// length"). A pair is taken as a split repeated root only when its damping ratio exceeds 1 − 5e-5
+// (|Im| ≤ 1e-2 |Re|).
 int snap_split_double_roots(std::vector<Complex>& roots) {
   int snapped = 0;
   for (Complex& r : roots) {

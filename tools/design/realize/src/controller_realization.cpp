@@ -510,8 +510,9 @@ ControllerRealization realize_controller(const RealizationInput& input,
                                : s.node_peak;
             node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
           } else {
-            // θ blocks have stable poles (NOTES §3): (a) applies unless a pole is within
-            // kL1PoleMargin of the circle, which leaves only the simulated peak.
+            // θ blocks have stable poles (tools/design/README.md, "Discrete realization"): (a)
+            // applies unless a pole is within kL1PoleMargin of the circle, which leaves only the
+            // simulated peak.
             s.node_bound = s.node_peak;
             node_fs[i + 1] = pow2_ceil(options.node_margin * s.node_bound);
           }

@@ -1,5 +1,6 @@
 #pragma once
-// Judging a continuous stabilizer K in the loop the firmware actually runs (brief of issue 3):
+// Judging a continuous stabilizer K in the loop the firmware actually runs (tools/design/README.md,
+// "Computation delay"):
 //
 //   e = r − y,  u_lin = K_d e,  u = (A_d/Λ_d) u_lin,  plant input = z⁻¹ u,  y = G_d(plant input)
 //

@@ -15,9 +15,10 @@
 //          synthesis only (the Riccati equations have no stabilizing solution otherwise).
 //   P_τ   = Padé approximant of e^{−τs}: the ZOH (T/2) plus the one-sample computation delay (T)
 //          of the 20 kHz loop, τ = 1.5 T, so that K is designed with the delay in the loop.
-//   ρ d   = a weighted input disturbance at the plant input (NOTES §9). Without it, the filter
-//          Riccati equation cancels the lightly damped G_A poles and the closed loop keeps a mode
-//          at −ζω0; with it, those poles must be actively damped.
+//   ρ d   = a weighted input disturbance at the plant input (tools/design/README.md,
+//          "Synthesis"). Without it, the filter Riccati equation cancels the lightly damped G_A
+//          poles and the closed loop keeps a mode at −ζω0; with it, those poles must be actively
+//          damped.
 //
 //   W_Δ   = a robust-stability weight on T (uncertainty_weight.hpp), its own output channel so that
 //          ‖W_Δ T‖∞ ≤ γ holds separately from W2 (a sum W2 + W_Δ could cancel in phase). Its

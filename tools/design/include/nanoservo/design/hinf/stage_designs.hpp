@@ -1,9 +1,10 @@
 #pragma once
 // The shipped stabilizer designs for the piezo stage and their robustness certificate.
 //
-// Settings (keys for the design TOML, section [stabilizer]):
+// Settings (keys for the design TOML, section [stabilizer]; why each: tools/design/README.md,
+// "Synthesis", "Harmonic weight", "Resonance term"):
 //   epsilon = 1e-9          ε, D12 regularization (z4 = ε u)
-//   rho = 0.1               ρ, weighted input disturbance at the plant input (NOTES §9)
+//   rho = 0.1               ρ, weighted input disturbance at the plant input
 //   w3 = 7e-8               constant W3 on K·S (control effort / encoder noise), V⁻¹·m... (γ units)
 //   zeta = 1e-4             ζ of Λ, synthesis only
 //   pade_order = 2          delay model; τ = the measured delay of G_A,d (≈ 2T)
@@ -15,7 +16,7 @@
 //                     uncertainty set, and c is the smallest scale with c = (1 + robust_margin)·γ
 //                     achievable (bisection), so the synthesis enforces
 //                     ‖W_Δ,fit T‖∞ ≤ γ/c = 1/(1 + robust_margin) < 1
-//     resonance-term  NOTES §9's hand-tuned term: W2 ← W2 + g0 s²/(s² + 2ζp ωp s + ωp²)
+//     resonance-term  a hand-tuned term: W2 ← W2 + g0 s²/(s² + 2ζp ωp s + ωp²)
 //   robust_g0 = 3e-5, robust_hz = 400, robust_zeta = 0.25   (resonance-term only)
 //   robust_margin = 0.1, robust_fit_sections = 2             (robust only)
 #include <optional>
@@ -43,15 +44,16 @@ struct StageDesignSettings {
   double robust_margin = 0.1;      // robust: synthesis bound ‖W_Δ,fit T‖∞ ≤ 1/(1 + margin)
   int robust_fit_sections = 2;     // robust: second-order factors of W_Δ,fit
   int robust_max_iterations = 12;  // robust: doublings of c while bracketing
-  // Issue 3: the slowest closed-loop mode decays with τ ≤ 20 ms. When the discrete loop misses
-  // it, ρ is doubled and the design repeated, at most max_rho_doublings times.
+  // tools/design/README.md, "Acceptance bounds": the slowest closed-loop mode decays with τ ≤ 20
+  // ms. When the discrete loop misses it, ρ is doubled and the design repeated, at most
+  // max_rho_doublings times.
   double max_time_constant_s = 0.020;
   int max_rho_doublings = 5;
   // > 0: the channel W_h S with W_h = Σ_{k=2,3} g_k 2ζh kω0 s/(s² + 2ζh kω0 s + (kω0)²),
   // g_k = harmonic_gain·|W1(jkω0)|: asks the synthesis for |S(kω0)| ≤ γ/(harmonic_gain·|W1|) at
-  // the hysteresis harmonics (NOTES §8). Each term decays at ≥ max(ζh kω0, 1.25/τmax) and is
-  // dropped where that exceeds 0.5 kω0 (stage_designs.cpp). Off by default; paper-50hz.toml
-  // sets 1.
+  // the hysteresis harmonics (tools/design/README.md, "Harmonic weight"). Each term decays at ≥
+  // max(ζh kω0, 1.25/τmax) and is dropped where that exceeds 0.5 kω0 (stage_designs.cpp). Off by
+  // default; paper-50hz.toml sets 1.
   double harmonic_gain = 0.0;
   double harmonic_zeta = 0.1;
 };

@@ -1,8 +1,9 @@
 #pragma once
-// Peak gain by a dense frequency sweep: the independent cross-check of an H∞ norm that issue 3
-// asks for. Log grid, then golden-section refinement around every local maximum of the grid.
-// A sweep is a lower bound of the true norm; with the refinement it matches it to the stated
-// tolerance unless a peak is narrower than the grid spacing and missed entirely.
+// Peak gain by a dense frequency sweep: the independent cross-check of an H∞ norm
+// (tools/design/README.md, "Acceptance bounds"). Log grid, then golden-section refinement around
+// every local maximum of the grid. A sweep is a lower bound of the true norm; with the refinement
+// it matches it to the stated tolerance unless a peak is narrower than the grid spacing and missed
+// entirely.
 #include <vector>
 
 #include "nanoservo/design/state_space.hpp"

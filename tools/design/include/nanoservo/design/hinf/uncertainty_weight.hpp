@@ -1,6 +1,6 @@
 #pragma once
 // The stage's model uncertainty as a multiplicative error, and a rational upper bound of it for
-// the robust design mode (issue 3, "Robustness").
+// the robust design mode (tools/design/README.md, "Loop shape and robustness").
 //
 // THE SET. Rigid loads 0..load_max on the platform and resonance shifts r in [r_min, r_max]
 // (the union of the two families, each the physical model of sim/stage_physics.hpp: a load adds

@@ -1,8 +1,8 @@
 #pragma once
 // Additive split of a continuous system into slow and fast modes, G = G_slow + G_fast.
 // Use: the ε-regularization of the H∞ synthesis leaves controller poles above 1.5e4 rad/s,
-// some beyond the 10 kHz Nyquist frequency (NOTES §9); split them off before Tustin and
-// either drop them or replace them by their DC gain (residualize_fast).
+// some beyond the 10 kHz Nyquist frequency (tools/design/README.md, "Synthesis"); split them off
+// before Tustin and either drop them or replace them by their DC gain (residualize_fast).
 #include "nanoservo/design/state_space.hpp"
 
 namespace nanoservo::design::lti {

@@ -49,9 +49,9 @@ class Polynomial {
   // exact conjugate pairs.
   // ACCURACY: simple, well separated roots are accurate to a few ulps of the polynomial's
   // conditioning. A root of multiplicity m is only determined to about eps^(1/m) relative:
-  // a double root at z = 1 - 2.5e-7 (W1's poles at 20 kHz, NOTES §4) comes out with an error
-  // of order 1e-8, i.e. several percent of its distance to 1. Never recover near-unit-circle
-  // discrete poles from a z-polynomial; map continuous poles with exp(pT) instead.
+  // a double root at z = 1 - 2.5e-7 (W1's poles at 20 kHz, tools/design/README.md, "Word length")
+  // comes out with an error of order 1e-8, i.e. several percent of its distance to 1. Never recover
+  // near-unit-circle discrete poles from a z-polynomial; map continuous poles with exp(pT) instead.
   [[nodiscard]] ComplexVector roots() const;
 
   // Drop leading coefficients with |c| <= relative_tolerance * max|c|.

@@ -75,16 +75,17 @@ struct AntiwindupSpec {
 
 enum class StabilizerMethod {
   kHinf,        // H∞ mixed-sensitivity synthesis (10) by tools/design/hinf
-  kPaperShape,  // NOTES §7: printed K with its RHP zero pair mirrored; fallback only
+  kPaperShape,  // paper-shape stand-in: printed K with its RHP zero pair mirrored; fallback only
 };
 
 // Settings of hinf::design_stage_stabilizer (keys of [stabilizer]; see
-// tools/design/include/nanoservo/design/hinf/stage_designs.hpp for their meaning).
+// tools/design/include/nanoservo/design/hinf/stage_designs.hpp for their meaning, and
+// tools/design/README.md, "Synthesis" and "Resonance term", for why).
 // [stabilizer] mode: which robustness requirement the synthesis carries.
 enum class RobustnessMode {
   kPaper,          // "paper": W2 of (36) only
   kRobust,         // "robust": plus c·W_Δ,fit on T, W_Δ from the [robustness] set (hinf)
-  kResonanceTerm,  // "resonance-term": W2 + g0 s²/(s² + 2ζp ωp s + ωp²) (NOTES §9)
+  kResonanceTerm,  // "resonance-term": W2 + g0 s²/(s² + 2ζp ωp s + ωp²)
 };
 
 // "paper", "robust" or "resonance-term".
@@ -93,7 +94,7 @@ enum class RobustnessMode {
 struct HinfSettings {
   RobustnessMode mode = RobustnessMode::kPaper;
   double epsilon = 1e-9;        // ε·u regularization of D12
-  double rho = 0.1;             // ρ: weighted input disturbance at the plant input (NOTES §9)
+  double rho = 0.1;             // ρ: weighted input disturbance at the plant input
   double w3 = 7e-8;             // constant W3 on K·S (sensor-noise / control-effort roll-off)
   double zeta = 1e-4;           // ζ on Λ, synthesis only
   int pade_order = 2;           // Padé model of the ≈2T delay of G_A,d

@@ -1,7 +1,8 @@
 #pragma once
-// The discrete realization of Fig. 3 at fs (NOTES §3), all blocks as z-plane zero-pole-gain
-// models so that poles near z = 1 and on the unit circle keep their full precision (they are
-// mapped from the continuous poles, never recovered from a z-polynomial):
+// The discrete realization of Fig. 3 at fs (tools/design/README.md, "Discrete realization"), all
+// blocks as z-plane zero-pole-gain models so that poles near z = 1 and on the unit circle keep
+// their full precision (they are mapped from the continuous poles, never recovered from a
+// z-polynomial):
 //
 //   G_d   = ZOH(G) = B_d/A_d                      exact at the sampling instants
 //   G_m   = z^-1 G_d                              with the one-sample computation delay

@@ -1,7 +1,8 @@
 #pragma once
-// The whole design (issue 3): design file -> internal model, printed-K check, antiwindup,
-// discretization, stabilizer, discrete loop analysis, robustness, realization and verification.
-// run_design() either returns an accepted design or throws DesignRefused with the reason.
+// The whole design (tools/design/README.md): design file -> internal model, printed-K check,
+// antiwindup, discretization, stabilizer, discrete loop analysis, robustness, realization and
+// verification. run_design() either returns an accepted design or throws DesignRefused with the
+// reason.
 #include <functional>
 #include <optional>
 #include <string>
@@ -17,7 +18,8 @@
 
 namespace nanoservo::design::model {
 
-// Issue 3: a shipped loop's slowest mode decays with τ ≤ 20 ms; a K that misses it is refused.
+// tools/design/README.md, "Acceptance bounds": a shipped loop's slowest mode decays with τ ≤ 20 ms;
+// a K that misses it is refused.
 inline constexpr double kMaxSlowestTimeConstantS = 0.020;
 
 // The design cannot be shipped; the message says why (one line).

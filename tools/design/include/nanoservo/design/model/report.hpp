@@ -1,5 +1,5 @@
 #pragma once
-// design.json and the plots of `nanoservo design` (issue 3, item 8 and Interface).
+// design.json and the plots of `nanoservo design` (tools/design/README.md).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -10,7 +10,8 @@
 
 namespace nanoservo::design::model {
 
-// Every key of issue 3's Interface, plus the paper comparisons and the blocks from realize.
+// Every key of the interface the other tools read (test Pipeline.DesignJsonHasEveryInterfaceKey),
+// plus the paper comparisons and the blocks from realize.
 [[nodiscard]] nlohmann::json design_json(const DesignResult& result);
 
 // Writes the PNG plots into `dir`; returns their file names. Throws plot::PlotError.

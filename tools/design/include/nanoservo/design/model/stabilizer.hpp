@@ -1,7 +1,8 @@
 #pragma once
 // The stabilizer K for G_A: H∞ mixed sensitivity (10) by tools/design/hinf, discretized by
 // Tustin prewarped at ω0; or, only when asked for or when the synthesis fails, the paper-shape
-// fallback of NOTES §7 (the printed K with its right-half-plane zero pair mirrored).
+// fallback of tools/design/README.md, "Paper-shape stand-in" (the printed K with its
+// right-half-plane zero pair mirrored).
 #include <optional>
 #include <string>
 
@@ -18,7 +19,7 @@ namespace nanoservo::design::model {
 
 struct StabilizerResult {
   std::string method;           // "hinf-mixed-sensitivity" or "paper-shape-fallback"
-  bool fallback = false;        // true: NOT a synthesis result (NOTES §7 stand-in)
+  bool fallback = false;        // true: NOT a synthesis result (the paper-shape stand-in)
   std::string fallback_reason;  // why the fallback is used ("requested" or hinf's reason)
   Zpk continuous;               // K(s)
   // K_d in front of the IMU A_d/Λ_d: hinf: Tustin(K)/gain_ratio (design_stage_stabilizer);

@@ -1,5 +1,5 @@
 #pragma once
-// Code generation from a ControllerRealization (issue 3, item 7): a deterministic C++ header with
+// Code generation from a ControllerRealization (README.md): a deterministic C++ header with
 // constexpr ControllerF32 and ControllerQ31 tables, the versioned coefficient blob (runtime's
 // serializer, blob/coefficient_blob.hpp, CRC-32), and the `blocks` description for design.json.
 //

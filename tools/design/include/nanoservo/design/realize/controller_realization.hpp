@@ -1,6 +1,6 @@
 #pragma once
 // From the discrete blocks of Fig. 3 (SI units) to the verified ControllerF32/ControllerQ31
-// tables the firmware executes (issue 3, items 6-7). The steps, each documented in its header:
+// tables the firmware executes (README.md). The steps, each documented in its header:
 //   1. pairing and ordering into sections          section_plan.hpp
 //   2. node scaling for Q31 (and the same normalized node levels in float32)   below
 //   3. structure per section and format, quantization by numeric/quantize.hpp  structure.hpp
@@ -92,7 +92,7 @@ struct RealizationInput {
   std::string source_name;        // the design file's name (no directory)
   std::uint64_t source_hash = 0;  // FNV-1a 64 of the design file's bytes
   // The position sensor (scaling rule (b) and the verification runs). Defaults: the paper's
-  // 1.2 nm linear encoder with 0.3 nm RMS noise (issue 5).
+  // 1.2 nm linear encoder with 0.3 nm RMS noise (tools/design/README.md, "Encoder").
   double sensor_resolution_m = 1.2e-9;
   double sensor_noise_rms_m = 0.3e-9;
 };
@@ -108,13 +108,14 @@ struct RealizationOptions {
   // ReferenceConfig::ramp_samples default, 2000 samples at 20 kHz).
   double min_linear_ramp_s = 0.1;
   double measurement_sigmas = 6.0;  // n_max = one encoder count + this · noise RMS
-  // The largest tracking error |e| the loop is stated to run with: issue 5's largest target
-  // (table2-saturation, e_m <= 1.6 µm) with 25 % margin. K's nodes ahead of its near-DC poles
-  // hold their L1 norm times this (or times the simulated error peak, if larger); a larger
-  // error saturates a Q31 node, which the firmware counts and the supervisor latches.
+  // The largest tracking error |e| the loop is stated to run with: the largest tracking bound
+  // (table2-saturation, e_m <= 1.6 µm; tools/design/README.md, "Acceptance bounds") with 25 %
+  // margin. K's nodes ahead of its near-DC poles hold their L1 norm times this (or times the
+  // simulated error peak, if larger); a larger error saturates a Q31 node, which the firmware
+  // counts and the supervisor latches.
   double error_bound_um = 2.0;
   // The largest actuator excess |ũ| = |u − u_m| the θ filters are scaled for (10 % of the
-  // paper's 0-10 V range; issue 5's table2-saturation asks sat[u]_m <= 0.08 V). θ's nodes hold
+  // paper's 0-10 V range; table2-saturation's bound is sat[u]_m <= 0.08 V). θ's nodes hold
   // their L1 norm times this (or times the simulated peak of ũ, if larger).
   double saturation_excess_bound_v = 1.0;
   // When a block's gains do not fit with these bounds, the bound is halved down to this floor

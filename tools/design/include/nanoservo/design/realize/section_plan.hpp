@@ -1,5 +1,5 @@
 #pragma once
-// Pole/zero pairing and ordering of one block into second-order sections (issue 3, item 6).
+// Pole/zero pairing and ordering of one block into second-order sections (README.md, rules 1-2).
 //
 // A block arrives as a discrete zero-pole-gain model in the z-plane (lti::ZeroPoleGain,
 // H(z) = k Π(z − q)/Π(z − p), relative degree >= 0). Written in z^-1,
@@ -21,7 +21,7 @@
 //     last. With peak (L1) scaling this keeps the large-gain sections at the end, where their
 //     output is the block output itself (Jackson's ordering rule for L-infinity scaling).
 //  Two real poles within kNearDcDistance of z = 1 are never realized as one direct-form
-//  section (NOTES §4): see structure.hpp.
+//  section (tools/design/README.md, "Word length"): see structure.hpp.
 #include <complex>
 #include <vector>
 

@@ -1,7 +1,8 @@
 #pragma once
-// Structure choice per section and per numeric format, by a measured criterion (issue 3 item 6,
-// NOTES §4): quantize the candidate with the kernels' own quantizer (numeric/quantize.hpp),
-// dequantize, solve for the realized poles and zeros and compare them with the designed ones.
+// Structure choice per section and per numeric format, by a measured criterion (README.md rule 3,
+// tools/design/README.md, "Word length"): quantize the candidate with the kernels' own quantizer
+// (numeric/quantize.hpp), dequantize, solve for the realized poles and zeros and compare them with
+// the designed ones.
 //
 // ERROR MEASURE: relative error of the continuous-time equivalent root, |ln p̂ − ln p| / |ln p|.
 // For a pole near z = 1 this is the relative error of 1 − p (of the time constant); on the unit
@@ -13,10 +14,11 @@
 //   zero pair on the unit circle (θ1's Λ_d)     kDelta2 only
 //   at most one pole and one numerator slot    kBiquad, kDelta1
 //   otherwise                                   kBiquad, kDelta2
-// kBiquad is never a candidate for two real poles within kNearDcDistance of z = 1 (NOTES §4:
-// 1 + a1 + a2 rounds to a root outside the circle), whatever the measurement says.
-// If no candidate meets the tolerance the most accurate one is returned with meets = false; the
-// caller splits two real poles into first-order sections or refuses the design.
+// kBiquad is never a candidate for two real poles within kNearDcDistance of z = 1
+// (tools/design/README.md, "Word length": 1 + a1 + a2 rounds to a root outside the circle),
+// whatever the measurement says. If no candidate meets the tolerance the most accurate one is
+// returned with meets = false; the caller splits two real poles into first-order sections or
+// refuses the design.
 #include <string>
 
 #include "nanoservo/design/realize/section_math.hpp"
