@@ -40,7 +40,8 @@ TEST(StagePhysics, LoadLowersResonanceKeepsStaticGain) {
   const double wn2_ratio =
       (loaded.a0 / nanoservo::stage::kIdentifiedPhysics.electrical_pole_rad_s) /
       (nominal.a0 / nanoservo::stage::kIdentifiedPhysics.electrical_pole_rad_s);
-  // NOTES §7: 200 g on ~0.5 kg is a resonance scale of about 0.84.
+  // 200 g on ~0.5 kg is a resonance scale of about 0.84 (tools/design/README.md, "Loop shape and
+  // robustness").
   EXPECT_NEAR(std::sqrt(wn2_ratio), 0.844, 0.001);
 }
 

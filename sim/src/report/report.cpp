@@ -63,8 +63,9 @@ std::vector<Job> scenario_jobs(const AllOptions& options) {
   std::vector<Job> jobs;
   for (const std::string& name : builtin_scenario_names()) {
     const Scenario s = load_scenario(name);
-    // Issue 5: the Fig. 12 and Table I/II scenarios also on the stress stage (12 % hysteresis;
-    // for Fig. 12 that adds the hysteresis its simulation leaves out).
+    // The Fig. 12 and Table I/II scenarios also on the stress stage (12 % hysteresis;
+    // tools/design/README.md, "Acceptance bounds"; for Fig. 12 that adds the hysteresis its
+    // simulation leaves out).
     std::vector<std::string> stages = {s.stage.preset};
     if ((s.stage.preset == "paper" || s.stage.preset == "linear") && s.cases.empty()) {
       stages.push_back("stress");
@@ -353,7 +354,8 @@ void write_figures_and_throughput(ReportState& state) {
     md << "The runs without a trace (" << fixed(t.untraced_samples, 0)
        << " samples): " << fixed(t.untraced_wall * 1e9 / t.untraced_samples, 1)
        << " ns per simulated sample of wall time, loop bookkeeping and metrics included "
-          "(issue 5: ≤ 100 ns; Google Benchmark figures: tools/bench/sim).\n";
+          "(bound ≤ 100 ns, tools/design/README.md, \"Acceptance bounds\"; Google Benchmark "
+          "figures: tools/bench/sim).\n";
   }
 }
 

@@ -61,7 +61,8 @@ std::string ordering_paragraph(const RunTable& runs, const std::string& scenario
   out +=
       " Why the two stay close: both compensators use the nominal stage model, and then W-P "
       "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
-      "differs from the model (NOTES §8). In Table II that difference is the Bouc-Wen "
+      "differs from the model (tools/design/README.md, \"Antiwindup\"). In Table II that "
+      "difference is the Bouc-Wen "
       "hysteresis alone; the parameter and load sweeps below widen it.";
   return out;
 }

@@ -5,7 +5,8 @@
 // the coefficient blob and the kernels.
 //
 // A cascade has at most kMaxSections sections. Each section has one of
-// three structures, chosen by the design tool per section (NOTES §4):
+// three structures, chosen by the design tool per section
+// (tools/design/README.md, "Word length"):
 //
 //   kBiquad  H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)
 //            c = {b0, b1, b2, a1, a2}. float32: transposed direct form II.
