@@ -22,7 +22,8 @@ struct ControllerScaling {
   float voltage_full_scale_v = 32.0F;     // u_lin, u, u_m, ũ, u_d
 };
 
-// One complete controller for one numeric format. Blocks as in Fig. 3, realized per NOTES §3:
+// One complete controller for one numeric format. Blocks as in Fig. 3, realized as
+// tools/design/README.md, "Improper F2" describes:
 //   k            u_lin = K(e)
 //   internal_model   u = A_d/Λ_d (u_lin - u_d)      = (1 - F)^-1 (u_lin - u_d), F = F1·F2
 //   theta1       u_d[n+1] = z·θ1(ũ)[n]               robust mode
