@@ -4,6 +4,14 @@ add_library(nanoservo_sim_core INTERFACE)
 target_include_directories(nanoservo_sim_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nanoservo_sim_core INTERFACE nanoservo_hal nanoservo_firmware)
 
+# The closed loop itself, ServoApp<SimBoard, Format> stepped with the simulated stage: one
+# header-only core for `nanoservo sim`, the processor-in-the-loop host and the MPS2 PIL image
+# (firmware-clean, so it builds for the MCU too).
+add_library(nanoservo_closed_loop INTERFACE)
+target_include_directories(nanoservo_closed_loop INTERFACE
+                           ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop/include)
+target_link_libraries(nanoservo_closed_loop INTERFACE nanoservo_sim_core nanoservo_firmware)
+
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
   find_package(tomlplusplus REQUIRED)

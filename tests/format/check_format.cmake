@@ -1,6 +1,8 @@
-# Fails, listing the files, if clang-format would change any firmware or HAL source.
+# Fails, listing the files, if clang-format would change any firmware, HAL or closed-loop source
+# (the code that builds for the MCU).
 file(GLOB_RECURSE sources
-  ${ROOT}/firmware/*.hpp ${ROOT}/firmware/*.cpp ${ROOT}/hal/*.hpp ${ROOT}/hal/*.cpp)
+  ${ROOT}/firmware/*.hpp ${ROOT}/firmware/*.cpp ${ROOT}/hal/*.hpp ${ROOT}/hal/*.cpp
+  ${ROOT}/sim/closed_loop/*.hpp)
 set(unformatted "")
 foreach(source IN LISTS sources)
   execute_process(COMMAND ${CLANG_FORMAT} --dry-run --Werror ${source}

@@ -28,10 +28,10 @@
 #include "controller_source.hpp"
 #include "fixture_controller.hpp"
 #include "nanoservo/blob/coefficient_blob.hpp"
+#include "nanoservo/closed_loop/pil_run.hpp"
 #include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
-#include "pil_loop.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 

@@ -54,8 +54,7 @@ set_tests_properties(target.determinism_scenario PROPERTIES TIMEOUT 120)
 # Processor-in-the-loop image: the firmware's ServoApp on the simulated stage (sim/), input
 # from a host-written file over semihosting; tests/target compares it with the host run.
 nanoservo_add_mps2_image(nanoservo_pil_${NANOSERVO_MCU} SOURCES pil/pil_main.cpp)
-target_include_directories(nanoservo_pil_${NANOSERVO_MCU} PRIVATE pil)
-target_link_libraries(nanoservo_pil_${NANOSERVO_MCU} PRIVATE nanoservo_sim_core)
+target_link_libraries(nanoservo_pil_${NANOSERVO_MCU} PRIVATE nanoservo_closed_loop)
 target_compile_options(nanoservo_pil_${NANOSERVO_MCU} PRIVATE -O2)
 
 # Sizes of the MPS2 images (arm-none-eabi-size; the build also prints them and writes .map).

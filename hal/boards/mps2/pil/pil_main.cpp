@@ -9,8 +9,8 @@
 
 #include "console.hpp"
 #include "mps2_board.hpp"
+#include "nanoservo/closed_loop/pil_run.hpp"
 #include "nanoservo/hal/cmsdk/uart.hpp"
-#include "pil_loop.hpp"
 #include "semihosting.hpp"
 
 namespace {

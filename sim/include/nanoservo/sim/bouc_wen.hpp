@@ -33,7 +33,7 @@ struct BoucWenParameters {
   double b = 0.0;      // B, 1/V
   double gamma = 0.0;  // Gamma, 1/V
   // The former midpoint-rule piece length and count. The exact solution (BW-1) needs neither;
-  // they stay in the struct (and in the PIL wire format, hal/boards/mps2/pil) unused.
+  // they stay in the struct (and in the PIL wire format, closed_loop/wire_format.hpp) unused.
   double max_piece_v = 0.02;
   std::int32_t max_pieces = 1000;
 };

@@ -11,8 +11,8 @@
 #include <span>
 
 #include "nanoservo/app/servo_app.hpp"
+#include "nanoservo/closed_loop/wire_format.hpp"
 #include "nanoservo/sim/sim_board.hpp"
-#include "pil_protocol.hpp"
 
 namespace nanoservo::pil {
 
