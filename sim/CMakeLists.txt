@@ -32,10 +32,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_library(nanoservo_sim_runner STATIC
     src/runner/scenario.cpp
     src/runner/run.cpp
+    src/runner/scenario_loop.cpp
     src/runner/controller_source.cpp
     ${builtin_scenarios_cpp})
   target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)
-  target_link_libraries(nanoservo_sim_runner PUBLIC nanoservo_sim_setup
+  target_link_libraries(nanoservo_sim_runner PUBLIC nanoservo_sim_setup nanoservo_closed_loop
                         PRIVATE nanoservo_config nanoservo_host_flags)
 endif()
 

@@ -51,9 +51,8 @@ endforeach()
 # (QEMU) against the host run of the same input, for the paper's Table I and II scenarios.
 if(TARGET nanoservo_sim_runner)
   add_executable(target_pil_host pil_host.cpp)
-  target_include_directories(target_pil_host PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim)
   target_link_libraries(target_pil_host PRIVATE nanoservo_closed_loop nanoservo_sim_runner
-                        nanoservo_sim_setup nanoservo_host_flags)
+                        nanoservo_host_flags)
   add_dependencies(target_pil_host nanoservo_target_images_cortex-m4f nanoservo_target_images_cortex-m3)
   foreach(scenario table1-50hz table2-saturation)
     foreach(combo "cortex-m4f;mps2-an386;f32" "cortex-m3;mps2-an385;q31")

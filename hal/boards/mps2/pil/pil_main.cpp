@@ -5,17 +5,18 @@
 // completed, non-zero otherwise.
 #include <cstddef>
 #include <cstdint>
-#include <new>
 
 #include "console.hpp"
 #include "mps2_board.hpp"
 #include "nanoservo/closed_loop/pil_run.hpp"
+#include "nanoservo/closed_loop/wire_format.hpp"
 #include "nanoservo/hal/cmsdk/uart.hpp"
 #include "semihosting.hpp"
 
 namespace {
 
 namespace semihosting = nanoservo::board::semihosting;
+namespace closed_loop = nanoservo::closed_loop;
 using nanoservo::board::print;
 
 constexpr std::uint32_t kSysOpen = 0x01;
@@ -26,13 +27,8 @@ constexpr std::uint32_t kSysGetCmdline = 0x15;
 constexpr std::uint32_t kOpenReadBinary = 1;  // "rb"
 
 char command_line[256];
-std::byte file_bytes[nanoservo::pil::kMaxBlobBytes + 4096];
-nanoservo::pil::PilInput input;
-alignas(nanoservo::sim::SimBoard) std::byte board_storage[sizeof(nanoservo::sim::SimBoard)];
-alignas(nanoservo::pil::PilApp<nanoservo::F32>) std::byte
-    app_f32_storage[sizeof(nanoservo::pil::PilApp<nanoservo::F32>)];
-alignas(nanoservo::pil::PilApp<nanoservo::Q31>) std::byte
-    app_q31_storage[sizeof(nanoservo::pil::PilApp<nanoservo::Q31>)];
+std::byte file_bytes[closed_loop::kMaxEncodedBytes];
+closed_loop::PilStorage storage;
 
 // Reads the whole file named on the command line; returns its size or -1.
 long read_input_file() {
@@ -67,17 +63,6 @@ long read_input_file() {
 // Telemetry leaves on UART1 (QEMU: the second -serial), the console stays on UART0.
 using TelemetryUart = nanoservo::hal::cmsdk::Uart<nanoservo::hal::MmioBus, 0x4000'5000U>;
 
-template <class Format>
-nanoservo::pil::PilResult run(std::byte* storage) {
-  auto* board = new (board_storage) nanoservo::sim::SimBoard(input.plant, false);
-  auto* app = new (storage) nanoservo::pil::PilApp<Format>(*board);
-  TelemetryUart::init(nanoservo::board::mps2::kCoreClockHz, 115200U);
-  TelemetryUart uart;
-  return nanoservo::pil::run_pil<Format>(
-      input, *board, *app,
-      [&uart](std::span<const std::byte> bytes) { static_cast<void>(uart.write(bytes)); });
-}
-
 }  // namespace
 
 int main() {
@@ -86,16 +71,19 @@ int main() {
     print("pil: cannot read the input file named by -append\n");
     return 2;
   }
-  if (!nanoservo::pil::decode(
-          std::span<const std::byte>(file_bytes, static_cast<std::size_t>(size)), input)) {
+  if (!closed_loop::decode(std::span<const std::byte>(file_bytes, static_cast<std::size_t>(size)),
+                           storage.input)) {
     print("pil: input file is not a valid PIL input (magic, version or length)\n");
     return 3;
   }
-  const bool q31 = input.run.numeric == 1U;
-  const nanoservo::pil::PilResult result =
-      q31 ? run<nanoservo::Q31>(app_q31_storage) : run<nanoservo::F32>(app_f32_storage);
+  TelemetryUart::init(nanoservo::board::mps2::kCoreClockHz, 115200U);
+  TelemetryUart uart;
+  const closed_loop::PilResult result = closed_loop::run_decoded(
+      storage, nanoservo::hal::kFirmwareUnderflow,
+      [&uart](std::span<const std::byte> bytes) { static_cast<void>(uart.write(bytes)); });
+  const bool q31 = storage.input.run.numeric == closed_loop::LoopNumeric::kQ31;
   char line[512];
-  nanoservo::pil::format_result(q31 ? "q31" : "f32", result, line, sizeof line);
+  closed_loop::format_result(q31 ? "q31" : "f32", result, line, sizeof line);
   print(line);
   return result.status == 0U ? 0 : 4;
 }

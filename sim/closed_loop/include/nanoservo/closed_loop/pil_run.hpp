@@ -1,32 +1,33 @@
 #pragma once
-// The processor-in-the-loop run itself, compiled unchanged for the host and for the MPS2
-// images: the firmware's ServoApp<SimBoard, Format> on the simulated stage, as the host
-// simulator runs it, with the paper's indices (Sec. V-B) over the window and an FNV-1a hash of
-// every sample's DAC code, encoder count, controller signals and injected test signal (the
-// scenario's interference, when the input asks for it). Firmware-clean (no heap, no
-// libm): the square root of the L2 index is taken by whoever prints it.
+// The processor-in-the-loop run, compiled unchanged for the host and for the MPS2 images: the
+// closed loop (closed_loop.hpp) as `nanoservo sim` steps it, with the same indices (Sec. V-B),
+// plus an FNV-1a hash of every sample's DAC code, encoder count, controller signals, injected
+// test signal (the scenario's interference, when the input asks for it) and plant position,
+// and of the firmware's framed telemetry. Firmware-clean (no heap, no libm): the square root
+// of the L2 index is taken by whoever prints it.
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <new>
 #include <span>
 
-#include "nanoservo/app/servo_app.hpp"
-#include "nanoservo/closed_loop/wire_format.hpp"
+#include "nanoservo/closed_loop/closed_loop.hpp"
+#include "nanoservo/closed_loop/loop_input.hpp"
+#include "nanoservo/closed_loop/loop_metrics.hpp"
+#include "nanoservo/closed_loop/loop_setup.hpp"
+#include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/sim_board.hpp"
 
-namespace nanoservo::pil {
+namespace nanoservo::closed_loop {
 
 struct PilResult {
   std::uint64_t hash = 14695981039346656037ULL;
   std::int64_t samples = 0;
-  std::int64_t window_samples = 0;
-  std::int64_t saturated_samples = 0;
-  double e_m_nm = 0.0;      // max |r - y_true| over the window
-  double sum_e2_um2 = 0.0;  // L2[e] = sqrt(sum / window_samples)
-  double sat_u_m_v = 0.0;   // largest excursion of u beyond [sigma1, sigma2]
+  WindowIndices window{};
   std::uint64_t telemetry_hash = 14695981039346656037ULL;  // of the framed telemetry stream
   std::uint64_t telemetry_bytes = 0;
-  std::uint32_t status = 0;  // 0 ok, 1 blob rejected, 2 configure rejected, 3 arm refused
+  std::uint32_t status = 0;  // StartStep: 0 ran, 1 blob rejected, 2 configure rejected, 3 arm
   std::uint32_t fault = 0;   // supervisor state at the end (3: fault)
 };
 
@@ -46,64 +47,18 @@ std::uint32_t raw_bits(Sample v) {
   }
 }
 
-template <NumericFormat Format>
-using PilApp = app::ServoApp<sim::SimBoard, Format>;
-
 // `stream(bytes)` receives the telemetry frames of each tick as the firmware framed them (the
 // target sends them out of a UART, the host only hashes them).
-template <NumericFormat Format, class Stream>
-PilResult run_pil(const PilInput& in, sim::SimBoard& board, PilApp<Format>& servo,
-                  Stream&& stream) {
-  std::array<std::byte, 1024> telemetry_buffer{};
+template <NumericFormat Format, class App, class Stream>
+PilResult run_pil(const LoopInput& in, sim::SimBoard& board, App& servo, Stream&& stream) {
   PilResult result;
-  const RunParameters& p = in.run;
-  app::ServoConfig config;
-  config.um_per_count = static_cast<float>(p.um_per_count);
-  config.zero_count = 0;
-  config.dac_full_scale_v = static_cast<float>(p.dac_full_scale_v);
-  config.latch =
-      p.latch_next_tick != 0U ? app::LatchTiming::kNextTick : app::LatchTiming::kEndOfStep;
-  config.mode = static_cast<AntiwindupMode>(p.mode);
-  config.rest_at_measured_position = true;
-  config.reference.waveform = reference::Waveform::kSine;
-  config.reference.amplitude_um = static_cast<float>(p.reference_amplitude_um);
-  config.reference.offset_um = static_cast<float>(p.reference_offset_um);
-  config.reference.frequency_hz = static_cast<float>(p.reference_frequency_hz);
-  config.reference.phase_rad = static_cast<float>(p.reference_phase_rad);
-  config.reference.sample_rate_hz = static_cast<float>(p.sample_rate_hz);
-  config.reference.ramp_samples = p.reference_ramp_samples;
-  config.injection.shape = static_cast<reference::InjectionShape>(p.injection_shape);
-  config.injection.amplitude_v = static_cast<float>(p.injection_amplitude_v);
-  config.injection.frequency_hz = static_cast<float>(p.injection_frequency_hz);
-  config.injection.width_s = static_cast<float>(p.injection_width_s);
-  config.injection.start_s = static_cast<float>(p.injection_start_s);
-  if (servo.load_coefficients(std::span<const std::byte>(in.blob, in.blob_size)) !=
-      app::AppStatus::kOk) {
-    result.status = 1;
+  const StartResult started = start_loop(in, servo);
+  if (started.step != StartStep::kStarted) {
+    result.status = static_cast<std::uint32_t>(started.step);
     return result;
   }
-  if (servo.configure(config) != app::AppStatus::kOk) {
-    result.status = 2;
-    return result;
-  }
-  if (!servo.arm()) {
-    result.status = 3;
-    return result;
-  }
-  const ControllerScaling scaling = servo.active_coefficients().scaling;
-  constexpr double kQ31One = 2147483648.0;
-  const bool q31 = std::same_as<Format, Q31>;
-  const double position_um_per_unit =
-      q31 ? static_cast<double>(scaling.position_full_scale_um) / kQ31One : 1.0;
-  const double volts_per_unit =
-      q31 ? static_cast<double>(scaling.voltage_full_scale_v) / kQ31One : 1.0;
-  const double sigma1 = in.plant.dac.sigma1_v;
-  const double sigma2 = in.plant.dac.sigma2_v;
-  for (std::int64_t n = 0; n < p.total_samples; ++n) {
-    const double y_true_um = (board.plant().position_m() - p.zero_offset_m) * 1e6;
-    board.begin_tick();
-    servo.on_tick();
-    board.end_tick();
+  std::array<std::byte, 1024> telemetry_buffer{};
+  const LoopOutcome outcome = step_loop<Format>(in, board, servo, [&](const LoopSample&) {
     board.set_telemetry_buffer(telemetry_buffer);
     servo.service_telemetry();
     const std::span<const std::byte> frames = board.telemetry().captured();
@@ -112,8 +67,6 @@ PilResult run_pil(const PilInput& in, sim::SimBoard& board, PilApp<Format>& serv
     result.telemetry_bytes += frames.size();
     stream(frames);
     const auto& s = servo.controller().signals();
-    const double r_um = static_cast<double>(s.r) * position_um_per_unit;
-    const double u_v = static_cast<double>(s.u) * volts_per_unit;
     hash_word(result.hash, board.applied_code(), 4);
     hash_word(result.hash, raw_bits(s.y), 4);
     hash_word(result.hash, raw_bits(s.u_m), 4);
@@ -121,23 +74,42 @@ PilResult run_pil(const PilInput& in, sim::SimBoard& board, PilApp<Format>& serv
     hash_word(result.hash, raw_bits(s.u_d), 4);
     hash_word(result.hash, raw_bits(servo.last_injection()), 4);
     hash_word(result.hash, std::bit_cast<std::uint64_t>(board.plant().position_m()), 8);
-    if (n >= p.window_first && n <= p.window_last) {
-      const double e = r_um - y_true_um;
-      const double magnitude_nm = (e < 0.0 ? -e : e) * 1e3;
-      if (magnitude_nm > result.e_m_nm) result.e_m_nm = magnitude_nm;
-      result.sum_e2_um2 += e * e;
-      ++result.window_samples;
-      double excursion = u_v - sigma2;
-      if (sigma1 - u_v > excursion) excursion = sigma1 - u_v;
-      if (excursion > 0.0) {
-        ++result.saturated_samples;
-        if (excursion > result.sat_u_m_v) result.sat_u_m_v = excursion;
-      }
-    }
-    ++result.samples;
-  }
+    return true;
+  });
+  result.samples = outcome.samples;
+  result.window = outcome.window;
   result.fault = static_cast<std::uint32_t>(servo.supervisor().state());
   return result;
+}
+
+// Everything one run needs, for a target without heap (static there, on the heap on the
+// host): the decoded input, the board and the app of either format.
+struct PilStorage {
+  LoopInput input{};
+  alignas(sim::SimBoard) std::byte board[sizeof(sim::SimBoard)];
+  alignas(LoopApp<F32>) alignas(
+      LoopApp<Q31>) std::byte app[std::max(sizeof(LoopApp<F32>), sizeof(LoopApp<Q31>))];
+};
+
+template <NumericFormat Format, class Stream>
+PilResult run_stored(PilStorage& storage, hal::Underflow underflow, Stream&& stream) {
+  auto* board = new (storage.board)
+      sim::SimBoard(plant_setup(storage.input), false, underflow, dac_latch(storage.input));
+  auto* servo = new (storage.app) LoopApp<Format>(*board);
+  const PilResult result = run_pil<Format>(storage.input, *board, *servo, stream);
+  servo->~LoopApp<Format>();
+  board->~SimBoard();  // gives the thread its float environment back (sim_board.hpp)
+  return result;
+}
+
+// The run of a decoded input (wire_format.hpp) as the target image does it, in the float
+// environment `underflow` (on the MCU the start-up code's, whatever is passed).
+template <class Stream>
+PilResult run_decoded(PilStorage& storage, hal::Underflow underflow, Stream&& stream) {
+  if (storage.input.run.numeric == LoopNumeric::kQ31) {
+    return run_stored<Q31>(storage, underflow, stream);
+  }
+  return run_stored<F32>(storage, underflow, stream);
 }
 
 // One text line, identical on host and target: exact bit patterns, no printf.
@@ -161,16 +133,31 @@ inline std::size_t format_result(const char* label, const PilResult& r, char* ou
   hex(r.hash, 16);
   text(" samples ");
   hex(static_cast<std::uint64_t>(r.samples), 8);
+  const WindowIndices& w = r.window;
   text(" window ");
-  hex(static_cast<std::uint64_t>(r.window_samples), 8);
+  hex(static_cast<std::uint64_t>(w.window_samples), 8);
   text(" saturated ");
-  hex(static_cast<std::uint64_t>(r.saturated_samples), 8);
+  hex(static_cast<std::uint64_t>(w.saturated_samples), 8);
+  text(" low ");
+  hex(static_cast<std::uint64_t>(w.clipped_low_samples), 8);
   text(" e_m_nm ");
-  hex(std::bit_cast<std::uint64_t>(r.e_m_nm), 16);
+  hex(std::bit_cast<std::uint64_t>(w.e_m_nm), 16);
+  text(" at ");
+  hex(static_cast<std::uint64_t>(w.e_m_sample), 8);
+  text(" r ");
+  hex(std::bit_cast<std::uint64_t>(w.e_m_r_um), 16);
+  text(" e ");
+  hex(std::bit_cast<std::uint64_t>(w.e_m_signed_nm), 16);
+  text(" measured ");
+  hex(std::bit_cast<std::uint64_t>(w.measured_e_m_nm), 16);
   text(" sum_e2 ");
-  hex(std::bit_cast<std::uint64_t>(r.sum_e2_um2), 16);
+  hex(std::bit_cast<std::uint64_t>(w.sum_e2_um2), 16);
   text(" sat_u_m ");
-  hex(std::bit_cast<std::uint64_t>(r.sat_u_m_v), 16);
+  hex(std::bit_cast<std::uint64_t>(w.sat_u_m_v), 16);
+  text(" u ");
+  hex(std::bit_cast<std::uint64_t>(w.u_min_v), 16);
+  put(' ');
+  hex(std::bit_cast<std::uint64_t>(w.u_max_v), 16);
   text(" telemetry ");
   hex(r.telemetry_hash, 16);
   text(" bytes ");
@@ -184,4 +171,4 @@ inline std::size_t format_result(const char* label, const PilResult& r, char* ou
   return n;
 }
 
-}  // namespace nanoservo::pil
+}  // namespace nanoservo::closed_loop

@@ -1,54 +1,24 @@
 #pragma once
-// Processor-in-the-loop input: everything the host computed for one closed-loop run (the
-// discretized stage, hysteresis, DAC, encoder, the controller blob and the run parameters),
+// The run's description (loop_input.hpp) as bytes, for the processor-in-the-loop target:
 // encoded field by field in little-endian so host (x86-64) and target (ARM) read the same
 // values whatever their struct layouts (size_t and alignment differ between them).
 // Firmware-clean: no heap, no exceptions; the target decodes it from a semihosting file.
 #include <bit>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <span>
+#include <type_traits>
 
-#include "nanoservo/sim/simulated_plant.hpp"
+#include "nanoservo/closed_loop/loop_input.hpp"
 
-namespace nanoservo::pil {
+namespace nanoservo::closed_loop {
 
 inline constexpr std::uint32_t kMagic = 0x4C50534EU;  // "NSPL"
-inline constexpr std::uint32_t kVersion = 3;          // 2: test-signal injection, 3: the (31) stage
-inline constexpr std::size_t kMaxBlobBytes = 8192;
-
-struct RunParameters {
-  std::uint32_t numeric = 0;  // 0 f32, 1 q31
-  std::uint32_t mode = 2;     // AntiwindupMode
-  std::uint32_t latch_next_tick = 1;
-  std::int64_t total_samples = 0;
-  std::int64_t window_first = 0;  // paper's indices over [first, last]
-  std::int64_t window_last = 0;
-  double sample_rate_hz = 20000.0;
-  double um_per_count = 0.0012;
-  double dac_full_scale_v = 10.0;
-  double zero_offset_m = 0.0;
-  double reference_amplitude_um = 50.0;
-  double reference_offset_um = 50.0;
-  double reference_frequency_hz = 50.0;
-  double reference_phase_rad = 0.0;
-  std::uint32_t reference_ramp_samples = 0;
-  // Test signal added ahead of the controller's saturation (ServoConfig::injection), the
-  // scenario's [interference]; shape 0 (reference::InjectionShape::kOff) injects nothing.
-  std::uint32_t injection_shape = 0;
-  double injection_amplitude_v = 0.0;
-  double injection_frequency_hz = 5.0;
-  double injection_width_s = 0.004;
-  double injection_start_s = 0.0;
-};
-
-struct PilInput {
-  sim::PlantSetup plant{};  // periodic disturbance tables are not transferred (empty)
-  RunParameters run{};
-  std::uint32_t blob_size = 0;
-  std::byte blob[kMaxBlobBytes]{};
-};
+// 2: test-signal injection, 3: the (31) stage, 4: the whole LoopInput (supervisor limits,
+// encoder faults, the DAC latching as `nanoservo sim` runs it)
+inline constexpr std::uint32_t kVersion = 4;
+// The largest encoding: the blob and room for the fields (under 1 KB).
+inline constexpr std::size_t kMaxEncodedBytes = blob::kMaxBlobBytes + 4096;
 
 class Writer {
  public:
@@ -111,114 +81,149 @@ class Reader {
   bool ok_ = true;
 };
 
-template <class Stream, class Input>
-void transfer(Stream& s, Input& in) {
-  // One list of fields for both directions: Writer reads them, Reader assigns them.
-  auto d = [&s](auto& field) {
+// One field in either direction: a Writer reads it, a Reader assigns it.
+template <class Stream>
+class Field {
+ public:
+  explicit Field(Stream& s) : s_(s) {}
+  template <class T>
+  void operator()(T& field) {
     if constexpr (std::same_as<Stream, Writer>) {
-      if constexpr (std::same_as<std::remove_cvref_t<decltype(field)>, double>)
-        s.f64(field);
-      else if constexpr (std::same_as<std::remove_cvref_t<decltype(field)>, std::int64_t>)
-        s.i64(field);
-      else if constexpr (std::same_as<std::remove_cvref_t<decltype(field)>, std::int32_t>)
-        s.i32(field);
-      else if constexpr (std::same_as<std::remove_cvref_t<decltype(field)>, bool>)
-        s.u32(field ? 1U : 0U);
-      else
-        s.u32(static_cast<std::uint32_t>(field));
-    } else {
-      using T = std::remove_cvref_t<decltype(field)>;
       if constexpr (std::same_as<T, double>)
-        field = s.f64();
+        s_.f64(field);
+      else if constexpr (std::same_as<T, std::uint64_t>)
+        s_.u64(field);
       else if constexpr (std::same_as<T, std::int64_t>)
-        field = s.i64();
+        s_.i64(field);
       else if constexpr (std::same_as<T, std::int32_t>)
-        field = s.i32();
+        s_.i32(field);
       else if constexpr (std::same_as<T, bool>)
-        field = s.u32() != 0U;
+        s_.u32(field ? 1U : 0U);
       else
-        field = static_cast<T>(s.u32());
+        s_.u32(static_cast<std::uint32_t>(field));
+    } else {
+      if constexpr (std::same_as<T, double>)
+        field = s_.f64();
+      else if constexpr (std::same_as<T, std::uint64_t>)
+        field = s_.u64();
+      else if constexpr (std::same_as<T, std::int64_t>)
+        field = s_.i64();
+      else if constexpr (std::same_as<T, std::int32_t>)
+        field = s_.i32();
+      else if constexpr (std::same_as<T, bool>)
+        field = s_.u32() != 0U;
+      else
+        field = static_cast<T>(s_.u32());
     }
-  };
-  auto& p = in.plant;
-  for (auto& row : p.matrices.phi)
-    for (auto& v : row) d(v);
-  for (auto& v : p.matrices.gamma_v) d(v);
-  for (auto& v : p.matrices.mech_from_held_vp) d(v);
-  for (auto& term : p.matrices.slope_series)
-    for (auto& v : term) d(v);
-  for (auto& row : p.matrices.a)
-    for (auto& v : row) d(v);
-  for (auto& v : p.matrices.b) d(v);
-  d(p.matrices.sub_steps);
-  d(p.matrices.sample_time_s);
-  d(p.hysteresis.enabled);
-  d(p.hysteresis.a);
-  d(p.hysteresis.b);
-  d(p.hysteresis.gamma);
-  d(p.hysteresis.max_piece_v);
-  d(p.hysteresis.max_pieces);
-  for (auto& v : p.initial.x) d(v);
-  d(p.initial.h);
-  d(p.dac.bits);
-  d(p.dac.span_v);
-  d(p.dac.sigma1_v);
-  d(p.dac.sigma2_v);
-  d(p.encoder.resolution_m);
-  d(p.encoder.noise_rms_m);
-  if constexpr (std::same_as<Stream, Writer>) {
-    s.u64(p.encoder.noise_seed);
-  } else {
-    p.encoder.noise_seed = s.u64();
   }
-  d(p.encoder.zero_offset_m);
-  d(p.encoder.jump_at_sample);
-  d(p.encoder.jump_counts);
-  d(p.encoder.lost_from_sample);
-  d(p.encoder.lost_samples);
-  auto& r = in.run;
-  d(r.numeric);
-  d(r.mode);
-  d(r.latch_next_tick);
-  d(r.total_samples);
-  d(r.window_first);
-  d(r.window_last);
-  d(r.sample_rate_hz);
-  d(r.um_per_count);
-  d(r.dac_full_scale_v);
-  d(r.zero_offset_m);
-  d(r.reference_amplitude_um);
-  d(r.reference_offset_um);
-  d(r.reference_frequency_hz);
-  d(r.reference_phase_rad);
-  d(r.reference_ramp_samples);
-  d(r.injection_shape);
-  d(r.injection_amplitude_v);
-  d(r.injection_frequency_hz);
-  d(r.injection_width_s);
-  d(r.injection_start_s);
+
+ private:
+  Stream& s_;
+};
+
+template <class F>
+void transfer_stage(F& d, LoopStage& st) {
+  for (auto& row : st.matrices.phi)
+    for (auto& v : row) d(v);
+  for (auto& v : st.matrices.gamma_v) d(v);
+  for (auto& v : st.matrices.mech_from_held_vp) d(v);
+  for (auto& term : st.matrices.slope_series)
+    for (auto& v : term) d(v);
+  for (auto& row : st.matrices.a)
+    for (auto& v : row) d(v);
+  for (auto& v : st.matrices.b) d(v);
+  d(st.matrices.sub_steps);
+  d(st.matrices.sample_time_s);
+  d(st.hysteresis.enabled);
+  d(st.hysteresis.a);
+  d(st.hysteresis.b);
+  d(st.hysteresis.gamma);
+  d(st.hysteresis.max_piece_v);
+  d(st.hysteresis.max_pieces);
+  for (auto& v : st.initial.x) d(v);
+  d(st.initial.h);
+}
+
+template <class F>
+void transfer_actuator_and_sensor(F& d, LoopActuator& act, LoopSensor& sensor) {
+  d(act.dac.bits);
+  d(act.dac.span_v);
+  d(act.dac.sigma1_v);
+  d(act.dac.sigma2_v);
+  d(act.computation_delay);
+  sim::EncoderParameters& enc = sensor.encoder;
+  d(enc.resolution_m);
+  d(enc.noise_rms_m);
+  d(enc.noise_seed);
+  d(enc.zero_offset_m);
+  d(enc.jump_at_sample);
+  d(enc.jump_counts);
+  d(enc.lost_from_sample);
+  d(enc.lost_samples);
+  d(sensor.um_per_count);
+}
+
+template <class F>
+void transfer_firmware_config(F& d, LoopInput& in) {
+  LoopReference& ref = in.reference;
+  d(ref.amplitude_um);
+  d(ref.offset_um);
+  d(ref.frequency_hz);
+  d(ref.phase_rad);
+  d(ref.ramp_samples);
+  LoopInjection& inj = in.injection;
+  d(inj.shape);
+  d(inj.amplitude_v);
+  d(inj.frequency_hz);
+  d(inj.width_s);
+  d(inj.start_s);
+  supervisor::SupervisorConfig& sup = in.supervisor;
+  d(sup.max_encoder_step_counts);
+  d(sup.travel_min_counts);
+  d(sup.travel_max_counts);
+  d(sup.saturation_threshold);
+  d(sup.arming_samples);
+  d(sup.fault_ramp_samples);
+  d(sup.safe_dac_code);
+  d(sup.dac_max_code);
+}
+
+// Every field of LoopInput but the blob's bytes, in one order for both directions.
+template <class Stream>
+void transfer(Stream& s, LoopInput& in) {
+  Field<Stream> d(s);
+  d(in.run.numeric);
+  d(in.run.mode);
+  d(in.run.sample_rate_hz);
+  d(in.run.total_samples);
+  d(in.run.window_first);
+  d(in.run.window_last);
+  transfer_stage(d, in.stage);
+  transfer_actuator_and_sensor(d, in.actuator, in.sensor);
+  transfer_firmware_config(d, in);
   d(in.blob_size);
 }
 
 // Returns the encoded size, 0 if `out` is too small.
-inline std::size_t encode(const PilInput& input, std::span<std::byte> out) {
+inline std::size_t encode(const LoopInput& input, std::span<std::byte> out) {
   Writer w(out);
   w.u32(kMagic);
   w.u32(kVersion);
-  PilInput copy = input;  // transfer() takes a mutable reference for both directions
+  LoopInput copy = input;  // transfer() takes a mutable reference for both directions
   transfer(w, copy);
   w.bytes(std::span<const std::byte>(input.blob, input.blob_size));
   return w.ok() ? w.size() : 0U;
 }
 
 // False (and `input` unspecified) on a bad magic, version or a truncated stream.
-inline bool decode(std::span<const std::byte> bytes, PilInput& input) {
+inline bool decode(std::span<const std::byte> bytes, LoopInput& input) {
   Reader r(bytes);
   if (r.u32() != kMagic || r.u32() != kVersion) return false;
   transfer(r, input);
-  if (!r.ok() || input.blob_size > kMaxBlobBytes || r.remaining() != input.blob_size) return false;
+  if (!r.ok() || input.blob_size > blob::kMaxBlobBytes || r.remaining() != input.blob_size)
+    return false;
   for (std::uint32_t i = 0; i < input.blob_size; ++i) input.blob[i] = r.get();
   return r.ok();
 }
 
-}  // namespace nanoservo::pil
+}  // namespace nanoservo::closed_loop
