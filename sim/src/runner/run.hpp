@@ -1,7 +1,8 @@
 #pragma once
-// One closed-loop run of a scenario case: builds the plant (stage physics, hysteresis preset
-// and calibration, DAC, encoder, disturbances), puts the firmware control step on a SimBoard
-// and steps both in lockstep, computing the paper's indices (Sec. V-B) over the window.
+// One closed-loop run of a scenario case: describes it (scenario_loop.hpp: the plant's stage
+// physics, hysteresis preset and calibration, DAC, encoder, disturbances, the firmware's
+// configuration) and steps the firmware's ServoApp on a SimBoard in lockstep (the closed loop of
+// nanoservo/closed_loop/), with the paper's indices (Sec. V-B) over the window.
 #include <cstdint>
 #include <optional>
 #include <string>
