@@ -17,7 +17,8 @@ add_executable(sim_tests
   paper_loop_shape_test.cpp
   report_format_rule_test.cpp
   depth_sweep_test.cpp
-  outputs_test.cpp)
+  outputs_test.cpp
+  loop_core_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
