@@ -22,6 +22,9 @@ nanoservo_component(firmware TARGET DEPENDS app generated)
 nanoservo_component(hal TARGET PATHS hal/include DEPENDS app)
 nanoservo_component(stage TARGET PATHS sim/stage)
 nanoservo_component(sim_core TARGET PATHS sim/include DEPENDS app hal stage)
+# The closed loop on the simulated stage, shared by `nanoservo sim`, the PIL host and the PIL
+# image.
+nanoservo_component(closed_loop TARGET PATHS sim/closed_loop DEPENDS sim_core)
 
 # ---- host libraries --------------------------------------------------------------------------
 nanoservo_component(config TARGET PATHS tools/config)
@@ -46,7 +49,7 @@ nanoservo_component(design TARGET PATHS tools/design/model tools/design/include/
 nanoservo_component(design_cli TARGET PATHS tools/design/model/src/design_command.cpp
                     DEPENDS design cli_support)
 nanoservo_component(sim_runner TARGET PATHS sim/src/runner
-                    DEPENDS sim_setup firmware config)
+                    DEPENDS sim_setup closed_loop firmware config)
 nanoservo_component(sim_report TARGET PATHS sim/src/report DEPENDS sim_runner design plot)
 nanoservo_component(sim_command TARGET PATHS sim/src/cli DEPENDS sim_report cli_support)
 
@@ -54,11 +57,11 @@ nanoservo_component(sim_command TARGET PATHS sim/src/cli DEPENDS sim_report cli_
 # The shared test fixtures: firmware-clean headers that the target images use too, and on the
 # host the sim runner's fixture controller.
 nanoservo_component(testing TARGET PATHS tests/testing DEPENDS firmware sim_runner)
-nanoservo_component(boards PATHS hal/boards DEPENDS hal sim_core testing)
+nanoservo_component(boards PATHS hal/boards DEPENDS hal closed_loop testing)
 nanoservo_component(bench_target TARGET PATHS tools/bench/target DEPENDS cli_support testing)
 nanoservo_component(benchmarks PATHS tools/bench/firmware tools/bench/sim tools/bench/design
                     DEPENDS testing sim_runner design)
 nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target)
-nanoservo_component(tests PATHS tests DEPENDS boards cli benchmarks sim_report)
+nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report)
 
 nanoservo_write_components()

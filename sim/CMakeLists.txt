@@ -13,6 +13,13 @@ add_library(nanoservo_sim_core INTERFACE)
 target_include_directories(nanoservo_sim_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nanoservo_sim_core INTERFACE nanoservo_firmware_flags)
 
+# The closed loop itself, ServoApp<SimBoard, Format> stepped with the simulated stage: one
+# header-only core for `nanoservo sim`, the processor-in-the-loop host and the MPS2 PIL image
+# (firmware-clean, so it builds for the MCU too).
+add_library(nanoservo_closed_loop INTERFACE)
+target_include_directories(nanoservo_closed_loop INTERFACE
+                           ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop/include)
+
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()
@@ -37,6 +44,7 @@ add_custom_command(OUTPUT ${builtin_scenarios_cpp}
 add_library(nanoservo_sim_runner STATIC
   src/runner/scenario.cpp
   src/runner/run.cpp
+  src/runner/scenario_loop.cpp
   src/runner/controller_source.cpp
   ${builtin_scenarios_cpp})
 target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)

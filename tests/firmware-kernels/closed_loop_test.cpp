@@ -1,4 +1,4 @@
-// Closed-loop structural identities of Fig. 3 with the plant stub of support/test_loop.hpp:
+// Closed-loop structural identities of Fig. 3 with the plant stub of nanoservo/testing/test_loop.hpp:
 //  - without saturation, robust, W-P and none give bit-identical outputs;
 //  - y_lin = G_A,d u_lin (Lemma 2, (13)) sample by sample while the actuator saturates, to
 //    rounding error: the residual equals the propagation of the measured per-block rounding

@@ -1,5 +1,5 @@
 // Test-signal injection ahead of the saturation (TrackingController::step(r, y, d)), with the
-// consistent Fig. 3 design of support/test_loop.hpp:
+// consistent Fig. 3 design of nanoservo/testing/test_loop.hpp:
 //  - d = 0: every signal is bit-identical to step(r, y), in all modes, closed loop, saturating;
 //  - open loop (the same r, y into both controllers): while u + d stays inside [σ1, σ2] the
 //    injection changes u by exactly fl(u + d), u_m = u and ũ = u_d = y_d = 0 (Fig. 3: the dead

@@ -1,7 +1,7 @@
 #pragma once
 // The firmware app types the runner puts on the SimBoard. AnyLayoutApp runs the run-time
 // cascades that take any controller shape. FixedLayoutApp is built for the layout of the
-// generated paper_50hz design (numeric::layout_of, cascade_layout.hpp): every block runs as an
+// generated paper_50hz design (controller_layout_of, control/controller_layout.hpp): every block runs as an
 // unrolled sequence of kind-specific kernels, with the same results and fewer instructions, the
 // way the MCU image is built. It accepts only coefficients of exactly that layout, so the runner
 // picks it when runs_fixed_layout() says the controller has it (the paper_5hz design and blobs

@@ -36,7 +36,7 @@ using nanoservo::board::print;
 using nanoservo::board::print_hex;
 using nanoservo::board::print_unsigned;
 
-// The controllers are built for the layout of the benchmarked design (numeric::layout_of), as a
+// The controllers are built for the layout of the benchmarked design (controller_layout_of), as a
 // firmware image built against a generated design header is: every block is unrolled.
 nanoservo::TrackingController<nanoservo::F32, nanoservo::controller_layout_of(
                                                   nanoservo::bench::kBenchControllerF32)>
