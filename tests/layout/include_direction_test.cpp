@@ -33,7 +33,7 @@ class IncludeDirection : public ::testing::Test {
   fs::path root_;
   // base <- numeric <- app, with app's include root holding nanoservo/app/*.hpp.
   std::vector<Component> components_ = parse_components(
-      "base|firmware/base||\n"
+      "base|firmware/base|\n"
       "numeric|firmware/numeric|base\n"
       "app|firmware/app|numeric\n"
       "tests|tests|app\n");
@@ -89,7 +89,7 @@ TEST_F(IncludeDirection, AQuotedIncludeBesideTheFileIsThatFile) {
 TEST_F(IncludeDirection, AFileOfNoComponentIsReported) {
   write("firmware/stray/thing.hpp", "#pragma once\n");
   write("firmware/base/include/nanoservo/base/bits.hpp", "#pragma once\n");
-  components_ = parse_components("base|firmware/base||\nother|firmware/other|base\n");
+  components_ = parse_components("base|firmware/base|\nother|firmware/other|base\n");
   const CheckResult r = check();
   ASSERT_EQ(r.violations.size(), 1U);
   EXPECT_NE(r.violations.front().message.find("firmware/stray/thing.hpp: belongs to no component"),
