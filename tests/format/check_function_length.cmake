@@ -7,9 +7,30 @@ cmake_minimum_required(VERSION 3.20)
 # its body ends with a "}" at column 0. Its length counts from the first signature line (a
 # "template <...>" line included) to that brace. Member functions defined inside a class body are
 # indented and not measured.
+#
+# KNOWN (optional) lists the longer functions that predate the rule, one a line as
+# "path function lines" (# starts a comment): each may stay as long as it is, never grow, and
+# its line must go once it is split, so the list only ever shrinks.
 if(NOT DEFINED LIMIT)
   set(LIMIT 80)
 endif()
+set(known_entries "")
+if(DEFINED KNOWN)
+  file(STRINGS ${KNOWN} known_lines)
+  foreach(known_line IN LISTS known_lines)
+    string(REGEX REPLACE "#.*$" "" known_line "${known_line}")
+    string(STRIP "${known_line}" known_line)
+    if(known_line STREQUAL "")
+      continue()
+    endif()
+    if(NOT known_line MATCHES "^([^ ]+) +([^ ]+) +([0-9]+)$")
+      message(FATAL_ERROR "${KNOWN}: expected 'path function lines', got '${known_line}'")
+    endif()
+    set(known_${CMAKE_MATCH_1}|${CMAKE_MATCH_2} ${CMAKE_MATCH_3})
+    list(APPEND known_entries "${CMAKE_MATCH_1}|${CMAKE_MATCH_2}")
+  endforeach()
+endif()
+set(seen_known "")
 file(GLOB_RECURSE sources ${ROOT}/sim/src/*.cpp ${ROOT}/tools/*.cpp ${ROOT}/hal/boards/*.cpp)
 list(SORT sources)
 
@@ -72,12 +93,28 @@ foreach(source IN LISTS sources)
           if(signature MATCHES "(operator[^(]*|[A-Za-z_~][A-Za-z0-9_:~]*)[ \t]*\\(")
             set(name "${CMAKE_MATCH_1}")
           endif()
-          list(APPEND offenders "${relative}:${start}: ${name} is ${length} lines")
+          set(key "${relative}|${name}")
+          if(DEFINED known_${key})
+            list(APPEND seen_known "${key}")
+            if(length GREATER known_${key})
+              list(APPEND offenders
+                   "${relative}:${start}: ${name} is ${length} lines, more than the ${known_${key}} it is listed with")
+            endif()
+          else()
+            list(APPEND offenders "${relative}:${start}: ${name} is ${length} lines")
+          endif()
         endif()
       endif()
       set(state outside)
     endif()
   endforeach()
+endforeach()
+
+foreach(key IN LISTS known_entries)
+  if(NOT key IN_LIST seen_known)
+    string(REPLACE "|" " " entry "${key}")
+    list(APPEND offenders "${entry}: listed in ${KNOWN} but no longer over ${LIMIT} lines (or gone): remove its line")
+  endif()
 endforeach()
 
 list(LENGTH sources file_count)
@@ -88,5 +125,6 @@ if(offenders)
     "${offender_count} of ${function_count} functions in ${file_count} files are longer than "
     "${LIMIT} lines; split them into named steps:\n  ${listing}")
 endif()
-message(STATUS
-  "${function_count} functions in ${file_count} files are at most ${LIMIT} lines long")
+list(LENGTH known_entries known_count)
+message(STATUS "${function_count} functions in ${file_count} files: none is longer than ${LIMIT} "
+               "lines but the ${known_count} listed in KNOWN, and none of those grew")
