@@ -2,6 +2,8 @@
 # and the gnuplot helper. ctest prefix: design.
 add_executable(design_plot_test plot_test.cpp)
 target_link_libraries(design_plot_test PRIVATE nanoservo_plot GTest::gtest_main nanoservo_host_flags)
+target_compile_definitions(design_plot_test PRIVATE
+  NANOSERVO_PLOT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/plot-scratch")
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
 add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp

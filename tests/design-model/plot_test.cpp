@@ -1,21 +1,38 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "nanoservo/plot/plot.hpp"
 
 namespace nanoservo::plot {
 namespace {
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "nanoservo-plot-test";
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
+// Each test writes into a directory of its own below the test binary's build directory, named
+// by the test and the process: ctest -j runs these tests side by side, and two build trees or
+// two ctest runs may run the same test at once, so a shared path let one run read or remove
+// another's PNG.
+class Plot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::path(NANOSERVO_PLOT_SCRATCH_DIR) /
+           (std::string(test->name()) + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path scratch(const std::string& name) const { return dir_ / name; }
 
-TEST(Plot, WritesAPngWithTheSignature) {
+ private:
+  std::filesystem::path dir_;
+};
+
+TEST_F(Plot, WritesAPngWithTheSignature) {
   Figure figure;
   figure.title = "sine";
   figure.x = {"t (s)", false, {}, {}};
@@ -34,7 +51,7 @@ TEST(Plot, WritesAPngWithTheSignature) {
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }
 
-TEST(Plot, MultiPanelLogAxesAndGaps) {
+TEST_F(Plot, MultiPanelLogAxesAndGaps) {
   Page page;
   Figure bode;
   bode.title = "log";
@@ -53,7 +70,7 @@ TEST(Plot, MultiPanelLogAxesAndGaps) {
   EXPECT_NE(script.find("set logscale x"), std::string::npos);
 }
 
-TEST(Plot, ABoxedLegendIsDrawnOverTheCurvesAndOnlyThere) {
+TEST_F(Plot, ABoxedLegendIsDrawnOverTheCurvesAndOnlyThere) {
   // Dense traces ran through a transparent key and made its text unreadable; a boxed key must
   // not carry over to the next panel of a page, where it would hide points.
   Figure dense;
@@ -71,7 +88,7 @@ TEST(Plot, ABoxedLegendIsDrawnOverTheCurvesAndOnlyThere) {
 }
 
 // A user's scenario name "my_run{x" printed as "my" with a subscript "r", then "unx".
-TEST(Plot, LiteralTextEscapesTheEnhancedTextOperators) {
+TEST_F(Plot, LiteralTextEscapesTheEnhancedTextOperators) {
   EXPECT_EQ(literal("my_run{x}^2 @&~ plain-1.0"), "my\\_run\\{x\\}\\^2 \\@\\&\\~ plain-1.0");
   Figure figure;
   figure.title = literal("my_run") + ": e_m";
@@ -82,7 +99,7 @@ TEST(Plot, LiteralTextEscapesTheEnhancedTextOperators) {
   write_png(figure, scratch("literal.png"));
 }
 
-TEST(Plot, RejectsMismatchedSeriesNamingIt) {
+TEST_F(Plot, RejectsMismatchedSeriesNamingIt) {
   Figure figure;
   figure.title = "bad";
   figure.series.push_back(series("short", {1.0, 2.0}, {1.0}));
@@ -94,7 +111,7 @@ TEST(Plot, RejectsMismatchedSeriesNamingIt) {
   }
 }
 
-TEST(Plot, Grids) {
+TEST_F(Plot, Grids) {
   const auto g = logspace(1.0, 1000.0, 4);
   ASSERT_EQ(g.size(), 4u);
   EXPECT_NEAR(g[1], 10.0, 1e-12);
