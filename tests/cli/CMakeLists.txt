@@ -83,16 +83,16 @@ if(TARGET nanoservo_sim_command)
 
   # --list: one column of names as wide as the longest (it was 20 characters, and the longer
   # names pushed their titles out of line).
-  add_test(NAME cli.sim_list_is_aligned COMMAND nanoservo sim --list)
-  set_tests_properties(cli.sim_list_is_aligned PROPERTIES
-    PASS_REGULAR_EXPRESSION "fig14-parameters-robust-design  Fig\\. 14.*\ntable2-saturation               Table II")
+  nanoservo_add_checked_test(cli.sim_list_is_aligned EXIT_CODE 0
+    PASS_REGEX "fig14-parameters-robust-design  Fig\\. 14.*\ntable2-saturation               Table II"
+    COMMAND nanoservo sim --list)
 endif()
 
 if(TARGET nanoservo_design_cli)
   # --help said "--no-plots{false}" (CLI11's spelling of a negated flag).
-  add_test(NAME cli.design_help_says_no_plots COMMAND nanoservo design --help)
-  set_tests_properties(cli.design_help_says_no_plots PROPERTIES
-    PASS_REGULAR_EXPRESSION "\n  --no-plots +skip the gnuplot figures" FAIL_REGULAR_EXPRESSION "\\{false\\}")
+  nanoservo_add_checked_test(cli.design_help_says_no_plots EXIT_CODE 0
+    PASS_REGEX "\n  --no-plots +skip the gnuplot figures" FAIL_REGEX "\\{false\\}"
+    COMMAND nanoservo design --help)
 endif()
 
 if(TARGET nanoservo_bench_target)
@@ -139,13 +139,15 @@ endif()
 # main() exits 2 on any bad input "as the subcommands' --help says": every subcommand's help
 # says so (sim's and bench's did not), and bench's budget is the loop period, not a fixed 50 us.
 foreach(subcommand design sim bench)
-  add_test(NAME cli.${subcommand}_help_states_the_bad_input_exit_code
-           COMMAND nanoservo ${subcommand} --help)
-  set_tests_properties(cli.${subcommand}_help_states_the_bad_input_exit_code PROPERTIES
-    PASS_REGULAR_EXPRESSION "nothing is written[^\\n]*\\n?[^\\n]*exit code is 2")
+  if(subcommand STREQUAL "bench")
+    set(fail_regex "share of the 50 us budget")
+  else()
+    set(fail_regex "")
+  endif()
+  nanoservo_add_checked_test(cli.${subcommand}_help_states_the_bad_input_exit_code EXIT_CODE 0
+    PASS_REGEX "nothing is written[^\\n]*\\n?[^\\n]*exit code is 2" FAIL_REGEX "${fail_regex}"
+    COMMAND nanoservo ${subcommand} --help)
 endforeach()
-set_tests_properties(cli.bench_help_states_the_bad_input_exit_code PROPERTIES
-  FAIL_REGULAR_EXPRESSION "share of the 50 us budget")
 
 # A run that fails after the output is staged (--all loads --controller inside the job) leaves
 # no directory it created above --out: the expect script removes OUT's parent and checks it is
@@ -171,16 +173,15 @@ endif()
 
 # bench runs two images under QEMU's per-instruction trace (about 90 s): it says which one is
 # running (it printed nothing until the table). A qemu that does nothing ends the run at the
-# first image, after its progress line; --quiet drops the line.
+# first image, after its progress line, with the image's "did not finish" (exit 2); --quiet
+# drops the line.
 if(TARGET nanoservo_bench_target)
-  add_test(NAME cli.bench_shows_progress
+  nanoservo_add_checked_test(cli.bench_shows_progress EXIT_CODE 2
+    PASS_REGEX "bench: cortex-m4f \\(mps2-an386\\): .+ under QEMU"
     COMMAND nanoservo bench --qemu true --skip-host --out ${out}/bench_shows_progress)
-  set_tests_properties(cli.bench_shows_progress PROPERTIES
-    PASS_REGULAR_EXPRESSION "bench: cortex-m4f \\(mps2-an386\\): .+ under QEMU")
-  add_test(NAME cli.bench_quiet_has_no_progress
+  nanoservo_add_checked_test(cli.bench_quiet_has_no_progress EXIT_CODE 2
+    PASS_REGEX "did not finish" FAIL_REGEX "under QEMU"
     COMMAND nanoservo bench --qemu true --skip-host --quiet --out ${out}/bench_quiet)
-  set_tests_properties(cli.bench_quiet_has_no_progress PROPERTIES
-    PASS_REGULAR_EXPRESSION "did not finish" FAIL_REGULAR_EXPRESSION "under QEMU")
 endif()
 
 # trace.csv's header has no units: sim/README.md's table must name every column.

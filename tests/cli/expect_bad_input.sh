@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Runs one `nanoservo` invocation that must be rejected, and checks the contract for bad input:
-# non-zero exit, one error line on stderr naming the offending item, and no output written.
+# exit status 2, one error line on stderr naming the offending item, and no output written.
 # Usage: expect_bad_input.sh NANOSERVO EXPECTED_SUBSTRING OUT_DIR -- ARGS...
 # OUT_DIR's parent is the test's own and is removed first: it must not exist afterwards.
-# With EXPECT_STATUS set in the environment, the exit status must be exactly that.
+# EXPECT_STATUS in the environment replaces the expected status 2.
 set -u
 nanoservo=$1 expected=$2 out_dir=$3
 shift 4
@@ -19,9 +19,8 @@ status=$?
 message=$(cat "$stderr_file")
 rm -f "$stderr_file"
 fail() { echo "FAIL: nanoservo $*" >&2; echo "stderr was: $message" >&2; exit 1; }
-[[ $status -ne 0 ]] || fail "$@ exited 0"
-[[ -z "${EXPECT_STATUS:-}" || $status -eq $EXPECT_STATUS ]] ||
-  fail "$@ exited $status, expected $EXPECT_STATUS"
+expected_status=${EXPECT_STATUS:-2}
+[[ $status -eq $expected_status ]] || fail "$@ exited $status, expected $expected_status"
 grep -qF -- "$expected" <<<"$message" || fail "$@: error does not name '$expected'"
 lines=$(grep -c . <<<"$message")
 [[ $lines -le 3 ]] || fail "$@: $lines lines of error output, expected one clear message"

@@ -23,13 +23,25 @@ function(nanoservo_add_mps2_image name)
   nanoservo_add_image(${name})
 endfunction()
 
+# nanoservo_add_qemu_test(<name> EXIT_CODE <code> [PASS_REGEX <re>] [FAIL_REGEX <re>] IMAGE
+# <target>): the image run under QEMU as ctest <name>, checked for its exact exit status and
+# its output (cmake/CheckedTest.cmake); not registered without QEMU (hal/boards/CMakeLists.txt).
+function(nanoservo_add_qemu_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "IMAGE;TIMEOUT" "")
+  if(NOT NANOSERVO_QEMU_SYSTEM_ARM)
+    return()
+  endif()
+  nanoservo_add_checked_test(${name} ${arg_UNPARSED_ARGUMENTS} COMMAND ${arg_IMAGE})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${arg_TIMEOUT})
+endfunction()
+
 # nanoservo_add_target_test(<name> SOURCES ... [LIBRARIES ...]): a unit-test image run under
-# QEMU as ctest `target.<name>`; its exit status is the number of failed tests.
+# QEMU as ctest `target.<name>`; its exit status is the number of failed tests, so 0 and no
+# failure or fault line.
 function(nanoservo_add_target_test name)
   nanoservo_add_mps2_image(target_test_${name} ${ARGN})
-  add_test(NAME target.${name} COMMAND target_test_${name})
-  set_tests_properties(target.${name} PROPERTIES TIMEOUT 60
-                       FAIL_REGULAR_EXPRESSION "FAILED|FAULT")
+  nanoservo_add_qemu_test(target.${name} EXIT_CODE 0 FAIL_REGEX "FAILED|FAULT"
+                          IMAGE target_test_${name} TIMEOUT 60)
 endfunction()
 
 add_subdirectory(tests)
@@ -39,8 +51,8 @@ add_subdirectory(tests)
 nanoservo_add_mps2_image(nanoservo_bench_${NANOSERVO_MCU} SOURCES bench/bench_main.cpp)
 target_include_directories(nanoservo_bench_${NANOSERVO_MCU} PRIVATE bench)
 target_compile_options(nanoservo_bench_${NANOSERVO_MCU} PRIVATE -O2)
-add_test(NAME target.bench_image_runs COMMAND nanoservo_bench_${NANOSERVO_MCU})
-set_tests_properties(target.bench_image_runs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "\nend\n")
+nanoservo_add_qemu_test(target.bench_image_runs EXIT_CODE 0 PASS_REGEX "\nend\n"
+                        IMAGE nanoservo_bench_${NANOSERVO_MCU} TIMEOUT 60)
 
 # Host-target equivalence: the firmware determinism scenario, run under QEMU here and compared
 # with the host build of the same scenario by the host test suite (tests/target).
@@ -48,8 +60,10 @@ nanoservo_add_mps2_image(nanoservo_determinism_${NANOSERVO_MCU} SOURCES equivale
 target_include_directories(nanoservo_determinism_${NANOSERVO_MCU} PRIVATE
                            ${PROJECT_SOURCE_DIR}/tests/firmware-kernels)
 target_compile_options(nanoservo_determinism_${NANOSERVO_MCU} PRIVATE -O2)
-add_test(NAME target.determinism_scenario COMMAND nanoservo_determinism_${NANOSERVO_MCU})
-set_tests_properties(target.determinism_scenario PROPERTIES TIMEOUT 120)
+if(NANOSERVO_QEMU_SYSTEM_ARM)
+  add_test(NAME target.determinism_scenario COMMAND nanoservo_determinism_${NANOSERVO_MCU})
+  set_tests_properties(target.determinism_scenario PROPERTIES TIMEOUT 120)
+endif()
 
 # Processor-in-the-loop image: the firmware's ServoApp on the simulated stage (sim/), input
 # from a host-written file over semihosting; tests/target compares it with the host run.

@@ -11,7 +11,8 @@ if(NOT EXISTS ${IMAGE})
 endif()
 execute_process(COMMAND ${OPENOCD} -f board/st_nucleo_g4.cfg -c "echo board-config-ok; shutdown"
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT "${out}${err}" MATCHES "board-config-ok")
-  message(FATAL_ERROR "openocd cannot load board/st_nucleo_g4.cfg:\n${out}${err}")
+# `shutdown` ends OpenOCD with status 0 once the configuration has loaded.
+if(NOT result EQUAL 0 OR NOT "${out}${err}" MATCHES "board-config-ok")
+  message(FATAL_ERROR "openocd cannot load board/st_nucleo_g4.cfg (exit ${result}):\n${out}${err}")
 endif()
 message(STATUS "flash: ${words}")

@@ -5,6 +5,6 @@ nanoservo_add_target_test(isr_float_environment SOURCES isr_float_environment_te
 nanoservo_add_target_test(firmware_core SOURCES firmware_core_test.cpp)
 target_include_directories(target_test_firmware_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../bench)
 nanoservo_add_mps2_image(target_test_fault SOURCES fault_test.cpp)
-add_test(NAME target.fault_handler COMMAND target_test_fault)
-set_tests_properties(target.fault_handler PROPERTIES TIMEOUT 30
-                     PASS_REGULAR_EXPRESSION "FAULT: UsageFault" FAIL_REGULAR_EXPRESSION "no trap")
+# The board's fault latch exits QEMU with status 128 (board.cpp).
+nanoservo_add_qemu_test(target.fault_handler EXIT_CODE 128 PASS_REGEX "FAULT: UsageFault"
+                        FAIL_REGEX "no trap" IMAGE target_test_fault TIMEOUT 30)

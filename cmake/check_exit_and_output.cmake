@@ -1,0 +1,35 @@
+# Runs the command after "--" and checks its exit code and output (see CheckedTest.cmake).
+#   cmake -DEXIT_CODE=<code> [-DPASS_REGEX=<re>] [-DFAIL_REGEX=<re>] -P this.cmake -- <command>
+set(command "")
+set(after_separator FALSE)
+math(EXPR last "${CMAKE_ARGC} - 1")
+foreach(i RANGE ${last})
+  if(after_separator)
+    string(REPLACE ";" "\\;" argument "${CMAKE_ARGV${i}}")  # keeps an argument's ';'
+    list(APPEND command "${argument}")
+  elseif(CMAKE_ARGV${i} STREQUAL "--")
+    set(after_separator TRUE)
+  endif()
+endforeach()
+if(NOT command)
+  message(FATAL_ERROR "check_exit_and_output: no command after --")
+endif()
+# One variable for both pipes keeps stdout and stderr in the order written, as ctest sees them.
+execute_process(COMMAND ${command} RESULT_VARIABLE status OUTPUT_VARIABLE output
+                ERROR_VARIABLE output)
+# The output goes to the test log whatever the verdict.
+message("${output}")
+set(failures "")
+if(NOT "${status}" STREQUAL "${EXIT_CODE}")
+  string(APPEND failures "exit code ${status}, expected ${EXIT_CODE}\n")
+endif()
+if(NOT "${PASS_REGEX}" STREQUAL "" AND NOT output MATCHES "${PASS_REGEX}")
+  string(APPEND failures "the output does not match '${PASS_REGEX}'\n")
+endif()
+if(NOT "${FAIL_REGEX}" STREQUAL "" AND output MATCHES "${FAIL_REGEX}")
+  string(APPEND failures "the output matches '${FAIL_REGEX}'\n")
+endif()
+if(failures)
+  list(JOIN command " " shown)
+  message(FATAL_ERROR "${shown}:\n${failures}")
+endif()
