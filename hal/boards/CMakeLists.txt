@@ -7,6 +7,11 @@ enable_testing()
 
 set(NANOSERVO_BOARDS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The toolchain file runs the images in QEMU through CMAKE_CROSSCOMPILING_EMULATOR when it
+# finds qemu-system-arm; without it the image tests are not registered (the images still build).
+nanoservo_find_test_tool(NANOSERVO_QEMU_SYSTEM_ARM NAMES qemu-system-arm
+  TESTS "the MPS2 images' QEMU runs (every target.* test but target.size.* and target.nucleo_g474.*)")
+
 # Reset handler, fault handlers, semihosting, console and the target test harness.
 add_library(nanoservo_board_common OBJECT common/startup.cpp common/fault_handlers.cpp)
 target_include_directories(nanoservo_board_common PUBLIC common)

@@ -28,7 +28,8 @@ add_executable(firmware_step_cost_driver constant_time/step_cost_driver.cpp)
 target_include_directories(firmware_step_cost_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_firmware)
 target_compile_options(firmware_step_cost_driver PRIVATE -O2)
-find_program(VALGRIND_EXECUTABLE valgrind)
+nanoservo_find_test_tool(VALGRIND_EXECUTABLE NAMES valgrind
+  TESTS firmware.constant_time_f32 firmware.constant_time_q31)
 if(VALGRIND_EXECUTABLE)
   foreach(format f32 q31)
     add_test(NAME firmware.constant_time_${format}

@@ -16,7 +16,8 @@ target_include_directories(firmware_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 gtest_discover_tests(firmware_runtime_tests TEST_PREFIX "firmware.runtime.")
 
 # Every runtime header must compile for both MCUs with the firmware flags (-Werror included).
-find_program(ARM_NONE_EABI_GXX arm-none-eabi-g++)
+nanoservo_find_test_tool(ARM_NONE_EABI_GXX NAMES arm-none-eabi-g++
+  TESTS firmware.runtime.compiles_for_cortex_m4f firmware.runtime.compiles_for_cortex_m3)
 if(ARM_NONE_EABI_GXX)
   set(runtime_mcu_flags -std=c++20 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics
       -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wdouble-promotion -Wshadow

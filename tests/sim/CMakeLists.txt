@@ -19,6 +19,10 @@ add_executable(sim_tests
   depth_sweep_test.cpp
   outputs_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
+# required_tools.hpp: skip or fail a test that needs a generated controller this build lacks
+# (generated_controller.hpp).
+configure_file(required_tools.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/required_tools.hpp)
+target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons
@@ -54,8 +58,8 @@ foreach(case unknown_key negative_duration window_beyond_run reference_beyond_st
 endforeach()
 
 # The stepping core builds for Cortex-M4F and Cortex-M3 without libm (processor in the loop).
-find_program(ARM_CXX arm-none-eabi-g++)
-find_program(ARM_NM arm-none-eabi-nm)
+nanoservo_find_test_tool(ARM_CXX NAMES arm-none-eabi-g++ TESTS sim.core_builds_for_mcu_without_libm)
+nanoservo_find_test_tool(ARM_NM NAMES arm-none-eabi-nm TESTS sim.core_builds_for_mcu_without_libm)
 if(ARM_CXX AND ARM_NM)
   add_test(NAME sim.core_builds_for_mcu_without_libm
     COMMAND ${CMAKE_COMMAND} -DCXX=${ARM_CXX} -DNM=${ARM_NM}

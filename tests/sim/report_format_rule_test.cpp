@@ -9,6 +9,7 @@
 #include <string>
 
 #include "controller_source.hpp"
+#include "generated_controller.hpp"
 #include "report_format_rule.hpp"
 #include "report_runs.hpp"
 #include "run.hpp"
@@ -183,14 +184,6 @@ TEST(FormatRule, PairsFollowTheCasesNaturalOrder) {
   EXPECT_EQ(order, "nominal 0g 25g 100g r0.90 r0.95-damping-x2 ");
 }
 
-std::optional<ControllerSet> controller_or_skip(const std::string& name) {
-  try {
-    return builtin_controller(name);
-  } catch (const ScenarioError&) {
-    return std::nullopt;
-  }
-}
-
 // What the trace itself gives over the window, computed as the definitions say (e_m = max |e|,
 // its first sample; u < σ1, u > σ2), not as the loop does.
 struct FromTrace {
@@ -222,13 +215,12 @@ FromTrace from_trace(const Scenario& s, const RunResult& r) {
 void expect_metrics_match_trace(const std::string& scenario_name, const std::string& numeric,
                                 bool expect_low, bool expect_high) {
   const Scenario s = load_scenario(scenario_name);
-  const std::optional<ControllerSet> controller = controller_or_skip(s.controller);
-  if (!controller) GTEST_SKIP() << "no generated " << s.controller << " in this build";
+  CONTROLLER_OR_SKIP(controller, s.controller);
   RunRequest request;
   request.aw = "robust";
   request.numeric = numeric;
   request.keep_trace = true;
-  const RunResult r = run_case(s, scenario_cases(s).front(), request, *controller);
+  const RunResult r = run_case(s, scenario_cases(s).front(), request, controller);
   const std::string what = scenario_name + " " + numeric;
   ASSERT_FALSE(r.metrics.diverged) << what;
   ASSERT_EQ(r.trace.size(), static_cast<std::size_t>(r.metrics.samples)) << what;
@@ -252,7 +244,7 @@ void expect_metrics_match_trace(const std::string& scenario_name, const std::str
 
   // The loop without the trace (how `sim --all` runs most cases) gives the same keys.
   request.keep_trace = false;
-  const RunResult untraced = run_case(s, scenario_cases(s).front(), request, *controller);
+  const RunResult untraced = run_case(s, scenario_cases(s).front(), request, controller);
   EXPECT_TRUE(untraced.trace.empty());
   EXPECT_EQ(untraced.metrics.e_m_nm, r.metrics.e_m_nm) << what;
   EXPECT_EQ(untraced.metrics.e_m_t_s, r.metrics.e_m_t_s) << what;

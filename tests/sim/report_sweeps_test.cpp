@@ -12,6 +12,7 @@
 #include <string>
 
 #include "controller_source.hpp"
+#include "generated_controller.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "report_linear_loop.hpp"
 #include "report_sweeps.hpp"
@@ -20,19 +21,6 @@
 
 namespace nanoservo::sim {
 namespace {
-
-std::optional<ControllerSet> controller_or_skip(const std::string& name) {
-  try {
-    return builtin_controller(name);
-  } catch (const ScenarioError&) {
-    return std::nullopt;
-  }
-}
-
-#define CONTROLLER_OR_SKIP(var, name)                                          \
-  const std::optional<ControllerSet> var##_opt = controller_or_skip(name);     \
-  if (!var##_opt) GTEST_SKIP() << "no generated " << name << " in this build"; \
-  const ControllerSet& var = *var##_opt
 
 // `nanoservo design tools/designs/paper-50hz.toml` writes robustness.max_stable_load_g = 110 on
 // its 5 g load grid (stable at 110 g, unstable at 115 g) and resonance_scale_range [0.90, 1.2]

@@ -16,20 +16,20 @@
 #include <cstdio>
 
 #include "controller_source.hpp"
+#include "generated_controller.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::sim {
 namespace {
 
-Metrics run_deeper(const std::string& aw) {
+Metrics run_deeper(const ControllerSet& controller, const std::string& aw) {
   Scenario scenario = load_scenario("table2-saturation");
   scenario.actuator.sigma2_v = 6.60;
   RunRequest request;
   request.aw = aw;
   request.keep_trace = false;
-  const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request,
-                               builtin_controller(scenario.controller));
+  const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request, controller);
   std::printf("sigma2 6.60 V, aw=%s f32: e_m %.1f nm, L2 %.1f nm%s%s%s\n", aw.c_str(),
               r.metrics.e_m_nm, r.metrics.l2_nm, r.metrics.diverged ? ", diverged: " : "",
               r.metrics.divergence.c_str(),
@@ -38,15 +38,11 @@ Metrics run_deeper(const std::string& aw) {
 }
 
 TEST(SaturationDepth, WithoutAntiwindupTheLoopDivergesOnceTheSaturationDeepens) {
-  try {
-    builtin_controller("paper_50hz");
-  } catch (const ScenarioError&) {
-    GTEST_SKIP() << "no generated controller in firmware/generated yet";
-  }
-  const Metrics none = run_deeper("none");
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  const Metrics none = run_deeper(paper, "none");
   EXPECT_TRUE(none.diverged);
   EXPECT_FALSE(none.fault.empty());  // the supervisor caught the oscillation
-  const Metrics robust = run_deeper("robust");
+  const Metrics robust = run_deeper(paper, "robust");
   EXPECT_FALSE(robust.diverged) << robust.divergence;
   EXPECT_TRUE(robust.fault.empty()) << robust.fault;
   // Bounded: the 20 um divergence limit is what robust AW must stay well inside.

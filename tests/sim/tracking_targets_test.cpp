@@ -12,68 +12,14 @@
 #include <utility>
 #include <vector>
 
-#include "controller_source.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
+#include "scenario_runs.hpp"
 
 namespace nanoservo::sim {
 namespace {
 
-struct Outcome {
-  Metrics f32;
-  Metrics q31;
-  std::vector<TraceRow> f32_trace;  // filled only when asked for (keep_trace)
-  std::vector<TraceRow> q31_trace;
-};
-
-// Runs `scenario` (its first case, or the case labelled `case_label`) in both formats; skips
-// when this build has no generated design.
-std::optional<Outcome> run_both(const Scenario& scenario, const std::string& aw,
-                                const std::string& stage = "", const std::string& case_label = "",
-                                bool keep_trace = false) {
-  ControllerSet controllers;
-  try {
-    controllers = builtin_controller(scenario.controller);
-  } catch (const ScenarioError&) {
-    return std::nullopt;
-  }
-  const std::vector<CaseSpec> cases = scenario_cases(scenario);
-  CaseSpec selected = cases.front();
-  if (!case_label.empty()) {
-    const auto it = std::find_if(cases.begin(), cases.end(),
-                                 [&](const CaseSpec& c) { return c.label == case_label; });
-    if (it == cases.end()) ADD_FAILURE() << scenario.name << " has no case " << case_label;
-    if (it != cases.end()) selected = *it;
-  }
-  Outcome out;
-  for (const std::string numeric : {"f32", "q31"}) {
-    RunRequest request;
-    request.aw = aw;
-    request.numeric = numeric;
-    request.stage_preset = stage;
-    request.keep_trace = keep_trace;
-    RunResult r = run_case(scenario, selected, request, controllers);
-    std::printf("%s [%s] aw=%s %s stage=%s: e_m %.1f nm, L2 %.1f nm, sat %.4f V%s%s%s\n",
-                scenario.name.c_str(), selected.label.c_str(), aw.c_str(), numeric.c_str(),
-                r.stage.preset.c_str(), r.metrics.e_m_nm, r.metrics.l2_nm, r.metrics.sat_u_m_v,
-                r.metrics.diverged ? ", DIVERGED " : "", r.metrics.divergence.c_str(),
-                r.metrics.fault.empty() ? "" : (", fault " + r.metrics.fault).c_str());
-    const bool f32 = numeric == std::string("f32");
-    (f32 ? out.f32 : out.q31) = r.metrics;
-    (f32 ? out.f32_trace : out.q31_trace) = std::move(r.trace);
-  }
-  return out;
-}
-
-std::optional<Outcome> run_both(const std::string& name, const std::string& aw,
-                                const std::string& stage = "", const std::string& case_label = "") {
-  return run_both(load_scenario(name), aw, stage, case_label);
-}
-
-#define RUN_OR_SKIP(var, ...)                                                          \
-  const std::optional<Outcome> var##_opt = run_both(__VA_ARGS__);                      \
-  if (!var##_opt) GTEST_SKIP() << "no generated controller in firmware/generated yet"; \
-  const Outcome& var = *var##_opt
+using testing::Outcome;
 
 // Issue 5: Q31 within 10 % (or 1 nm) of float32.
 void expect_q31_close(const Outcome& o) {

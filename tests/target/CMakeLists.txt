@@ -5,9 +5,11 @@ target_link_libraries(target_bench_parser_tests PRIVATE nanoservo_bench_target n
                       GTest::gtest_main)
 gtest_discover_tests(target_bench_parser_tests TEST_PREFIX "target.")
 
-find_program(NANOSERVO_QEMU qemu-system-arm)
+nanoservo_find_test_tool(NANOSERVO_QEMU NAMES qemu-system-arm
+  TESTS target.equivalence.* target.bench.* target.pil.*)
+# Without the images (tools/bench/target warned or stopped about the cross compiler) or QEMU
+# there is nothing to run.
 if(NOT NANOSERVO_HAVE_TARGET_IMAGES OR NOT NANOSERVO_QEMU)
-  message(STATUS "tests/target: arm-none-eabi-g++ or qemu-system-arm missing, QEMU tests skipped")
   return()
 endif()
 

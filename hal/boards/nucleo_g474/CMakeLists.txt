@@ -13,7 +13,7 @@ set_property(TARGET nanoservo_nucleo_g474 APPEND PROPERTY LINK_DEPENDS
 nanoservo_add_image(nanoservo_nucleo_g474)
 
 # `cmake --build <dir> --target flash`: program, verify and reset over the on-board ST-LINK.
-find_program(NANOSERVO_OPENOCD openocd)
+nanoservo_find_test_tool(NANOSERVO_OPENOCD NAMES openocd TESTS target.nucleo_g474.flash_command)
 set(NANOSERVO_OPENOCD_COMMAND ${NANOSERVO_OPENOCD} -f board/st_nucleo_g4.cfg
     -c "program $<TARGET_FILE:nanoservo_nucleo_g474> verify reset exit")
 add_custom_target(flash COMMAND ${NANOSERVO_OPENOCD_COMMAND} DEPENDS nanoservo_nucleo_g474
@@ -23,10 +23,12 @@ add_custom_target(flash COMMAND ${NANOSERVO_OPENOCD_COMMAND} DEPENDS nanoservo_n
 # OpenOCD knows the board configuration.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/flash_command.txt
      CONTENT "$<JOIN:${NANOSERVO_OPENOCD_COMMAND},\n>\n")
-add_test(NAME target.nucleo_g474.flash_command
-         COMMAND ${CMAKE_COMMAND} -DCOMMAND_FILE=${CMAKE_CURRENT_BINARY_DIR}/flash_command.txt
-                 -DIMAGE=$<TARGET_FILE:nanoservo_nucleo_g474> -DOPENOCD=${NANOSERVO_OPENOCD}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_flash_command.cmake)
+if(NANOSERVO_OPENOCD)
+  add_test(NAME target.nucleo_g474.flash_command
+           COMMAND ${CMAKE_COMMAND} -DCOMMAND_FILE=${CMAKE_CURRENT_BINARY_DIR}/flash_command.txt
+                   -DIMAGE=$<TARGET_FILE:nanoservo_nucleo_g474> -DOPENOCD=${NANOSERVO_OPENOCD}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_flash_command.cmake)
+endif()
 add_test(NAME target.nucleo_g474.image_fits
          COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:nanoservo_nucleo_g474>
                  -DFLASH_BYTES=524288 -DRAM_BYTES=98304

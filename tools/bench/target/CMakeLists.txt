@@ -3,8 +3,10 @@
 # The images are built from this same source tree by two nested cross builds (toolchain file
 # cmake/arm-none-eabi.cmake), one per core, inside this build directory; `nanoservo bench`
 # defaults to them.
-find_program(NANOSERVO_ARM_GXX arm-none-eabi-g++)
-find_program(NANOSERVO_QEMU_SYSTEM_ARM qemu-system-arm)
+# Without the cross compiler there are no images: `nanoservo bench` then needs --m4f-image and
+# --m3-image, and tests/target registers none of its QEMU tests.
+nanoservo_find_test_tool(NANOSERVO_ARM_GXX NAMES arm-none-eabi-g++
+  TESTS "nanoservo bench's default images" target.equivalence.* target.bench.* target.pil.*)
 
 include(ExternalProject)
 set(NANOSERVO_TARGET_IMAGES_DIR ${CMAKE_BINARY_DIR}/target-images)
@@ -18,6 +20,8 @@ foreach(mcu cortex-m4f cortex-m3)
       BINARY_DIR ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}
       CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
                  -DNANOSERVO_MCU=${mcu} -DCMAKE_BUILD_TYPE=MinSizeRel
+                 # These builds only make the images; their QEMU tests are never run.
+                 -DNANOSERVO_REQUIRE_ALL_TOOLS=OFF
       BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target nanoservo_bench_${mcu}
                     nanoservo_determinism_${mcu} nanoservo_pil_${mcu}
       INSTALL_COMMAND ""
