@@ -7,10 +7,11 @@ target_compile_definitions(design_plot_test PRIVATE
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
 add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp
-  design_grid_test.cpp)
+  design_grid_test.cpp pinned_design_figures_test.cpp)
 target_link_libraries(design_model_test PRIVATE nanoservo_design GTest::gtest_main nanoservo_host_flags)
 target_include_directories(design_model_test PRIVATE
-  $<TARGET_PROPERTY:nanoservo_sim_core,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:nanoservo_sim_core,INTERFACE_INCLUDE_DIRECTORIES>
+  ${PROJECT_SOURCE_DIR}/tests/pinned)
 target_compile_definitions(design_model_test PRIVATE
   NANOSERVO_DESIGNS_DIR="${PROJECT_SOURCE_DIR}/tools/designs")
 gtest_discover_tests(design_model_test TEST_PREFIX "design.")

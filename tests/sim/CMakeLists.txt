@@ -17,12 +17,14 @@ add_executable(sim_tests
   paper_loop_shape_test.cpp
   report_format_rule_test.cpp
   depth_sweep_test.cpp
-  outputs_test.cpp)
+  outputs_test.cpp
+  pinned_figures_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flags GTest::gtest_main)
 # required_tools.hpp: skip or fail a test that needs a generated controller this build lacks
-# (generated_controller.hpp).
+# (generated_controller.hpp); pinned_figures.hpp: the README figures the Pinned.* tests hold.
 configure_file(required_tools.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/required_tools.hpp)
-target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
+                           ${PROJECT_SOURCE_DIR}/tests/pinned)
 # Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
 # the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
 # turn red the day a target is met (then drop them from this list). Measured figures and reasons

@@ -6,14 +6,18 @@
 // code the loop runs, with its sub-steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "nanoservo/sim/discrete_stage.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
 #include "nanoservo/sim/stage_physics.hpp"
+#include "pinned_figures.hpp"
 
 namespace nanoservo::sim {
 namespace {
@@ -64,27 +68,56 @@ Complex simulated_response(int sub_steps, double omega) {
   return {hr, -minus_hi};
 }
 
-TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
-  // Issue 5: within 0.05 dB and 0.5 degrees up to 5 kHz.
-  constexpr double kMaxDb = 0.05;
-  constexpr double kMaxDeg = 0.5;
-  double worst_db = 0.0, worst_deg = 0.0;
+// The error of one frequency point, and the largest over the sweep.
+struct ResponseError {
+  double db = 0.0;
+  double deg = 0.0;
+};
+
+ResponseError response_error(int sub_steps, double f) {
+  const double omega = 2.0 * std::numbers::pi * f;
+  const Complex expected = zoh_reference(kIdentifiedStage, omega);
+  const Complex got = simulated_response(sub_steps, omega);
+  return {20.0 * std::log10(std::abs(got) / std::abs(expected)),
+          std::arg(got / expected) * 180.0 / std::numbers::pi};
+}
+
+// Calls check(sub_steps, f, error) at every point of the sweep: 1 Hz to 5 kHz in steps of 12 %,
+// with 1 and with 4 sub-steps. Returns the largest |error|.
+template <typename Check>
+ResponseError sweep(Check check) {
+  ResponseError worst;
   for (const int sub_steps : {1, 4}) {
     for (double f = 1.0; f <= 5000.0; f *= 1.12) {
-      const double omega = 2.0 * std::numbers::pi * f;
-      const Complex expected = zoh_reference(kIdentifiedStage, omega);
-      const Complex got = simulated_response(sub_steps, omega);
-      const double db = 20.0 * std::log10(std::abs(got) / std::abs(expected));
-      const double deg = std::arg(got / expected) * 180.0 / std::numbers::pi;
-      worst_db = std::max(worst_db, std::abs(db));
-      worst_deg = std::max(worst_deg, std::abs(deg));
-      EXPECT_LT(std::abs(db), kMaxDb) << "f = " << f << " Hz, sub_steps = " << sub_steps;
-      EXPECT_LT(std::abs(deg), kMaxDeg) << "f = " << f << " Hz, sub_steps = " << sub_steps;
+      const ResponseError e = response_error(sub_steps, f);
+      check(sub_steps, f, e);
+      worst.db = std::max(worst.db, std::abs(e.db));
+      worst.deg = std::max(worst.deg, std::abs(e.deg));
     }
   }
-  RecordProperty("worst_db", std::to_string(worst_db));
-  RecordProperty("worst_deg", std::to_string(worst_deg));
-  std::printf("plant FR error up to 5 kHz: %.3e dB, %.3e deg\n", worst_db, worst_deg);
+  return worst;
+}
+
+TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
+  // Acceptance: within 0.05 dB and 0.5 degrees up to 5 kHz (Pinned.* below holds the figure).
+  static constexpr double kMaxDb = 0.05;
+  static constexpr double kMaxDeg = 0.5;
+  const ResponseError worst = sweep([](int sub_steps, double f, const ResponseError& e) {
+    EXPECT_LT(std::abs(e.db), kMaxDb) << "f = " << f << " Hz, sub_steps = " << sub_steps;
+    EXPECT_LT(std::abs(e.deg), kMaxDeg) << "f = " << f << " Hz, sub_steps = " << sub_steps;
+  });
+  RecordProperty("worst_db", std::to_string(worst.db));
+  RecordProperty("worst_deg", std::to_string(worst.deg));
+  std::printf("plant FR error up to 5 kHz: %.3e dB, %.3e deg\n", worst.db, worst.deg);
+}
+
+// The same sweep held to the numerics (tests/pinned/pinned_figures.hpp derives the bounds).
+TEST(Pinned, PlantFrequencyResponseErrorUpTo5kHz) {
+  const ResponseError worst = sweep([](int, double, const ResponseError&) {});
+  std::printf("plant FR error up to 5 kHz: %.3e dB, %.3e deg (pinned below %.0e dB, %.0e deg)\n",
+              worst.db, worst.deg, pinned::kPlantResponseMaxDb, pinned::kPlantResponseMaxDeg);
+  EXPECT_LT(worst.db, pinned::kPlantResponseMaxDb);
+  EXPECT_LT(worst.deg, pinned::kPlantResponseMaxDeg);
 }
 
 TEST(PlantFrequencyResponse, StaticGainIsIdentified) {

@@ -1,0 +1,81 @@
+// Pinned.*: the simulator's figures that README.md and sim/README.md quote, held to the values
+// in tests/pinned/pinned_figures.hpp (which says how to update them). The acceptance bounds of
+// the same runs are in tracking_targets_test.cpp; a 10 % regression passes those and fails
+// these. Each test prints its measured figures as a line to copy into the header.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "pinned_figures.hpp"
+#include "run.hpp"
+#include "scenario_runs.hpp"
+
+namespace nanoservo::sim {
+namespace {
+
+using testing::Outcome;
+
+void expect_figure(double measured, double expected, const std::string& what) {
+  if (expected == 0.0) {
+    EXPECT_EQ(measured, 0.0) << what;
+  } else {
+    EXPECT_NEAR(measured, expected, pinned::kRelative * std::abs(expected)) << what;
+  }
+}
+
+void expect_indices(const Metrics& m, const pinned::Indices& expected, const std::string& what) {
+  EXPECT_FALSE(m.diverged) << what << ": " << m.divergence;
+  EXPECT_TRUE(m.fault.empty()) << what << ": " << m.fault;
+  expect_figure(m.e_m_nm, expected.e_m_nm, what + " e_m_nm");
+  expect_figure(m.l2_nm, expected.l2_nm, what + " l2_nm");
+  expect_figure(m.sat_u_m_v, expected.sat_u_m_v, what + " sat_u_m_v");
+}
+
+std::string braced(const Metrics& m) {
+  char text[96];
+  std::snprintf(text, sizeof text, "{%.6g, %.6g, %.6g}", m.e_m_nm, m.l2_nm, m.sat_u_m_v);
+  return text;
+}
+
+void expect_pinned(const Outcome& o, const pinned::BothFormats& expected, const char* name) {
+  std::printf("pinned %s = {%s, %s};\n", name, braced(o.f32).c_str(), braced(o.q31).c_str());
+  expect_indices(o.f32, expected.f32, std::string(name) + " f32");
+  expect_indices(o.q31, expected.q31, std::string(name) + " q31");
+}
+
+#define EXPECT_PINNED(outcome, figure) expect_pinned(outcome, pinned::figure, #figure)
+
+TEST(Pinned, Fig12At50Hz) {
+  RUN_OR_SKIP(o, "fig12-50hz", "robust");
+  EXPECT_PINNED(o, kFig12At50Hz);
+}
+
+TEST(Pinned, Fig12At5Hz) {
+  RUN_OR_SKIP(o, "fig12-5hz", "robust");
+  EXPECT_PINNED(o, kFig12At5Hz);
+}
+
+TEST(Pinned, TableOneAt50Hz) {
+  RUN_OR_SKIP(o, "table1-50hz", "robust");
+  EXPECT_PINNED(o, kTableOneAt50Hz);
+}
+
+TEST(Pinned, TableOneAt5Hz) {
+  RUN_OR_SKIP(o, "table1-5hz", "robust");
+  EXPECT_PINNED(o, kTableOneAt5Hz);
+}
+
+TEST(Pinned, TableTwoRobust) {
+  RUN_OR_SKIP(o, "table2-saturation", "robust");
+  EXPECT_PINNED(o, kTableTwoRobust);
+}
+
+TEST(Pinned, TableTwoWestonPostlethwaite) {
+  RUN_OR_SKIP(o, "table2-saturation", "wp");
+  EXPECT_PINNED(o, kTableTwoWestonPostlethwaite);
+}
+
+}  // namespace
+}  // namespace nanoservo::sim
