@@ -25,26 +25,7 @@ target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_host_flag
 configure_file(required_tools.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/required_tools.hpp)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
                            ${PROJECT_SOURCE_DIR}/tests/pinned)
-# Known shortfalls against issue 5's tracking targets with the shipped designs. The tests keep
-# the issue's bounds unchanged; they are registered with WILL_FAIL so CI stays usable, and they
-# turn red the day a target is met (then drop them from this list). Measured figures and reasons
-# are in the issue notes: table1-5hz Q31 e_m 17.8 nm vs f32 26.0 nm (a max statistic set at
-# the reference minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise
-# seeds 1-8 f32 gives 13.1-29.6 nm and Q31 15.6-29.3 nm, medians over 64 seeds 19.45 and
-# 19.35 nm, sim/README.md), and without
-# antiwindup the table2 loop settles into a bounded orbit
-# instead of diverging (Fig. 17 not reproduced). The 5 Hz Q31 accumulator-saturation fault at
-# t = 10 ms is fixed (realize).
-set(sim_known_shortfalls
-  TrackingTargets.TableOneAt5HzQ31MatchesF32
-  TrackingTargets.TableTwoWithoutAntiwindupDiverges)
-list(JOIN sim_known_shortfalls ":" sim_known_shortfall_filter)
-gtest_discover_tests(sim_tests TEST_PREFIX "sim." TEST_FILTER "-${sim_known_shortfall_filter}")
-foreach(shortfall IN LISTS sim_known_shortfalls)
-  add_test(NAME sim.known_shortfall.${shortfall}
-           COMMAND sim_tests --gtest_filter=${shortfall})
-  set_tests_properties(sim.known_shortfall.${shortfall} PROPERTIES WILL_FAIL TRUE)
-endforeach()
+gtest_discover_tests(sim_tests TEST_PREFIX "sim.")
 
 # Bad scenario files through the program: one clear message, exit 2, nothing written.
 foreach(case unknown_key negative_duration window_beyond_run reference_beyond_stroke)

@@ -4,7 +4,7 @@
 // scenarios, beside the shipped paper_50hz. With the one-sample delay its discrete loop has a
 // 6.3 dB gain margin and |S|max 3.5, against 9.7 dB and 1.74 for the shipped design.
 //
-// The question was whether the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges
+// The question was whether the bounded orbit of Fig17.WithoutAntiwindupF32SettlesIntoABoundedOrbit
 // (no divergence at sigma2 = 6.75 V) is a property of the shipped design's larger margin. It is
 // not: the paper's loop shape also settles into a bounded orbit at 6.75 V. Its smaller margin
 // shows as a larger orbit and as divergence at a shallower saturation. Measured on the (31)

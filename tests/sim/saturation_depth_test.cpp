@@ -1,6 +1,6 @@
 // Fig. 17 without antiwindup, as a function of the saturation depth (sim/README.md, "Fig. 17").
 // At the scenario's sigma2 = 6.75 V the loop without antiwindup settles into a bounded orbit
-// (the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges). The orbit grows as
+// (Fig17.WithoutAntiwindupF32SettlesIntoABoundedOrbit). The orbit grows as
 // sigma2 drops (measured: 6.72 V 10.3 um, 6.70 V 13.7 um), and from about 6.69 V the first
 // saturation at the end of the reference ramp winds the internal model up into a growing
 // oscillation (error swings +3.0 um, then -10.9 um within 2 ms) until the stage moves faster

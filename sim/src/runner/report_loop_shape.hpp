@@ -3,8 +3,9 @@
 // table1-50hz run again with the generated paper_50hz_paper_shape controller (the printed K with
 // its right-half-plane zero pair moved to −50 ± j314.8 rad/s, NOTES §7; a comparison, never
 // shipped), next to the report's own controller. It answers, from the runs, whether the missing
-// divergence without antiwindup (the known shortfall TableTwoWithoutAntiwindupDiverges) is a
-// property of the shipped design's larger margin (sim/README.md, "Fig. 17").
+// divergence without antiwindup (the bounded orbit that
+// Fig17.WithoutAntiwindupF32SettlesIntoABoundedOrbit asserts) is a property of the shipped
+// design's larger margin (sim/README.md, "Fig. 17").
 #include <string>
 #include <vector>
 
