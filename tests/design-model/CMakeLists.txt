@@ -2,13 +2,18 @@
 # and the gnuplot helper. ctest prefix: design.
 add_executable(design_plot_test plot_test.cpp)
 target_link_libraries(design_plot_test PRIVATE nanoservo_plot GTest::gtest_main nanoservo_host_flags)
+target_compile_definitions(design_plot_test PRIVATE
+  NANOSERVO_PLOT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/plot-scratch")
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
 add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp
-  design_grid_test.cpp)
-target_link_libraries(design_model_test PRIVATE nanoservo_design GTest::gtest_main nanoservo_host_flags)
+  design_grid_test.cpp pinned_design_figures_test.cpp)
+target_link_libraries(design_model_test PRIVATE nanoservo_design nanoservo_stage GTest::gtest_main
+                      nanoservo_host_flags)
+# The pinned figures of the shared fixtures (nanoservo/testing/pinned_figures.hpp), without the
+# firmware's warning flags that linking nanoservo_testing would bring.
 target_include_directories(design_model_test PRIVATE
-  $<TARGET_PROPERTY:nanoservo_sim_core,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:nanoservo_testing,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(design_model_test PRIVATE
   NANOSERVO_DESIGNS_DIR="${PROJECT_SOURCE_DIR}/tools/designs")
 gtest_discover_tests(design_model_test TEST_PREFIX "design.")

@@ -24,7 +24,8 @@ add_test(NAME firmware.determinism_O0_vs_O2
 add_executable(firmware_step_cost_driver constant_time/step_cost_driver.cpp)
 target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_testing)
 target_compile_options(firmware_step_cost_driver PRIVATE -O2)
-find_program(VALGRIND_EXECUTABLE valgrind)
+nanoservo_find_test_tool(VALGRIND_EXECUTABLE NAMES valgrind
+  TESTS firmware.constant_time_f32 firmware.constant_time_q31)
 if(VALGRIND_EXECUTABLE)
   foreach(format f32 q31)
     add_test(NAME firmware.constant_time_${format}

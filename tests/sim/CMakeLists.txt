@@ -18,28 +18,15 @@ add_executable(sim_tests
   report_format_rule_test.cpp
   depth_sweep_test.cpp
   outputs_test.cpp
-  loop_core_test.cpp)
+  loop_core_test.cpp
+  pinned_figures_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_sim_report nanoservo_testing
                       nanoservo_host_flags GTest::gtest_main)
-# Known shortfalls against the tracking targets with the shipped designs
-# (tools/design/README.md, "Acceptance bounds"). The tests keep the bounds unchanged; they are
-# registered with WILL_FAIL so CI stays usable, and they turn red the day a target is met (then
-# drop them from this list). Measured figures and reasons are in sim/README.md, "Known
-# shortfalls": table1-5hz Q31 e_m 17.8 nm vs f32 26.0 nm (a max statistic set at the reference
-# minimum, where the encoder-driven DAC noise clips at σ1 = 0 V; over noise seeds 1-8 f32 gives
-# 13.1-29.6 nm and Q31 15.6-29.3 nm, medians over 64 seeds 19.46 and 19.35 nm), and without
-# antiwindup the table2 loop settles into a bounded orbit instead of diverging (Fig. 17 not
-# reproduced).
-set(sim_known_shortfalls
-  TrackingTargets.TableOneAt5HzQ31MatchesF32
-  TrackingTargets.TableTwoWithoutAntiwindupDiverges)
-list(JOIN sim_known_shortfalls ":" sim_known_shortfall_filter)
-gtest_discover_tests(sim_tests TEST_PREFIX "sim." TEST_FILTER "-${sim_known_shortfall_filter}")
-foreach(shortfall IN LISTS sim_known_shortfalls)
-  add_test(NAME sim.known_shortfall.${shortfall}
-           COMMAND sim_tests --gtest_filter=${shortfall})
-  set_tests_properties(sim.known_shortfall.${shortfall} PROPERTIES WILL_FAIL TRUE)
-endforeach()
+# required_tools.hpp: skip or fail a test that needs a generated controller this build lacks
+# (generated_controller.hpp).
+configure_file(required_tools.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/required_tools.hpp)
+target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
+gtest_discover_tests(sim_tests TEST_PREFIX "sim.")
 
 # Bad scenario files through the program: one clear message, exit 2, nothing written.
 foreach(case unknown_key negative_duration window_beyond_run reference_beyond_stroke)
@@ -55,8 +42,8 @@ foreach(case unknown_key negative_duration window_beyond_run reference_beyond_st
 endforeach()
 
 # The stepping core builds for Cortex-M4F and Cortex-M3 without libm (processor in the loop).
-find_program(ARM_CXX arm-none-eabi-g++)
-find_program(ARM_NM arm-none-eabi-nm)
+nanoservo_find_test_tool(ARM_CXX NAMES arm-none-eabi-g++ TESTS sim.core_builds_for_mcu_without_libm)
+nanoservo_find_test_tool(ARM_NM NAMES arm-none-eabi-nm TESTS sim.core_builds_for_mcu_without_libm)
 if(ARM_CXX AND ARM_NM)
   # The stepping core's include roots (and those of what it links), from its target.
   file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/mcu_core_includes.txt CONTENT

@@ -1,6 +1,6 @@
 // Fig. 17 without antiwindup, as a function of the saturation depth (sim/README.md, "Fig. 17").
 // At the scenario's sigma2 = 6.75 V the loop without antiwindup settles into a bounded orbit
-// (the known shortfall TrackingTargets.TableTwoWithoutAntiwindupDiverges). The orbit grows as
+// (Fig17.WithoutAntiwindupF32SettlesIntoABoundedOrbit). The orbit grows as
 // sigma2 drops (measured: 6.72 V 10.3 um, 6.70 V 13.7 um), and from about 6.69 V the first
 // saturation at the end of the reference ramp winds the internal model up into a growing
 // oscillation (error swings +3.0 um, then -10.9 um within 2 ms) until the stage moves faster
@@ -16,20 +16,20 @@
 #include <cstdio>
 
 #include "controller_source.hpp"
+#include "generated_controller.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::sim {
 namespace {
 
-Metrics run_deeper(const std::string& aw) {
+Metrics run_deeper(const ControllerSet& controller, const std::string& aw) {
   Scenario scenario = load_scenario("table2-saturation");
   scenario.actuator.sigma2_v = 6.60;
   RunRequest request;
   request.aw = aw;
   request.keep_trace = false;
-  const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request,
-                               builtin_controller(scenario.controller));
+  const RunResult r = run_case(scenario, scenario_cases(scenario).front(), request, controller);
   std::printf("sigma2 6.60 V, aw=%s f32: e_m %.1f nm, L2 %.1f nm%s%s%s\n", aw.c_str(),
               r.metrics.e_m_nm, r.metrics.l2_nm, r.metrics.diverged ? ", diverged: " : "",
               r.metrics.divergence.c_str(),
@@ -38,15 +38,11 @@ Metrics run_deeper(const std::string& aw) {
 }
 
 TEST(SaturationDepth, WithoutAntiwindupTheLoopDivergesOnceTheSaturationDeepens) {
-  try {
-    builtin_controller("paper_50hz");
-  } catch (const ScenarioError&) {
-    GTEST_SKIP() << "no generated controller in firmware/generated yet";
-  }
-  const Metrics none = run_deeper("none");
+  CONTROLLER_OR_SKIP(paper, "paper_50hz");
+  const Metrics none = run_deeper(paper, "none");
   EXPECT_TRUE(none.diverged);
   EXPECT_FALSE(none.fault.empty());  // the supervisor caught the oscillation
-  const Metrics robust = run_deeper("robust");
+  const Metrics robust = run_deeper(paper, "robust");
   EXPECT_FALSE(robust.diverged) << robust.divergence;
   EXPECT_TRUE(robust.fault.empty()) << robust.fault;
   // Bounded: the 20 um divergence limit is what robust AW must stay well inside.
