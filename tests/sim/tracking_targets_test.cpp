@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "pinned_figures.hpp"
+#include "nanoservo/testing/pinned_figures.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 #include "scenario_runs.hpp"
@@ -212,7 +212,7 @@ TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32OverNoiseSeeds) {
 // Fig. 17 (sim/README.md, "Fig. 17"): the paper's loop without antiwindup diverges at σ2 =
 // 6.75 V. Here it does not: float32 settles into a bounded windup orbit, and Q31 is stopped by
 // the supervisor when K's range check trips on the windup at the first clipped crest. These
-// two tests assert what happens, with the figures pinned in tests/pinned/pinned_figures.hpp.
+// two tests assert what happens, with the figures pinned in tests/testing/include/nanoservo/testing/pinned_figures.hpp.
 
 // Bounded: no divergence, no fault, e_m below the runner's 20 um limit, and an envelope that
 // does not grow from the window's first half to its second by more than 1 % (measured +0.27 %;
