@@ -1,10 +1,11 @@
-// The host form of the Q31 kernels (section_q31.hpp, "Host form": 64-bit words, merged floors,
-// floor_by_power, outside()) against the portable form the MCU runs, on the same host: every
-// output, every state word and every saturation count must be identical, for every biquad
-// postShift and every δ exponent the quantizer allows (kBiquadMaxPostShift, kDeltaMinExponent,
-// kDeltaMaxExponent), with random mantissas and inputs that include the edge values INT32_MIN,
-// INT32_MAX and ±(2^31 - 1) mantissas and drive each clamp. The helper identities are checked on
-// their own first, over every shift count they are used with.
+// The host form of the Q31 kernels (section_q31_host.hpp, "Host form": 64-bit words, merged
+// floors, floor_by_power, outside()) against the portable form the MCU runs (section_q31.hpp,
+// which includes the host form on this host), on the same host: every output, every state word and
+// every saturation count must be identical, for every biquad postShift and every δ exponent the
+// quantizer allows (kBiquadMaxPostShift, kDeltaMinExponent, kDeltaMaxExponent), with random
+// mantissas and inputs that include the edge values INT32_MIN, INT32_MAX and ±(2^31 - 1) mantissas
+// and drive each clamp. The helper identities are checked on their own first, over every shift
+// count they are used with.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -19,7 +20,7 @@
 #include "nanoservo/numeric/section_q31.hpp"
 #include "nanoservo/numeric/wide_arithmetic.hpp"
 
-#if defined(__SIZEOF_INT128__)
+#if NANOSERVO_HOST_WIDE_WORDS  // the host form exists only there (wide_arithmetic.hpp)
 
 namespace nanoservo::numeric {
 namespace {
@@ -76,8 +77,8 @@ std::int32_t drive_sample(Data& data, int n, std::int32_t& held) {
   return (n / 64) % 2 == 0 ? held : data.sample();
 }
 
-// The host form's whole state as a function of the portable form's (section_q31.hpp, "Host
-// form"): δ keeps S1 and S2 as they are; kBiquad keeps the transposed words w3 = b1 x1,
+// The host form's whole state as a function of the portable form's (section_q31_host.hpp,
+// "Host form"): δ keeps S1 and S2 as they are; kBiquad keeps the transposed words w3 = b1 x1,
 // w1 = (b2 x2 >> 2) - F(a1, Y1) - F(a2, Y2) and w2 = (b2 x1 >> 2) - F(a2, Y1), with F(a, Y) the
 // portable kernel's own feedback floor(floor(a Y / 2^32) / 4).
 void expect_same_state(const PreparedSectionQ31Portable& p, const PreparedSectionQ31Wide& w,
@@ -108,8 +109,8 @@ struct Coverage {
 template <Q31Rounding kRounding>
 void compare_section(const SectionQ31& q, Data& data, int samples, Coverage& coverage) {
   ASSERT_EQ(validate(q), QuantizeStatus::kOk);
-  PreparedSectionQ31Portable portable = prepare_as<PreparedSectionQ31Portable>(q);
-  PreparedSectionQ31Wide wide = prepare_as<PreparedSectionQ31Wide>(q);
+  PreparedSectionQ31Portable portable = prepare_portable(q);
+  PreparedSectionQ31Wide wide = prepare_wide(q);
   // δ: the general kernel on every section, the narrow one too where the exponents allow it.
   PreparedSectionQ31Wide narrow = wide;
   const bool is_delta = q.kind != SectionKind::kBiquad;
@@ -252,8 +253,7 @@ TEST(HostKernelHelpers, FloorByPowerEqualsShift) {
 TEST(HostKernelHelpers, OutsideMatchesClampChange) {
   Data data(3);
   for (int post_shift = 0; post_shift <= kBiquadMaxPostShift; ++post_shift) {
-    const PreparedSectionQ31Wide s =
-        prepare_as<PreparedSectionQ31Wide>(random_biquad(data, post_shift));
+    const PreparedSectionQ31Wide s = prepare_wide(random_biquad(data, post_shift));
     for (std::int64_t base : {s.clip_low, s.clip_high}) {
       for (std::int64_t d = -3; d <= 3; ++d) {
         const std::int64_t v = base + d;
@@ -350,7 +350,7 @@ void compare_cascades(const CascadeCoefficients<SectionQ31>& c, Data& data, int 
   ASSERT_EQ(fixed.configure(c), QuantizeStatus::kOk);
   std::array<PreparedSectionQ31Portable, kMaxSections> chain{};
   for (std::size_t i = 0; i < kLayout.count; ++i) {
-    chain[i] = prepare_as<PreparedSectionQ31Portable>(c.sections[i]);
+    chain[i] = prepare_portable(c.sections[i]);
   }
   std::uint32_t sat_chain = 0, sat_runtime = 0, sat_fixed = 0;
   std::int32_t held = 0;
@@ -393,7 +393,7 @@ TEST(HostKernelEquivalence, RandomCascadesMatchPortableChain) {
               ? random_biquad(data, static_cast<int>(data.pick(9)))
               : random_delta(data, kind, 0, random_delta_exponent(data, lowest), lowest);
       if (kind != SectionKind::kBiquad) {
-        narrow = narrow && prepare_as<PreparedSectionQ31Wide>(c.sections[i]).narrow;
+        narrow = narrow && prepare_wide(c.sections[i]).narrow;
       }
     }
     all_narrow += narrow ? 1 : 0;
@@ -419,4 +419,4 @@ TEST(HostKernelEquivalence, PaperControllerCascadeMatchesPortableChain) {
 }  // namespace
 }  // namespace nanoservo::numeric
 
-#endif  // __SIZEOF_INT128__
+#endif  // NANOSERVO_HOST_WIDE_WORDS

@@ -92,7 +92,7 @@ class Cascade<Q31> : public CascadeSections<Q31> {
   // Each internal clamp (section output or δ state) adds one to `saturations`.
   std::int32_t step(std::int32_t x, std::uint32_t& saturations) {
     if constexpr (kHostWideWords) {
-      // Host form (section_q31.hpp): the sample stays int64 between sections.
+      // Host form (section_q31_host.hpp): the sample stays int64 between sections.
       std::int64_t w = x;
       for (std::size_t i = 0; i < count_; ++i) {
         w = step_section_chained(sections_[i], w, saturations);

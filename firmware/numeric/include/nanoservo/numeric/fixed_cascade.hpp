@@ -64,7 +64,7 @@ class FixedCascade {
   [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t x, std::uint32_t& saturations,
                                                       std::index_sequence<I...>) {
     if constexpr (kHostWideWords) {
-      // Host form (section_q31.hpp): the sample stays int64 from section to section.
+      // Host form (section_q31_host.hpp): the sample stays int64 from section to section.
       // One test per step picks the δ kernels: the narrow form when every δ section of the
       // cascade allows it (the generated designs do), else the general one.
       std::int64_t w = x;

@@ -51,14 +51,18 @@ inline constexpr bool kHostConditionalSelect = false;
 inline constexpr bool kNative64BitShift = kHostConditionalSelect;
 
 // Hosts with 64-bit registers, a 128-bit product and the two properties above run the Q31
-// kernels on 64-bit words (section_q31.hpp, "Host form"): mantissas, input states and the
+// kernels on 64-bit words (section_q31_host.hpp, "Host form"): mantissas, input states and the
 // samples passed between sections are held as int64, so no operand needs a sign-extending load,
 // and a feedback product's two floors become one 128-bit shift. The MCU keeps 32-bit words.
-#if defined(__SIZEOF_INT128__)
-inline constexpr bool kHostWideWords = kNative64BitShift;
+// The macro is the same condition for the preprocessor: section_q31.hpp includes the host form
+// only where it holds, so an MCU build never reads it.
+#if defined(__SIZEOF_INT128__) && (defined(__x86_64__) || defined(__aarch64__))
+#define NANOSERVO_HOST_WIDE_WORDS 1
 #else
-inline constexpr bool kHostWideWords = false;
+#define NANOSERVO_HOST_WIDE_WORDS 0
 #endif
+inline constexpr bool kHostWideWords = NANOSERVO_HOST_WIDE_WORDS == 1;
+static_assert(!kHostWideWords || kNative64BitShift);
 
 #if defined(__SIZEOF_INT128__)
 // floor(m * w / 2^kShift) for kShift in [0, 63], exact: one widening multiply and one shift of
@@ -120,8 +124,8 @@ constexpr std::uint32_t outside(std::int64_t v, std::int64_t low, std::int64_t s
 }
 
 // ---- Counted clamps on hosts: predicted branches ------------------------------------------------
-// clamp64 with the saturation count, for the host form of the Q31 kernels (section_q31.hpp) and
-// the controller's intermediate sums. A clamp that acts is a kernel saturation, which the
+// clamp64 with the saturation count, for the host form of the Q31 kernels (section_q31_host.hpp)
+// and the controller's intermediate sums. A clamp that acts is a kernel saturation, which the
 // supervisor turns into a kAccumulatorSaturation fault (threshold 0 by default), so in a healthy
 // run none acts. As selects, each clamp put its compares and two conditional moves on the path
 // from a section's input to its output, and that path binds the host loop's time (the robust
