@@ -94,11 +94,13 @@ TEST(Supervisor, EncoderStepIsWrapSafe) {
   ASSERT_TRUE(s.arm(true));
   std::int32_t count = 2147483640;
   for (int i = 0; i < 20; ++i) {  // crosses INT32_MAX → INT32_MIN in steps of 10
-    s.begin_sample({count, 0, true, 0});
+    EXPECT_FALSE(s.begin_sample({count, 0, true, 0}).run_controller) << "sample " << i;
     count = static_cast<std::int32_t>(static_cast<std::uint32_t>(count) + 10U);
   }
   EXPECT_EQ(s.state(), State::kArming);
-  s.begin_sample({static_cast<std::int32_t>(static_cast<std::uint32_t>(count) + 1U), 0, true, 0});
+  const TickPlan jump = s.begin_sample(
+      {static_cast<std::int32_t>(static_cast<std::uint32_t>(count) + 1U), 0, true, 0});
+  EXPECT_FALSE(jump.run_controller);
   EXPECT_EQ(s.latched_fault(), FaultCode::kEncoderJump);  // step 11 across the wrap
 }
 
@@ -108,9 +110,9 @@ TEST(Supervisor, FirstSampleAfterBootSetsTheBaseline) {
   ASSERT_TRUE(s.arm(true));
   // A large count and a non-zero overrun count on the very first sample are not a jump or an
   // overrun: there is nothing to compare them with yet.
-  s.begin_sample({90000, 90000, true, 7});
+  EXPECT_FALSE(s.begin_sample({90000, 90000, true, 7}).run_controller);
   EXPECT_EQ(s.state(), State::kArming);
-  s.begin_sample({90000, 90000, true, 8});
+  EXPECT_FALSE(s.begin_sample({90000, 90000, true, 8}).run_controller);
   EXPECT_EQ(s.latched_fault(), FaultCode::kDeadlineOverrun);
 }
 

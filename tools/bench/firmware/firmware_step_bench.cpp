@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "nanoservo/control/tracking_controller.hpp"
@@ -28,7 +29,9 @@ const Trajectory& trajectory() {
   static const Trajectory t = [] {
     Trajectory out;
     TrackingController<F32> c;
-    (void)c.configure(testing::representative_f32(0.0F, kSigma2));
+    if (c.configure(testing::representative_f32(0.0F, kSigma2)) != ConfigureStatus::kOk) {
+      throw std::logic_error("firmware_step_bench: the representative f32 design is rejected");
+    }
     testing::PlantStub plant;
     for (std::size_t n = 0; n < kTrajectory; ++n) {
       const long double y = plant.output();
@@ -45,7 +48,10 @@ void BM_StepF32(benchmark::State& state) {
   const Trajectory& t = trajectory();
   std::vector<float> r(t.r_um.begin(), t.r_um.end()), y(t.y_um.begin(), t.y_um.end());
   TrackingController<F32> c;
-  (void)c.configure(testing::representative_f32(0.0F, kSigma2));
+  if (c.configure(testing::representative_f32(0.0F, kSigma2)) != ConfigureStatus::kOk) {
+    state.SkipWithError("the representative f32 design is rejected");
+    return;
+  }
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(c.step(r[i], y[i]));
@@ -64,7 +70,10 @@ void BM_StepQ31(benchmark::State& state) {
     y.push_back(to_q31(t.y_um[n]));
   }
   TrackingController<Q31> c;
-  (void)c.configure(testing::representative_q31(0.0F, kSigma2));
+  if (c.configure(testing::representative_q31(0.0F, kSigma2)) != ConfigureStatus::kOk) {
+    state.SkipWithError("the representative q31 design is rejected");
+    return;
+  }
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(c.step(r[i], y[i]));

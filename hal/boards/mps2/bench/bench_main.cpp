@@ -36,6 +36,12 @@ using nanoservo::board::print;
 using nanoservo::board::print_hex;
 using nanoservo::board::print_unsigned;
 
+// The configure() statuses in this file are dropped on purpose (static_cast<void>): a test of
+// the status changes the code GCC generates around the measured regions that follow it in the
+// same function (a region's count includes the caller's volatile loads and the call), and it
+// moved the stage, comparison and injected counts by up to 10 instructions. The configurations
+// are constants of this image; target.bench.structure and target.bench.injected_steps check
+// that each controller's saturated case saturated, which a controller left unconfigured fails.
 // The controllers are built for the layout of the benchmarked design (numeric::layout_of), as a
 // firmware image built against a generated design header is: every block is unrolled.
 nanoservo::TrackingController<nanoservo::F32, nanoservo::controller_layout_of(

@@ -28,7 +28,10 @@ template <class Format, class Coefficients>
 void step_benchmark(benchmark::State& state, const Coefficients& coefficients,
                     AntiwindupMode mode) {
   TrackingController<Format> controller;
-  static_cast<void>(controller.configure(coefficients));
+  if (controller.configure(coefficients) != ConfigureStatus::kOk) {
+    state.SkipWithError("the bench controller is rejected");
+    return;
+  }
   controller.set_mode(mode);
   using Sample = typename Format::Sample;
   // A slow sweep of small errors, so the loop stays unsaturated and finite.

@@ -70,6 +70,9 @@ struct ServoConfig {
   telemetry::TelemetryConfig telemetry{};
 };
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] AppStatus : std::uint8_t;
 enum class AppStatus : std::uint8_t {
   kOk = 0,
   kNotIdle,             // configure only in idle
@@ -140,6 +143,8 @@ class ServoApp {
         (injection.shape != reference::InjectionShape::kOff && !kControllerTakesInjection)) {
       return AppStatus::kBadInjection;
     }
+    // Both statuses are kOk: configure() runs the check() that accepted each configuration
+    // above, on the same values.
     static_cast<void>(reference_.configure(ref));
     static_cast<void>(injection_.configure(injection));
     telemetry_.configure(config.telemetry);
@@ -195,6 +200,7 @@ class ServoApp {
     ++coefficient_generation_;
     if (kQ31 && !same_scaling) {
       conversion_ = conversion;
+      // kOk: both configurations passed check() with the new full scales above.
       if (reference_.configured()) static_cast<void>(reference_.configure(reference_config));
       static_cast<void>(injection_.configure(injection_config));
     }

@@ -42,6 +42,9 @@ inline constexpr std::size_t kMaxControllerBytesQ31 =
 inline constexpr std::size_t kMaxBlobBytes =
     kBlobHeaderBytes + 4 + kMaxControllerBytesF32 + kMaxControllerBytesQ31;
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] BlobError : std::uint8_t;
 enum class BlobError : std::uint8_t {
   kOk = 0,
   kTooShort,               // fewer bytes than the 16-byte header
@@ -133,7 +136,7 @@ struct BlobLocation {
   std::int8_t scalar = -1;  // 0..5: sigma1, sigma2, sample_rate, position/error/voltage full scale
 };
 
-struct BlobResult {
+struct [[nodiscard]] BlobResult {
   BlobError error = BlobError::kOk;
   BlobLocation where{};
   std::size_t size = 0;  // bytes written (serializer) or consumed (decoder)

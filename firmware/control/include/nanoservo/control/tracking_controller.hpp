@@ -77,6 +77,9 @@
 
 namespace nanoservo {
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] ConfigureStatus : std::uint8_t;
 enum class ConfigureStatus : std::uint8_t {
   kOk = 0,
   kBadK = 1,
@@ -154,12 +157,13 @@ class TrackingController {
       sigma1 = c.sigma1_v;
       sigma2 = c.sigma2_v;
     }
-    // All checks passed: from here on nothing can fail.
-    (void)k_.configure(c.k);
-    (void)internal_model_.configure(c.internal_model);
-    (void)theta1_.configure(c.theta1);
-    (void)theta2_.configure(c.theta2);
-    (void)theta2_wp_.configure(c.theta2_wp);
+    // All checks passed: from here on nothing can fail. Each cascade's configure() returns kOk,
+    // since acceptable() above ran its layout and validate() checks on the same coefficients.
+    static_cast<void>(k_.configure(c.k));
+    static_cast<void>(internal_model_.configure(c.internal_model));
+    static_cast<void>(theta1_.configure(c.theta1));
+    static_cast<void>(theta2_.configure(c.theta2));
+    static_cast<void>(theta2_wp_.configure(c.theta2_wp));
     error_shift_ = error_shift;
     sigma1_ = sigma1;
     sigma2_ = sigma2;

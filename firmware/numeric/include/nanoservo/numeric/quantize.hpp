@@ -37,6 +37,9 @@ inline constexpr int kDeltaMinExponent = -56;
 inline constexpr int kDeltaMaxExponent = 2;
 inline constexpr std::int64_t kQ31MantissaMax = 2147483647;  // 2^31 - 1
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] QuantizeStatus : std::uint8_t;
 enum class QuantizeStatus : std::uint8_t {
   kOk = 0,
   kNotFinite = 1,        // a coefficient is NaN or infinite

@@ -31,6 +31,9 @@ namespace nanoservo::reference {
 
 enum class InjectionShape : std::uint8_t { kOff = 0, kPulse = 1, kSine = 2 };
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] InjectionStatus : std::uint8_t;
 enum class InjectionStatus : std::uint8_t {
   kOk = 0,
   kNonFinite,       // a configuration value is NaN or infinite

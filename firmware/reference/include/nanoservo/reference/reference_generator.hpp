@@ -32,6 +32,9 @@ namespace nanoservo::reference {
 
 enum class Waveform : std::uint8_t { kSine = 0, kTriangle = 1, kTable = 2 };
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] ReferenceStatus : std::uint8_t;
 enum class ReferenceStatus : std::uint8_t {
   kOk = 0,
   kNonFinite,       // a configuration value is NaN or infinite

@@ -60,6 +60,9 @@ struct SupervisorConfig {
   std::uint32_t dac_max_code = (1U << 20) - 1U;
 };
 
+// [[nodiscard]] on a declaration of its own: clang-format 14 misreads an attribute in the
+// head of an enum definition.
+enum class [[nodiscard]] ConfigStatus : std::uint8_t;
 enum class ConfigStatus : std::uint8_t {
   kOk = 0,
   kNotIdle,      // configure only in idle
@@ -81,7 +84,7 @@ struct ControllerHealth {
   std::uint32_t saturation_count = 0;  // Q31: since the last controller reset (arming)
 };
 
-struct TickPlan {
+struct [[nodiscard]] TickPlan {
   bool run_controller = false;    // state is tracking after the sensor checks
   bool entered_tracking = false;  // first tracking sample: reset controller, start reference
 };

@@ -43,7 +43,8 @@ constexpr std::size_t encode(std::span<const std::byte> in, std::span<std::byte>
 
 // Decodes one frame (without its delimiter) into `out`. Returns the decoded size, or -1 if the
 // input contains a 0x00, a code byte points past the end, or `out` is too small.
-constexpr std::ptrdiff_t decode(std::span<const std::byte> in, std::span<std::byte> out) {
+[[nodiscard]] constexpr std::ptrdiff_t decode(std::span<const std::byte> in,
+                                              std::span<std::byte> out) {
   std::size_t read = 0;
   std::size_t write = 0;
   while (read < in.size()) {

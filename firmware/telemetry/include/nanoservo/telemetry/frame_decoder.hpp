@@ -65,8 +65,8 @@ constexpr double physical_value(const DecodedFrame& f, Channel c, const Controll
 }
 
 // Parses one COBS-decoded payload. Returns false if it is not a valid frame.
-constexpr bool parse_payload(std::span<const std::byte> payload, DecodedFrame& frame,
-                             bool& crc_failed) {
+[[nodiscard]] constexpr bool parse_payload(std::span<const std::byte> payload, DecodedFrame& frame,
+                                           bool& crc_failed) {
   crc_failed = false;
   if (payload.size() < kFrameHeaderBytes + 4) return false;
   nanoservo::ByteReader r(payload);
