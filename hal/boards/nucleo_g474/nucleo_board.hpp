@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "nanoservo/app/board.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/hal/cortex_m/dwt_cycle_counter.hpp"
 #include "nanoservo/hal/register_bus.hpp"
 #include "nanoservo/hal/stm32g4/ad5791_spi.hpp"
@@ -45,7 +46,6 @@ using Cycles = hal::cortex_m::DwtCycleCounter<Bus>;
 using Telemetry =
     g4::UsartDmaSink<Bus, g4::kUsart2Base, g4::kDma1Base, 1, g4::dmamux::kRequestUsart2Tx>;
 
-inline constexpr std::uint32_t kControlRateHz = 20'000;
 inline constexpr std::uint32_t kTelemetryBaud = 921'600;
 inline constexpr std::uint32_t kDacSafeCode = 0;  // 0 V: the stage at rest, no stress on the PZT
 
@@ -54,6 +54,7 @@ class Board {
   // Clocks first (everything below is timed from them), then pins, then peripherals; the
   // control tick starts last, from start_tick().
   void init();
+  // TIM6 runs on the APB1 timer clock, SYSCLK with APB1 at /1 (clock.hpp).
   void start_tick() { tick_.start(g4::kSysclkHz, kControlRateHz, g4::kIrqTim6Dac); }
 
   Dac& dac() { return dac_; }

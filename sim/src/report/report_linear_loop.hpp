@@ -11,6 +11,7 @@
 #include <string>
 
 #include "controller_source.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/stage/stage_physics.hpp"
 #include "scenario.hpp"
 
@@ -24,7 +25,7 @@ struct LinearLoopCheck {
 
 struct LinearLoopSetup {
   std::string numeric = "f32";  // which realized coefficients: f32 | q31
-  double sample_rate_hz = 20000.0;
+  double sample_rate_hz = static_cast<double>(kControlRateHz);
   int computation_delay_samples = 1;
 };
 

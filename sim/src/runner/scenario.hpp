@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "nanoservo/base/control_rate.hpp"
+
 namespace nanoservo::sim {
 
 class ScenarioError : public std::runtime_error {
@@ -98,7 +100,7 @@ struct Scenario {
   double duration_s = 2.0;
   double t0_s = 1.0;
   double tf_s = 1.0;
-  double sample_rate_hz = 20000.0;
+  double sample_rate_hz = static_cast<double>(kControlRateHz);
   ReferenceSpec reference;
   StageSpec stage;
   ActuatorSpec actuator;

@@ -16,6 +16,7 @@
 
 #include "closed_loop_fixture.hpp"
 #include "fixed_layout_app.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "run.hpp"
 
 namespace nanoservo::sim {
@@ -76,7 +77,8 @@ void closed_loop(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["tracking_at_end"] = loop.tracking() ? 1.0 : 0.0;
   state.counters["real_time_x"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) / 20000.0, benchmark::Counter::kIsRate);
+      static_cast<double>(state.iterations()) / static_cast<double>(kControlRateHz),
+      benchmark::Counter::kIsRate);
   state.SetLabel(set.origin);
 }
 

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <span>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
 
 namespace nanoservo::pil {
@@ -25,7 +26,7 @@ struct RunParameters {
   std::int64_t total_samples = 0;
   std::int64_t window_first = 0;  // paper's indices over [first, last]
   std::int64_t window_last = 0;
-  double sample_rate_hz = 20000.0;
+  double sample_rate_hz = static_cast<double>(kControlRateHz);
   double um_per_count = 0.0012;
   double dac_full_scale_v = 10.0;
   double zero_offset_m = 0.0;

@@ -45,7 +45,9 @@
 #include <span>
 
 #include "nanoservo/app/board.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/hal/float_environment.hpp"
+#include "nanoservo/hal/stm32g4/clock.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
 
 namespace nanoservo::sim {
@@ -100,7 +102,7 @@ class SimTick {
 // Simulated core clock (170 MHz, NUCLEO-G474RE) advancing with simulated time.
 class SimCycles {
  public:
-  static constexpr std::uint32_t kCyclesPerSample = 8500;  // 170 MHz / 20 kHz
+  static constexpr std::uint32_t kCyclesPerSample = hal::stm32g4::kSysclkHz / kControlRateHz;
   [[nodiscard]] std::uint32_t now() const { return now_; }
   void advance_sample() { now_ += kCyclesPerSample; }
 

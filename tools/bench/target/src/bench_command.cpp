@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/bench_target/host_step_benchmark.hpp"
 #include "nanoservo/bench_target/image_run.hpp"
 #include "subcommands.hpp"
@@ -38,7 +39,7 @@ struct Options {
   std::string nm = "arm-none-eabi-nm";
   std::string objdump = "arm-none-eabi-objdump";
   std::vector<double> clocks_mhz{170.0, 150.0, 120.0, 100.0, 72.0, 48.0};
-  double loop_rate_hz = 20000.0;
+  double loop_rate_hz = static_cast<double>(kControlRateHz);
   unsigned refill_cycles = 2;
   unsigned flash_wait_states = 4;
   double host_min_time_s = 0.05;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/numeric/section_coefficients.hpp"
 
 namespace nanoservo {
@@ -39,7 +40,7 @@ struct ControllerCoefficients {
   CascadeCoefficients<Section> theta2_wp;
   float sigma1_v = 0.0F;   // lower actuator bound, DAC volts
   float sigma2_v = 10.0F;  // upper actuator bound, DAC volts
-  float sample_rate_hz = 20000.0F;
+  float sample_rate_hz = static_cast<float>(kControlRateHz);
   ControllerScaling scaling{};  // used by the Q31 build only
 };
 

@@ -24,6 +24,7 @@
 // configure() runs between samples and changes nothing unless the configuration is valid.
 #include <cstdint>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/numeric/formats.hpp"
 #include "nanoservo/reference/unit_waveforms.hpp"
 
@@ -52,7 +53,7 @@ struct InjectionConfig {
   float frequency_hz = 5.0F;  // pulse repetition or sine frequency
   float width_s = 0.004F;     // pulse only
   float start_s = 0.0F;       // delay after restart()
-  float sample_rate_hz = 20000.0F;
+  float sample_rate_hz = static_cast<float>(kControlRateHz);
   float voltage_full_scale_v = 32.0F;  // Q31 only (ControllerScaling)
 };
 

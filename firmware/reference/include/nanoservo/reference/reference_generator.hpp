@@ -23,6 +23,7 @@
 #include <span>
 #include <type_traits>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/base/float_bits.hpp"
 #include "nanoservo/numeric/formats.hpp"
 #include "nanoservo/reference/phase_accumulator.hpp"
@@ -56,7 +57,7 @@ struct ReferenceConfig {
   float rest_um = 0.0F;  // where the reference sits when stopped
   float frequency_hz = 0.0F;
   float phase_rad = 0.0F;  // φ: phase at start()
-  float sample_rate_hz = 20000.0F;
+  float sample_rate_hz = static_cast<float>(kControlRateHz);
   std::uint32_t ramp_samples = 2000;      // 0: start and stop are steps
   float position_full_scale_um = 128.0F;  // Q31 only (ControllerScaling)
 };

@@ -14,6 +14,7 @@
 // coefficient values, so the stand-in gives the step cost of a design of that shape.
 #include <array>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/control/coefficients.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 
@@ -32,7 +33,8 @@ inline constexpr const char* kBenchControllerName =
 namespace detail {
 
 using numeric::SectionDouble;
-constexpr double kOmega0T = 2.0 * 3.14159265358979323846 * 50.0 / 20000.0;
+constexpr double kOmega0T =
+    2.0 * 3.14159265358979323846 * 50.0 / static_cast<double>(kControlRateHz);
 // 2 - 2 cos(ω0 T) by its series; libm-free so it is a constant expression.
 constexpr double two_minus_two_cos(double x) {
   double term = x * x;  // x^2 / 2! * 2
@@ -81,7 +83,7 @@ constexpr ControllerCoefficients<Section> stand_in() {
       std::array{biquad(0.02, 0.01, 0.0, -1.7, 0.75), biquad(0.5, -0.4, 0.1, -1.1, 0.3)});
   c.sigma1_v = -1.0F;  // margin below 0 V so small test signals stay unsaturated
   c.sigma2_v = 6.75F;
-  c.sample_rate_hz = 20000.0F;
+  c.sample_rate_hz = static_cast<float>(kControlRateHz);
   return c;
 }
 

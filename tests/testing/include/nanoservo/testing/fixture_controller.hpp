@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controller_source.hpp"
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 
 namespace nanoservo::sim::testing {
@@ -17,7 +18,8 @@ inline ControllerSet integral_controller(double sign = 1.0) {
   set.origin = "test integral controller";
   numeric::SectionDouble k{};
   k.kind = SectionKind::kDelta1;
-  k.c = {0.0, sign * kIntegralGainVPerUmS / 20000.0, 0.0, 0.0, 0.0};  // d1, d0, c0
+  const double ki_t = sign * kIntegralGainVPerUmS / static_cast<double>(kControlRateHz);
+  k.c = {0.0, ki_t, 0.0, 0.0, 0.0};  // d1, d0, c0
   ControllerF32& f = set.coefficients.f32;
   f.k.section_count = 1;
   if (numeric::quantize(k, f.k.sections[0]) != numeric::QuantizeStatus::kOk) {

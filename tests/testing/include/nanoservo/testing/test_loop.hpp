@@ -15,12 +15,13 @@
 #include <cstdlib>
 #include <vector>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/control/coefficients.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 
 namespace nanoservo::testing {
 
-inline constexpr double kLoopFs = 20000.0;
+inline constexpr double kLoopFs = static_cast<double>(kControlRateHz);
 inline constexpr double kKappa = 1.0 / 4096.0;
 inline constexpr double kPlantB = 1.0;
 inline constexpr double kA1 = -1.375, kA2 = 0.4375;

@@ -50,6 +50,7 @@
 #include <string>
 #include <vector>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/control/coefficients.hpp"
 #include "nanoservo/design/lti/transfer_function.hpp"
 #include "nanoservo/design/realize/section_plan.hpp"
@@ -81,7 +82,7 @@ struct RealizationInput {
   BlockModels blocks;
   StateSpace plant;  // discrete ZOH model u_m [V] -> y [m], no computation delay
   int computation_delay_samples = 1;
-  double sample_rate_hz = 20000.0;
+  double sample_rate_hz = static_cast<double>(kControlRateHz);
   double sigma1_v = 0.0;
   double sigma2_v = 10.0;
   double internal_model_frequency_hz = 50.0;
@@ -145,7 +146,7 @@ struct BlockReport {
   std::string input_signal;
   std::string output_signal;
   double input_full_scale = 1.0;  // firmware units (µm or V)
-  double input_bound = 0.0;       // the input bound rule (a) holds (error, ũ; u_lin − u_d: its FS)
+  double input_bound = 0.0;  // the input bound rule (a) holds (error, ũ; u_lin − u_d: its FS)
   double output_full_scale = 1.0;
   CleanZpk model;  // firmware units, in the stored form (z·θ for θ blocks)
   std::vector<SectionReport> sections;
