@@ -55,7 +55,7 @@ class Board {
   // control tick starts last, from start_tick().
   void init();
   // TIM6 runs on the APB1 timer clock, SYSCLK with APB1 at /1 (clock.hpp).
-  void start_tick() { tick_.start(g4::kSysclkHz, kControlRateHz, g4::kIrqTim6Dac); }
+  void start_tick() { tick_.start<g4::kSysclkHz, kControlRateHz>(g4::kIrqTim6Dac); }
 
   Dac& dac() { return dac_; }
   Encoder& encoder() { return encoder_; }

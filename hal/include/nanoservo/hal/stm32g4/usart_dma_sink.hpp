@@ -16,15 +16,52 @@
 
 namespace nanoservo::hal::stm32g4 {
 
+// USART_BRR for kBaud from a kernel clock of kClockHz with 16x oversampling (OVER8 = 0), and
+// whether the USART can send at that rate. UsartDmaSink::init refuses at compile time what this
+// rejects; the predicates are public so that tests/hal/usart_dma_sink_test.cpp can show a
+// rejected configuration.
+template <std::uint32_t kClockHz, std::uint32_t kBaud>
+struct UsartBaud {
+  // BRR = USARTDIV = clock / baud, rounded to the nearest integer.
+  static constexpr std::uint64_t kBrr =
+      kBaud == 0 ? 0 : (std::uint64_t{kClockHz} + kBaud / 2) / kBaud;
+  // With OVER8 = 0, USARTDIV must be at least 16 (RM0440, USART_BRR); BRR has 16 bits.
+  static constexpr bool kBrrInRange = kBrr >= 16 && kBrr <= 0xFFFF;
+  // The receiver samples each bit near its centre, timed from the falling edge of the start bit,
+  // so the bit timings of sender and receiver may drift apart by less than half a bit over the
+  // frame's 10 bits less the sampling uncertainty: RM0440 ("Tolerance of the USART receiver to
+  // clock deviation") gives 3.33 % for 8 data bits, 16x oversampling, 3-sample majority
+  // (ONEBIT = 0) and BRR[3:0] != 0 (3.75 % with BRR[3:0] = 0), for the sum of every deviation.
+  // This side contributes the BRR's rounding and its clock's error (HSI16, clock.hpp: about
+  // ±1 % over temperature); the receiver (the ST-LINK's virtual COM port) its own rounding and
+  // clock. Holding the rounding to ±1 % keeps this side at ±2 % and leaves 1.33 % for the
+  // receiver. The sent rate is clock / BRR, so the relative error is |clock - baud * BRR| /
+  // (baud * BRR).
+  static constexpr std::uint64_t kExactClockHz = std::uint64_t{kBaud} * kBrr;
+  static constexpr std::uint64_t kRoundingErrorHz =
+      kExactClockHz > kClockHz ? kExactClockHz - kClockHz : kClockHz - kExactClockHz;
+  static constexpr bool kBaudWithinTolerance =
+      kBrr != 0 && kRoundingErrorHz * 100U <= kExactClockHz;
+  static constexpr bool kValid = kBrrInRange && kBaudWithinTolerance;
+  static constexpr std::uint32_t kBrrValue = static_cast<std::uint32_t>(kBrr);
+};
+
 template <RegisterBus Bus, std::uintptr_t kUsart, std::uintptr_t kDma, unsigned kChannel,
           std::uint32_t kRequest, std::size_t kBufferBytes = 512>
 class UsartDmaSink {
  public:
   static constexpr std::uintptr_t kChannelBase = dma::channel_base(kDma, kChannel);
 
-  void init(std::uint32_t usart_clock_hz, std::uint32_t baud) {
+  // kUsartClockHz: the USART's kernel clock (PCLK1 for USART2 at reset); kBaud: the line rate.
+  template <std::uint32_t kUsartClockHz, std::uint32_t kBaud>
+  void init() {
+    using Baud = UsartBaud<kUsartClockHz, kBaud>;
+    static_assert(Baud::kBrrInRange,
+                  "USART: BRR = clock / baud must lie in [16, 65535] with 16x oversampling");
+    static_assert(Baud::kBaudWithinTolerance,
+                  "USART: the baud rate this clock gives is more than 1 % off the one asked for");
     Bus::write(kUsart + usart::kCr1, 0U);
-    Bus::write(kUsart + usart::kBrr, (usart_clock_hz + baud / 2U) / baud);  // 16x oversampling
+    Bus::write(kUsart + usart::kBrr, Baud::kBrrValue);  // 16x oversampling
     Bus::write(kUsart + usart::kCr3, usart::kCr3Dmat);
     Bus::write(kUsart + usart::kCr1, usart::kCr1Ue | usart::kCr1Te);
     Bus::write(dmamux::channel_config(kChannel), kRequest);
