@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/blob/coefficient_blob.hpp"
 #include "nanoservo/control/signals.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
@@ -23,7 +24,7 @@ enum class LoopNumeric : std::uint32_t { kF32 = 0, kQ31 = 1 };
 struct LoopRun {
   LoopNumeric numeric = LoopNumeric::kF32;
   AntiwindupMode mode = AntiwindupMode::kRobust;
-  double sample_rate_hz = 20000.0;
+  double sample_rate_hz = static_cast<double>(kControlRateHz);
   std::int64_t total_samples = 0;
   std::int64_t window_first = 0;  // the paper's indices over samples [first, last]
   std::int64_t window_last = 0;
