@@ -207,5 +207,25 @@ TEST(RealizeStructure, DoubleNearDcPoleIsPairedApartWhenNoSectionIsFree) {
   EXPECT_EQ(alone.sections[0].poles, near_dc.poles);
 }
 
+// A delayed section in δ form: g z^-1 / (1 − p z^-1) = g / (δ + 1 − p), so d1 = 0, d0 = g,
+// c0 = 1 − p; and g z^-2 / ((1 − p z^-1)(1 − p̄ z^-1)) has d2 = d1 = 0. The numerator of a
+// delayed section has fewer coefficients than the form (its degree is the order less the
+// delays); they were read past its end (the host-debug preset's AddressSanitizer stops the
+// header generation on it).
+TEST(RealizeStructure, DelayedDeltaSectionsHaveZeroLeadingNumeratorCoefficients) {
+  SectionPlan first{{Complex(0.9, 0.0)}, {}, 1, 2.5, false};
+  const auto d1 = section_coefficients(first, SectionKind::kDelta1);
+  EXPECT_EQ(d1.c[0], 0.0);
+  EXPECT_DOUBLE_EQ(d1.c[1], 2.5);
+  EXPECT_NEAR(d1.c[2], 0.1, 1e-15);
+
+  const Complex p(0.95, 0.1);
+  SectionPlan second{{p, std::conj(p)}, {}, 2, 1.5, false};
+  const auto d2 = section_coefficients(second, SectionKind::kDelta2);
+  EXPECT_EQ(d2.c[0], 0.0);
+  EXPECT_EQ(d2.c[1], 0.0);
+  EXPECT_DOUBLE_EQ(d2.c[2], 1.5);
+}
+
 }  // namespace
 }  // namespace nanoservo::design::realize

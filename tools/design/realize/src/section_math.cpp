@@ -93,6 +93,9 @@ numeric::SectionDouble section_coefficients(const SectionPlan& s, SectionKind ki
   // z^order · z^-delays · Π(1 − q z^-1) = Π(z − q) · z^(order − slots).
   std::vector<double> num = monic_from_offsets(zero_offsets, order - slots);
   for (double& v : num) v *= s.gain;
+  // Its degree is order − delays: a delayed section has no δ^order (and, with two delays, no δ)
+  // term, whose coefficients are zero.
+  num.resize(static_cast<std::size_t>(order) + 1, 0.0);
   if (kind == SectionKind::kDelta1) {
     out.c = {num[1], num[0], den[0], 0.0, 0.0};  // {d1, d0, c0}
   } else {
