@@ -24,9 +24,16 @@ add_test(NAME firmware.determinism_O0_vs_O2
 add_executable(firmware_step_cost_driver constant_time/step_cost_driver.cpp)
 target_link_libraries(firmware_step_cost_driver PRIVATE nanoservo_testing)
 target_compile_options(firmware_step_cost_driver PRIVATE -O2)
-nanoservo_find_test_tool(VALGRIND_EXECUTABLE NAMES valgrind
-  TESTS firmware.constant_time_f32 firmware.constant_time_q31)
-if(VALGRIND_EXECUTABLE)
+# The constant-time tests count the instructions of the uninstrumented step: a sanitizer build
+# (NANOSERVO_SANITIZE, preset host-debug) has other counts, and the ASan runtime does not load
+# under valgrind, so there they are left to the host preset, which CI runs.
+if(NANOSERVO_SANITIZE)
+  message(STATUS "NANOSERVO_SANITIZE: firmware.constant_time_* run in the host preset only")
+else()
+  nanoservo_find_test_tool(VALGRIND_EXECUTABLE NAMES valgrind
+    TESTS firmware.constant_time_f32 firmware.constant_time_q31)
+endif()
+if(VALGRIND_EXECUTABLE AND NOT NANOSERVO_SANITIZE)
   foreach(format f32 q31)
     add_test(NAME firmware.constant_time_${format}
       COMMAND ${CMAKE_COMMAND} -DVALGRIND=${VALGRIND_EXECUTABLE}
