@@ -18,6 +18,7 @@
 #include "nanoservo/closed_loop/loop_setup.hpp"
 #include "nanoservo/hal/float_environment.hpp"
 #include "nanoservo/sim/sim_board.hpp"
+#include "nanoservo/telemetry/record.hpp"
 
 namespace nanoservo::closed_loop {
 
@@ -35,15 +36,6 @@ inline void hash_word(std::uint64_t& h, std::uint64_t word, int bytes) {
   for (int i = 0; i < bytes; ++i) {
     h ^= (word >> (8 * i)) & 0xFFU;
     h *= 1099511628211ULL;
-  }
-}
-
-template <class Sample>
-std::uint32_t raw_bits(Sample v) {
-  if constexpr (std::same_as<Sample, float>) {
-    return std::bit_cast<std::uint32_t>(v);
-  } else {
-    return static_cast<std::uint32_t>(v);
   }
 }
 
@@ -68,11 +60,11 @@ PilResult run_pil(const LoopInput& in, sim::SimBoard& board, App& servo, Stream&
     stream(frames);
     const auto& s = servo.controller().signals();
     hash_word(result.hash, board.applied_code(), 4);
-    hash_word(result.hash, raw_bits(s.y), 4);
-    hash_word(result.hash, raw_bits(s.u_m), 4);
-    hash_word(result.hash, raw_bits(s.y_d), 4);
-    hash_word(result.hash, raw_bits(s.u_d), 4);
-    hash_word(result.hash, raw_bits(servo.last_injection()), 4);
+    hash_word(result.hash, telemetry::raw_bits(s.y), 4);
+    hash_word(result.hash, telemetry::raw_bits(s.u_m), 4);
+    hash_word(result.hash, telemetry::raw_bits(s.y_d), 4);
+    hash_word(result.hash, telemetry::raw_bits(s.u_d), 4);
+    hash_word(result.hash, telemetry::raw_bits(servo.last_injection()), 4);
     hash_word(result.hash, std::bit_cast<std::uint64_t>(board.plant().position_m()), 8);
     return true;
   });
