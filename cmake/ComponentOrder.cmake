@@ -13,13 +13,15 @@ nanoservo_component(reference TARGET PATHS firmware/reference DEPENDS control)
 nanoservo_component(supervisor TARGET PATHS firmware/supervisor DEPENDS control)
 nanoservo_component(telemetry TARGET PATHS firmware/telemetry DEPENDS control)
 nanoservo_component(blob TARGET PATHS firmware/blob DEPENDS control)
+# The persistent record store (two flash slots); the record it keeps is opaque to it.
+nanoservo_component(store TARGET PATHS firmware/store DEPENDS base)
 # app owns the board interface it needs (app/board.hpp); hal and sim implement it.
 nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob)
 nanoservo_component(generated TARGET PATHS firmware/generated DEPENDS control)
-nanoservo_component(firmware TARGET DEPENDS app generated)
+nanoservo_component(firmware TARGET DEPENDS app generated store)
 
 # ---- boards: drivers, and the physical and simulated stage -----------------------------------
-nanoservo_component(hal TARGET PATHS hal/include DEPENDS app)
+nanoservo_component(hal TARGET PATHS hal/include DEPENDS app store)
 nanoservo_component(stage TARGET PATHS sim/stage)
 nanoservo_component(sim_core TARGET PATHS sim/include DEPENDS app hal stage)
 # The closed loop on the simulated stage, shared by `nanoservo sim`, the PIL host and the PIL

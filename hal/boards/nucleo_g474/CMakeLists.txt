@@ -4,7 +4,7 @@ if(NOT NANOSERVO_MCU STREQUAL "cortex-m4f")
   return()
 endif()
 
-add_executable(nanoservo_nucleo_g474 main.cpp nucleo_board.cpp vectors.cpp)
+add_executable(nanoservo_nucleo_g474 main.cpp nucleo_board.cpp vectors.cpp controller_store.cpp)
 target_include_directories(nanoservo_nucleo_g474 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nanoservo_nucleo_g474 PRIVATE nanoservo_board_common nanoservo_firmware)
 target_link_options(nanoservo_nucleo_g474 PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/memory.ld)
@@ -31,5 +31,5 @@ if(NANOSERVO_OPENOCD)
 endif()
 add_test(NAME target.nucleo_g474.image_fits
          COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:nanoservo_nucleo_g474>
-                 -DFLASH_BYTES=524288 -DRAM_BYTES=98304
+                 -DFLASH_BYTES=262144 -DRAM_BYTES=98304
                  -P ${NANOSERVO_BOARDS_DIR}/common/check_image_size.cmake)

@@ -75,12 +75,57 @@ inline constexpr std::uint32_t kApb1PwrEn = 1U << 28;
 }  // namespace rcc
 
 // ---- FLASH (RM0440 §3.7) --------------------------------------------------------------------
+struct FlashLayout {
+  std::uint32_t acr, pdkeyr, keyr, optkeyr, sr, cr, eccr, reserved0, optr;
+};
+static_assert(offsetof(FlashLayout, keyr) == 0x08);
+static_assert(offsetof(FlashLayout, sr) == 0x10);
+static_assert(offsetof(FlashLayout, cr) == 0x14);
+static_assert(offsetof(FlashLayout, eccr) == 0x18);
+static_assert(offsetof(FlashLayout, optr) == 0x20);
 namespace flash {
-inline constexpr std::uintptr_t kAcr = kFlashBase + 0x00U;
+inline constexpr std::uintptr_t kAcr = kFlashBase + offsetof(FlashLayout, acr);
+inline constexpr std::uintptr_t kKeyr = kFlashBase + offsetof(FlashLayout, keyr);
+inline constexpr std::uintptr_t kSr = kFlashBase + offsetof(FlashLayout, sr);
+inline constexpr std::uintptr_t kCr = kFlashBase + offsetof(FlashLayout, cr);
+inline constexpr std::uintptr_t kEccr = kFlashBase + offsetof(FlashLayout, eccr);
+inline constexpr std::uintptr_t kOptr = kFlashBase + offsetof(FlashLayout, optr);
 inline constexpr std::uint32_t kAcrLatencyMask = 0xFU;
 inline constexpr std::uint32_t kAcrPrefetchEnable = 1U << 8;
 inline constexpr std::uint32_t kAcrICacheEnable = 1U << 9;
 inline constexpr std::uint32_t kAcrDCacheEnable = 1U << 10;
+inline constexpr std::uint32_t kAcrDCacheReset = 1U << 12;  // writable only with DCEN = 0
+// FLASH_KEYR: KEY1 then KEY2 clears CR.LOCK; any other write locks CR until the next reset.
+inline constexpr std::uint32_t kKey1 = 0x4567'0123U;
+inline constexpr std::uint32_t kKey2 = 0xCDEF'89ABU;
+inline constexpr std::uint32_t kSrEop = 1U << 0;
+inline constexpr std::uint32_t kSrOperr = 1U << 1;
+inline constexpr std::uint32_t kSrProgerr = 1U << 3;  // target double word not erased
+inline constexpr std::uint32_t kSrWrperr = 1U << 4;   // write-protected page
+inline constexpr std::uint32_t kSrPgaerr = 1U << 5;   // not a 64-bit aligned double word
+inline constexpr std::uint32_t kSrSizerr = 1U << 6;   // not a 32-bit access
+inline constexpr std::uint32_t kSrPgserr = 1U << 7;   // wrong programming sequence
+inline constexpr std::uint32_t kSrMiserr = 1U << 8;   // fast programming data miss
+inline constexpr std::uint32_t kSrFasterr = 1U << 9;  // fast programming
+inline constexpr std::uint32_t kSrRderr = 1U << 14;   // PCROP read
+inline constexpr std::uint32_t kSrOptverr = 1U << 15;
+inline constexpr std::uint32_t kSrBsy = 1U << 16;
+// Every error flag of FLASH_SR; each is cleared by writing 1 to it.
+inline constexpr std::uint32_t kSrErrors = kSrOperr | kSrProgerr | kSrWrperr | kSrPgaerr |
+                                           kSrSizerr | kSrPgserr | kSrMiserr | kSrFasterr |
+                                           kSrRderr | kSrOptverr;
+inline constexpr std::uint32_t kCrPg = 1U << 0;
+inline constexpr std::uint32_t kCrPer = 1U << 1;
+inline constexpr std::uint32_t kCrMer1 = 1U << 2;
+inline constexpr unsigned kCrPnbShift = 3;  // PNB[6:0]: page within the bank (dual-bank mode)
+inline constexpr std::uint32_t kCrPnbMask = 0x7FU << kCrPnbShift;
+inline constexpr std::uint32_t kCrBker = 1U << 11;  // 1: the page erase is in bank 2
+inline constexpr std::uint32_t kCrMer2 = 1U << 15;
+inline constexpr std::uint32_t kCrStrt = 1U << 16;
+inline constexpr std::uint32_t kCrLock = 1U << 31;
+inline constexpr std::uint32_t kEccrEccd = 1U << 31;   // two-bit error detected (raises the NMI)
+inline constexpr std::uint32_t kEccrEccc = 1U << 30;   // one-bit error corrected
+inline constexpr std::uint32_t kOptrDbank = 1U << 22;  // 1: two banks of 256 KB, 2 KB pages
 }  // namespace flash
 
 // ---- PWR (RM0440 §6.4) ----------------------------------------------------------------------
