@@ -136,3 +136,42 @@ static_assert(nanoservo::test::reference_crc<nanoservo::F32>(1500) ==
               nanoservo::test::kReferenceCrcF32);
 static_assert(nanoservo::test::reference_crc<nanoservo::Q31>(1500) ==
               nanoservo::test::kReferenceCrcQ31);
+
+#include "nanoservo/store/null_store.hpp"
+#include "nanoservo/store/slot_store.hpp"
+
+namespace {
+
+// A RAM-backed flash with the G474's geometry, enough to instantiate every store member.
+struct CheckFlash {
+  static constexpr std::size_t kPageBytes = 2048;
+  static constexpr std::size_t kPageCount = 4;
+  std::array<std::byte, kPageBytes * kPageCount> bytes{};
+  bool erase_page(std::size_t page) {
+    for (std::size_t i = 0; i < kPageBytes; ++i) bytes[page * kPageBytes + i] = std::byte{0xFF};
+    return true;
+  }
+  bool program(std::size_t offset, std::uint64_t double_word) {
+    for (std::size_t i = 0; i < 8; ++i)
+      bytes[offset + i] &= static_cast<std::byte>((double_word >> (8U * i)) & 0xFFU);
+    return true;
+  }
+  bool read(std::size_t offset, std::span<std::byte> out) const {
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = bytes[offset + i];
+    return true;
+  }
+};
+static_assert(nanoservo::store::Flash<CheckFlash>);
+
+constexpr std::size_t kCheckRecordBytes = nanoservo::blob::kMaxBlobBytes + 64;
+CheckFlash g_flash;
+nanoservo::store::SlotStore<CheckFlash, kCheckRecordBytes> g_slot_store(g_flash);
+nanoservo::store::NullStore<kCheckRecordBytes> g_null_store;
+std::array<std::byte, kCheckRecordBytes> g_record;
+
+}  // namespace
+
+std::size_t mcu_check_store() {
+  if (!g_slot_store.save(g_record) || !g_null_store.save(g_record)) return 0;
+  return g_slot_store.load_latest(g_record) + g_null_store.load_latest(g_record);
+}
