@@ -195,4 +195,30 @@ TEST_F(FlashTest, StoreReadsResetTheDataCacheOnceAfterWritesAndReportEccErrors) 
   EXPECT_FALSE(pages.read(0x1FFE, out));  // past the end
 }
 
+TEST_F(FlashTest, AnEccErrorInBankTwoIsAbsorbedAndFailsTheStoreRead) {
+  auto& file = FakeRegisterFile::active();
+  Pages pages;
+  std::array<std::byte, 16> out{};
+  ASSERT_TRUE(pages.read(0, out));
+  // The NMI: taken while the read loads the double word at 0x08040008, whose ECC fails.
+  file.on_read = [&file](std::uintptr_t address) {
+    if (address != 0x0804'0008U) return;
+    file.values[flash::kEccr] = flash::kEccrEccd | flash::kEccrBkEcc | 0x8U;
+    EXPECT_TRUE(Pages::absorb_ecc_error());
+    const Access clear = file.log.back();  // ECCD written with 1, the rc_w1 clear
+    EXPECT_EQ(clear.address, flash::kEccr);
+    EXPECT_EQ(clear.value & flash::kEccrEccd, flash::kEccrEccd);
+  };
+  EXPECT_FALSE(pages.read(0, out));
+  file.on_read = nullptr;
+  EXPECT_TRUE(pages.read(0, out));  // the next read starts clean
+  // Not the store's: bank 1, or system flash, is left for the fault latch.
+  file.values[flash::kEccr] = flash::kEccrEccd;
+  EXPECT_FALSE(Pages::absorb_ecc_error());
+  file.values[flash::kEccr] = flash::kEccrEccd | flash::kEccrBkEcc | flash::kEccrSysfEcc;
+  EXPECT_FALSE(Pages::absorb_ecc_error());
+  file.values[flash::kEccr] = flash::kEccrBkEcc;
+  EXPECT_FALSE(Pages::absorb_ecc_error());
+}
+
 }  // namespace

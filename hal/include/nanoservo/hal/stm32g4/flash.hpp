@@ -78,6 +78,20 @@ class FlashController {
     Bus::write(flash::kAcr, acr & ~flash::kAcrDCacheReset);
   }
 
+  // For the NMI handler. Reading a double word whose programming was cut short can fail its ECC
+  // with two bit errors, which sets ECCD and raises the NMI. Only the store lives in bank 2
+  // (memory.ld), so an ECCD there is a store read: it is cleared and counted (the read then
+  // reports failure, FlashBank2Pages::read) and the handler returns. Any other NMI: false.
+  static bool absorb_bank2_ecc_error() {
+    const std::uint32_t eccr = Bus::read(flash::kEccr);
+    const std::uint32_t where = flash::kEccrEccd | flash::kEccrBkEcc | flash::kEccrSysfEcc;
+    if ((eccr & where) != (flash::kEccrEccd | flash::kEccrBkEcc)) return false;
+    Bus::write(flash::kEccr, eccr & ~flash::kEccrEccc);  // ECCD written with 1: cleared
+    absorbed_ecc_errors = absorbed_ecc_errors + 1U;
+    return true;
+  }
+  static inline volatile std::uint32_t absorbed_ecc_errors = 0;
+
   // Clears the ECC flags, so that a later ecc_double_error() names a read after this call.
   static void clear_ecc_flags() {
     modify<Bus>(flash::kEccr, 0U, flash::kEccrEccd | flash::kEccrEccc);

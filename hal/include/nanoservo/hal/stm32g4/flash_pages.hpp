@@ -37,15 +37,15 @@ class FlashBank2Pages {
     return report(Controller::program_double_word(kBaseAddress + offset, double_word));
   }
 
-  // False if the range leaves the pages or a read raised the ECC double-error flag. (That flag
-  // also raises the NMI; the read reports it once an NMI handler returns from a store-area ECC
-  // error, see firmware/store/README.md, "On the STM32G474".)
+  // False if the range leaves the pages or a read failed its ECC: either the ECCD flag is still
+  // set, or the NMI handler absorbed one meanwhile (absorb_ecc_error).
   bool read(std::size_t offset, std::span<std::byte> out) const {
     if (offset > kBytes || out.size() > kBytes - offset) return false;
     if (written_) {
       Controller::reset_data_cache();
       written_ = false;
     }
+    const std::uint32_t absorbed = Controller::absorbed_ecc_errors;
     Controller::clear_ecc_flags();
     std::uintptr_t word_address = 0;  // never a word of bank 2
     std::uint32_t word = 0;
@@ -57,8 +57,12 @@ class FlashBank2Pages {
       }
       out[i] = static_cast<std::byte>((word >> (8U * (address & 3U))) & 0xFFU);
     }
-    return !Controller::ecc_double_error();
+    return !Controller::ecc_double_error() && Controller::absorbed_ecc_errors == absorbed;
   }
+
+  // The board's NMI handler calls this first: true if the NMI was an ECC double error in bank 2,
+  // now cleared, so the handler may return (FlashController::absorb_bank2_ecc_error).
+  static bool absorb_ecc_error() { return Controller::absorb_bank2_ecc_error(); }
 
   // What the last erase or program reported (errors, locked, single-bank mode).
   FlashStatus last_status() const { return last_status_; }

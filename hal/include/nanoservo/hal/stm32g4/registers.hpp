@@ -123,9 +123,11 @@ inline constexpr std::uint32_t kCrBker = 1U << 11;  // 1: the page erase is in b
 inline constexpr std::uint32_t kCrMer2 = 1U << 15;
 inline constexpr std::uint32_t kCrStrt = 1U << 16;
 inline constexpr std::uint32_t kCrLock = 1U << 31;
-inline constexpr std::uint32_t kEccrEccd = 1U << 31;   // two-bit error detected (raises the NMI)
-inline constexpr std::uint32_t kEccrEccc = 1U << 30;   // one-bit error corrected
-inline constexpr std::uint32_t kOptrDbank = 1U << 22;  // 1: two banks of 256 KB, 2 KB pages
+inline constexpr std::uint32_t kEccrEccd = 1U << 31;     // two-bit error detected (raises the NMI)
+inline constexpr std::uint32_t kEccrEccc = 1U << 30;     // one-bit error corrected
+inline constexpr std::uint32_t kEccrBkEcc = 1U << 21;    // the error is in bank 2
+inline constexpr std::uint32_t kEccrSysfEcc = 1U << 22;  // the error is in system flash
+inline constexpr std::uint32_t kOptrDbank = 1U << 22;    // 1: two banks of 256 KB, 2 KB pages
 }  // namespace flash
 
 // ---- PWR (RM0440 §6.4) ----------------------------------------------------------------------
