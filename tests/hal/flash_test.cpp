@@ -144,6 +144,11 @@ TEST_F(FlashTest, AFailedUnlockIsReportedAndNothingIsErasedOrProgrammed) {
   }
 }
 
+TEST_F(FlashTest, APageNumberPastTheBankIsRefusedWithoutTouchingTheFlash) {
+  EXPECT_TRUE(Controller::erase_page(stm32g4::FlashBank::kBank2, 128).no_such_page);
+  EXPECT_TRUE(writes().empty());
+}
+
 TEST_F(FlashTest, SingleBankModeIsRefusedBeforeTheKeys) {
   FakeRegisterFile::active().values[flash::kOptr] = 0;
   EXPECT_TRUE(Controller::erase_page(stm32g4::FlashBank::kBank2, 1).single_bank);

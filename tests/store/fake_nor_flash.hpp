@@ -1,12 +1,12 @@
 #pragma once
-// A NOR flash for the store tests, with the STM32G474's rules (RM0440 §3.3.7, §3.3.8): erase sets
-// a page to 0xFF, programming can only clear bits, and a double word is programmed at most once
-// per erase (the G474 refuses a second program of a double word that is not erased, PROGERR).
-// It can cut the power at the k-th write step (each page erase and each double-word program is
-// one step): that step is left half done and every later step fails, until restore_power()
-// (a reboot). A half-done erase leaves the page indeterminate (either each byte partially erased,
-// old bits | random bits, or random bytes); a half-done program clears a random subset of the
-// bits the double word was to clear.
+// A NOR flash for the store tests, with the STM32G474's rules (RM0440, "Flash program and erase
+// operations"): erase sets a page to 0xFF, programming can only clear bits, and a double word is
+// programmed at most once per erase (the G474 refuses a second program of a double word that is not
+// erased, PROGERR). It can cut the power at the k-th write step (each page erase and each
+// double-word program is one step): that step is left half done and every later step fails, until
+// restore_power() (a reboot). A half-done erase leaves the page indeterminate (either each byte
+// partially erased, old bits | random bits, or random bytes); a half-done program clears a random
+// subset of the bits the double word was to clear.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

@@ -1,10 +1,10 @@
 #pragma once
-// STM32G474 flash erase and programming (RM0440 §3.3.7 "Flash main memory erase sequences",
-// §3.3.8 "Flash main memory programming sequences"), in dual-bank mode only: OPTR.DBANK = 1, the
+// STM32G474 flash erase and programming (RM0440, "Flash main memory erase sequences" and "Flash
+// main memory programming sequences"), in dual-bank mode only: OPTR.DBANK = 1, the
 // factory setting of the 512 KB parts, gives two banks of 128 pages of 2 KB, bank 2 at
-// 0x08040000. A page erase or a program stalls every read of its own bank until it ends (up to
-// ~22 ms for a page erase), while the other bank reads on (read-while-write). The control ISR
-// runs from bank 1, so only bank 2 is ever written (hal/boards/nucleo_g474/memory.ld keeps all
+// 0x08040000. A page erase or a program stalls every read of its own bank until it ends
+// (milliseconds for a page erase), while the other bank reads on (read-while-write). The control
+// ISR runs from bank 1, so only bank 2 is ever written (hal/boards/nucleo_g474/memory.ld keeps all
 // code and constants in bank 1).
 //
 // Every operation unlocks FLASH_CR with the two keys, waits for BSY to clear, clears the error
@@ -19,7 +19,8 @@
 namespace nanoservo::hal::stm32g4 {
 
 inline constexpr std::uintptr_t kFlashMemoryBase = 0x0800'0000U;
-inline constexpr std::size_t kFlashPageBytes = 2048;  // dual-bank mode (RM0440 Table 8)
+inline constexpr std::size_t kFlashPageBytes =
+    2048;  // dual-bank mode (RM0440 "Flash memory organization")
 inline constexpr unsigned kFlashPagesPerBank = 128;
 inline constexpr std::uintptr_t kFlashBank2Base =
     kFlashMemoryBase + std::uintptr_t{kFlashPagesPerBank} * kFlashPageBytes;
@@ -28,10 +29,11 @@ static_assert(kFlashBank2Base == 0x0804'0000U);
 enum class FlashBank : std::uint8_t { kBank1, kBank2 };
 
 struct FlashStatus {
-  std::uint32_t errors = 0;  // the FLASH_SR error flags the operation raised (flash::kSr*)
-  bool locked = false;       // the key sequence left FLASH_CR locked (a wrong key since reset)
-  bool single_bank = false;  // OPTR.DBANK = 0: 4 KB pages, this page numbering does not apply
-  constexpr bool ok() const { return errors == 0 && !locked && !single_bank; }
+  std::uint32_t errors = 0;   // the FLASH_SR error flags the operation raised (flash::kSr*)
+  bool locked = false;        // the key sequence left FLASH_CR locked (a wrong key since reset)
+  bool single_bank = false;   // OPTR.DBANK = 0: 4 KB pages, this page numbering does not apply
+  bool no_such_page = false;  // a page number past the bank's 128
+  constexpr bool ok() const { return errors == 0 && !locked && !single_bank && !no_such_page; }
 };
 
 template <RegisterBus Bus>
@@ -41,15 +43,18 @@ class FlashController {
 
   // Erases page `page` (0..127) of `bank`: PER with PNB and BKER, then STRT.
   static FlashStatus erase_page(FlashBank bank, unsigned page) {
+    if (page >= kFlashPagesPerBank) return {.no_such_page = true};
     FlashStatus status = begin();
-    if (!status.ok() || page >= kFlashPagesPerBank) return end(status);
+    if (!status.ok()) return end(status);
     const std::uint32_t select =
         (page << flash::kCrPnbShift) | (bank == FlashBank::kBank2 ? flash::kCrBker : 0U);
     modify<Bus>(flash::kCr, flash::kCrPg | flash::kCrPnbMask | flash::kCrBker,
                 flash::kCrPer | select);
     modify<Bus>(flash::kCr, 0U, flash::kCrStrt);
     status.errors = wait_and_clear_flags();
-    modify<Bus>(flash::kCr, flash::kCrPer | flash::kCrPnbMask | flash::kCrBker, 0U);
+    // STRT clears with BSY; it is cleared here too, so no read-back can start a second erase.
+    modify<Bus>(flash::kCr, flash::kCrPer | flash::kCrPnbMask | flash::kCrBker | flash::kCrStrt,
+                0U);
     return end(status);
   }
 
@@ -68,7 +73,7 @@ class FlashController {
   }
 
   // The data cache may still hold a line read before an erase or program: reads of written pages
-  // must follow a reset (RM0440 §3.3.3, DCRST is writable only while DCEN = 0).
+  // must follow a reset (RM0440 FLASH_ACR: DCRST is writable only while DCEN = 0).
   static void reset_data_cache() {
     const std::uint32_t acr = Bus::read(flash::kAcr);
     const std::uint32_t disabled = acr & ~(flash::kAcrDCacheEnable | flash::kAcrDCacheReset);
