@@ -52,6 +52,16 @@ nanoservo_component(sim_runner TARGET PATHS sim/src/runner
                     DEPENDS sim_setup closed_loop firmware config)
 nanoservo_component(sim_report TARGET PATHS sim/src/report DEPENDS sim_runner design plot)
 nanoservo_component(sim_command TARGET PATHS sim/src/cli DEPENDS sim_report cli_support)
+# `nanoservo virtual-board`: ServoApp on the simulated stage in real time behind a pty.
+nanoservo_component(virtual_board TARGET PATHS sim/src/virtual_board DEPENDS sim_runner)
+nanoservo_component(virtual_board_command TARGET PATHS sim/src/cli/virtual_board_command.cpp
+                    DEPENDS virtual_board cli_support)
+# The host end of a board's serial link: the port, the telemetry capture, `nanoservo board`.
+nanoservo_component(board_port TARGET PATHS tools/board/include/nanoservo/board/serial_port.hpp
+                    tools/board/src/serial_port.cpp)
+nanoservo_component(board_capture TARGET PATHS tools/board/include tools/board/src
+                    DEPENDS board_port sim_report)
+nanoservo_component(board_command TARGET PATHS tools/board/src/cli DEPENDS board_capture cli_support)
 
 # ---- test fixtures, images, benchmarks, the program and the tests ----------------------------
 # The shared test fixtures: firmware-clean headers that the target images use too, and on the
@@ -61,7 +71,8 @@ nanoservo_component(boards PATHS hal/boards DEPENDS hal closed_loop testing)
 nanoservo_component(bench_target TARGET PATHS tools/bench/target DEPENDS cli_support testing)
 nanoservo_component(benchmarks PATHS tools/bench/firmware tools/bench/sim tools/bench/design
                     DEPENDS testing sim_runner design)
-nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target)
+nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target
+                    virtual_board_command board_command)
 nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report)
 
 nanoservo_write_components()

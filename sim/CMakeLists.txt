@@ -69,3 +69,14 @@ target_link_libraries(nanoservo_sim_report PUBLIC nlohmann_json::nlohmann_json
 add_library(nanoservo_sim_command STATIC src/cli/sim_command.cpp)
 target_link_libraries(nanoservo_sim_command PRIVATE nanoservo_host_flags)
 nanoservo_register_subcommand(nanoservo_sim_command NANOSERVO_HAVE_SIM)
+
+# `nanoservo virtual-board`: the firmware on the simulated stage in real time behind a pty.
+add_library(nanoservo_virtual_board STATIC src/virtual_board/pty_port.cpp
+                                           src/virtual_board/wall_pacer.cpp
+                                           src/virtual_board/virtual_stage.cpp
+                                           src/virtual_board/virtual_board.cpp)
+target_include_directories(nanoservo_virtual_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/virtual_board)
+target_link_libraries(nanoservo_virtual_board PRIVATE nanoservo_host_flags)
+add_library(nanoservo_virtual_board_command STATIC src/cli/virtual_board_command.cpp)
+target_link_libraries(nanoservo_virtual_board_command PRIVATE nanoservo_host_flags)
+nanoservo_register_subcommand(nanoservo_virtual_board_command NANOSERVO_HAVE_VIRTUAL_BOARD)

@@ -14,6 +14,13 @@ class UserError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A board's port that worked has gone (unplugged, the virtual board or QEMU ended): what was
+// being done is incomplete. main() prints its message once, exits 3.
+class DeviceLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Refuses, before any work, an output directory that StagedOutputDir could not create or fill:
 // the target exists as a file or as a directory it cannot write in, or its nearest existing
 // ancestor is a file or not writable. Creates

@@ -22,6 +22,12 @@ int main(int argc, char** argv) {
 #ifdef NANOSERVO_HAVE_BENCH
   nanoservo::cli::add_bench_command(app);
 #endif
+#ifdef NANOSERVO_HAVE_VIRTUAL_BOARD
+  nanoservo::cli::add_virtual_board_command(app);
+#endif
+#ifdef NANOSERVO_HAVE_BOARD
+  nanoservo::cli::add_board_command(app);
+#endif
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
@@ -35,6 +41,9 @@ int main(int argc, char** argv) {
   } catch (const nanoservo::cli::UserError& error) {
     std::fprintf(stderr, "nanoservo: error: %s\n", error.what());
     return 2;
+  } catch (const nanoservo::cli::DeviceLost& error) {
+    std::fprintf(stderr, "nanoservo: error: %s\n", error.what());
+    return 3;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "nanoservo: internal error: %s\n", error.what());
     return 3;

@@ -7,4 +7,6 @@ namespace nanoservo::cli {
 void add_design_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_virtual_board_command(CLI::App& app);
+void add_board_command(CLI::App& app);
 }  // namespace nanoservo::cli
