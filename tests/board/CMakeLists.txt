@@ -4,3 +4,27 @@ add_executable(board_tests serial_port_test.cpp link_stream_test.cpp telemetry_c
 target_link_libraries(board_tests PRIVATE nanoservo_board_capture nanoservo_virtual_board
                       nanoservo_host_flags GTest::gtest_main)
 gtest_discover_tests(board_tests TEST_PREFIX "board.")
+
+# The program end to end: `nanoservo virtual-board` in the background, `nanoservo board
+# monitor` on its pty (virtual_board_telemetry.sh says what each checks and derives its
+# tolerance). Timing-sensitive: each takes one processor of its own.
+set(telemetry_driver ${CMAKE_CURRENT_SOURCE_DIR}/virtual_board_telemetry.sh)
+set(signal_driver ${CMAKE_CURRENT_SOURCE_DIR}/virtual_board_signal.sh)
+add_test(NAME board.virtual_board.idle_telemetry_at_real_time
+         COMMAND ${telemetry_driver} $<TARGET_FILE:nanoservo> ${CMAKE_CURRENT_BINARY_DIR}/vb-real-time
+                 1 2)
+add_test(NAME board.virtual_board.idle_telemetry_at_speed_4
+         COMMAND ${telemetry_driver} $<TARGET_FILE:nanoservo> ${CMAKE_CURRENT_BINARY_DIR}/vb-speed-4
+                 4 2 --stage linear --load-g 50 --resonance-scale 1.1 --seed 7)
+add_test(NAME board.virtual_board.stops_on_sigint
+         COMMAND ${signal_driver} $<TARGET_FILE:nanoservo> ${CMAKE_CURRENT_BINARY_DIR}/vb-sigint
+                 INT 1 "virtual board: stopped; simulated")
+# At a speed no host reaches, it says so and still stops cleanly.
+add_test(NAME board.virtual_board.says_when_the_host_cannot_keep_up
+         COMMAND ${signal_driver} $<TARGET_FILE:nanoservo> ${CMAKE_CURRENT_BINARY_DIR}/vb-lag
+                 TERM 1.5 "the host cannot keep up: [0-9]+ ms behind" --speed 1e9)
+set_tests_properties(board.virtual_board.idle_telemetry_at_real_time
+                     board.virtual_board.idle_telemetry_at_speed_4
+                     board.virtual_board.stops_on_sigint
+                     board.virtual_board.says_when_the_host_cannot_keep_up
+                     PROPERTIES TIMEOUT 60 PROCESSORS 1)

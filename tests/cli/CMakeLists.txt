@@ -95,6 +95,28 @@ if(TARGET nanoservo_design_cli)
     COMMAND nanoservo design --help)
 endif()
 
+# The board link's programs: a bad option is refused before any port is opened (a check that
+# let one through would leave the board running: the timeout ends it).
+if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
+  nanoservo_bad_input(virtual_board_zero_speed "--speed 0: must be a positive number"
+    virtual-board --speed 0)
+  nanoservo_bad_input(virtual_board_unknown_stage "--stage: wobbly not in" virtual-board --stage wobbly)
+  nanoservo_bad_input(virtual_board_negative_load "--load-g -3" virtual-board --load-g -3)
+  nanoservo_bad_input(virtual_board_unknown_scenario "unknown scenario 'no-such-scenario'"
+    virtual-board --scenario no-such-scenario)
+  nanoservo_bad_input(board_missing_port "no such port: /dev/no-such-port"
+    board --port /dev/no-such-port monitor --seconds 1 --out OUT)
+  nanoservo_bad_input(board_not_a_tty "not a tty: /dev/null"
+    board --port /dev/null monitor --seconds 1 --out OUT)
+  nanoservo_bad_input(board_zero_seconds "--seconds 0: must be a positive number"
+    board --port /dev/null monitor --seconds 0 --out OUT)
+  nanoservo_bad_input(board_bad_baud "--baud 12345: not a rate this host offers"
+    board --port /dev/null --baud 12345 monitor --seconds 1 --out OUT)
+  set_tests_properties(cli.bad_input.virtual_board_zero_speed cli.bad_input.virtual_board_unknown_stage
+                       cli.bad_input.virtual_board_negative_load
+                       cli.bad_input.virtual_board_unknown_scenario PROPERTIES TIMEOUT 20)
+endif()
+
 if(TARGET nanoservo_bench_target)
   nanoservo_bad_input(bench_unknown_flag "--frobnicate" bench --frobnicate --out OUT)
   nanoservo_bad_input(bench_missing_image "no-such-image.elf"
