@@ -6,7 +6,7 @@ target_include_directories(nanoservo_board_port PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(nanoservo_board_port PRIVATE nanoservo_host_flags)
 
 add_library(nanoservo_board_capture STATIC src/link_stream.cpp src/telemetry_capture.cpp
-                                           src/capture_outputs.cpp)
+                                           src/capture_outputs.cpp src/capture_trace.cpp)
 target_include_directories(nanoservo_board_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nanoservo_board_capture PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE nanoservo_host_flags)

@@ -1,9 +1,7 @@
 #include "nanoservo/board/capture_outputs.hpp"
 
-#include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "nanoservo/closed_loop/loop_metrics.hpp"
 #include "nanoservo/supervisor/fault_codes.hpp"
@@ -138,17 +136,24 @@ void add_capture_keys(nlohmann::json& j, const CaptureResult& c, const WindowSam
 
 }  // namespace
 
-nlohmann::json capture_metrics_json(const sim::Scenario& scenario, const CaptureResult& capture,
-                                    const CaptureWindow& window, const CaptureContext& context) {
+sim::RunResult capture_run_result(const sim::Scenario& scenario, const CaptureResult& capture,
+                                  const CaptureWindow& window, const CaptureContext& context) {
   check_channels(capture);
   const WindowSamples w = window_samples(capture, window, context.sample_rate_hz);
-  Indices indices = window_indices(capture, w, context);
+  const Indices indices = window_indices(capture, w, context);
   sim::RunResult result = run_result(scenario, capture, w, context);
   const sim::Metrics timing = result.metrics;
   result.metrics = indices.metrics;
   result.metrics.samples = timing.samples;
   result.metrics.simulated_s = timing.simulated_s;
   result.metrics.wall_s = timing.wall_s;
+  return result;
+}
+
+nlohmann::json capture_metrics_json(const sim::Scenario& scenario, const CaptureResult& capture,
+                                    const CaptureWindow& window, const CaptureContext& context) {
+  const sim::RunResult result = capture_run_result(scenario, capture, window, context);
+  const WindowSamples w = window_samples(capture, window, context.sample_rate_hz);
   nlohmann::json j = sim::metrics_json(scenario, result);
   // Not observable through telemetry: they would read as measured zeros.
   for (const char* key : {"cpu_s", "cpu_ns_per_sample", "ns_per_sample", "q31_saturation_count",
@@ -159,73 +164,8 @@ nlohmann::json capture_metrics_json(const sim::Scenario& scenario, const Capture
   for (auto& [key, value] : j["stage_details"].items()) {
     if (key != "preset" && key != "sigma1_v" && key != "sigma2_v") value = nullptr;
   }
-  add_capture_keys(j, capture, w, indices.metrics.window_samples, context);
+  add_capture_keys(j, capture, w, result.metrics.window_samples, context);
   return j;
-}
-
-namespace {
-
-// The channels' names in trace.csv: sim's where the quantity is the same (outputs.hpp).
-constexpr std::array<const char*, telemetry::kChannelCount> kColumn = {"r",
-                                                                       "y_measured",
-                                                                       "y_d",
-                                                                       "y_lin",
-                                                                       "e_controller",
-                                                                       "u_lin",
-                                                                       "u_d",
-                                                                       "u",
-                                                                       "u_m",
-                                                                       "u_tilde",
-                                                                       "cycles_encoder",
-                                                                       "cycles_checks",
-                                                                       "cycles_reference",
-                                                                       "cycles_control",
-                                                                       "cycles_output",
-                                                                       "encoder_count"};
-
-std::string header(std::uint16_t mask) {
-  std::string h = "t,sample,state,fault,dac_code";
-  for (std::size_t i = 0; i < telemetry::kChannelCount; ++i) {
-    if ((mask & (1U << i)) != 0U) h += std::string(",") + kColumn[i];
-  }
-  if ((mask & 0x3U) == 0x3U) h += ",e_measured";
-  return h + "\n";
-}
-
-}  // namespace
-
-void write_capture_trace_csv(const CaptureResult& capture, const CaptureWindow& window,
-                             const CaptureContext& context, const std::filesystem::path& file) {
-  std::ofstream out(file);
-  if (!out) throw CaptureError("cannot write " + file.string());
-  const std::uint16_t mask =
-      capture.records.empty() ? 0 : capture.records.front().frame.channel_mask;
-  const std::int64_t origin =
-      capture.records.empty() ? 0 : window.origin_sample.value_or(capture.records.front().sample);
-  out << header(mask);
-  char field[64];
-  for (const CapturedRecord& rec : capture.records) {
-    const telemetry::DecodedFrame& f = rec.frame;
-    std::snprintf(field, sizeof field, "%.6f,%lld,%u,%u,%u",
-                  static_cast<double>(rec.sample - origin) / context.sample_rate_hz,
-                  static_cast<long long>(rec.sample), f.state, f.fault, f.dac_code);
-    out << field;
-    for (std::size_t i = 0; i < telemetry::kChannelCount; ++i) {
-      if ((mask & (1U << i)) == 0U) continue;
-      const auto c = static_cast<Channel>(i);
-      const double v = telemetry::physical_value(f, c, context.scaling);
-      std::snprintf(field, sizeof field, i < 10 ? (i < 5 ? ",%.6f" : ",%.7f") : ",%.0f", v);
-      out << field;
-    }
-    if ((mask & 0x3U) == 0x3U) {
-      const double e = telemetry::physical_value(f, Channel::kR, context.scaling) -
-                       telemetry::physical_value(f, Channel::kY, context.scaling);
-      std::snprintf(field, sizeof field, ",%.7f", e);
-      out << field;
-    }
-    out << "\n";
-  }
-  if (!out) throw CaptureError("cannot write " + file.string());
 }
 
 }  // namespace nanoservo::board

@@ -16,6 +16,7 @@
 #include "nanoservo/board/serial_port.hpp"
 #include "nanoservo/board/telemetry_capture.hpp"
 #include "nanoservo/config/toml_table_reader.hpp"
+#include "nanoservo/plot/plot.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::cli {
@@ -25,6 +26,7 @@ struct MonitorOptions {
   double seconds = 0.0;
   std::string out;
   std::string controller_dir;
+  bool no_plots = false;
 };
 
 // The running controller's full scales and actuator bounds, from its controller.bin.
@@ -85,6 +87,18 @@ board::CaptureResult listen(const MonitorOptions& o, const BoardOptions& b) {
   }
 }
 
+void print_summary(const BoardOptions& b, const board::CaptureResult& capture,
+                   const nlohmann::json& metrics, const std::string& wrote) {
+  std::printf("monitor   %s: %zu records, %llu missing, decimation %u\n", b.port.c_str(),
+              capture.records.size(),
+              static_cast<unsigned long long>(capture.decoder.missing_records),
+              capture.records.back().frame.decimation);
+  std::printf("  e_m       %.1f nm (r - y_measured)\n  L2[e]     %.1f nm\n  sat[u]_m  %.4f V\n",
+              metrics["e_m_nm"].get<double>(), metrics["l2_nm"].get<double>(),
+              metrics["sat_u_m_v"].get<double>());
+  std::printf("  wrote     %s\n", wrote.c_str());
+}
+
 void run(const MonitorOptions& o, const BoardOptions& b) {
   if (!(o.seconds > 0.0) || !std::isfinite(o.seconds)) {
     throw UserError("--seconds " + config::format_number(o.seconds) +
@@ -106,15 +120,19 @@ void run(const MonitorOptions& o, const BoardOptions& b) {
   StagedOutputDir out(o.out);
   board::write_capture_trace_csv(capture, window, context, out.path("trace.csv"));
   std::ofstream(out.path("metrics.json")) << metrics.dump(2) << "\n";
+  std::string written = "metrics.json, trace.csv";
+  if (!o.no_plots) {
+    try {
+      for (const std::string& f :
+           board::write_capture_plots(scenario, capture, window, context, out.staging())) {
+        written += ", " + f;
+      }
+    } catch (const plot::PlotError& e) {
+      throw UserError(std::string("plot: ") + e.what());
+    }
+  }
   out.commit();
-  std::printf("monitor   %s: %zu records, %llu missing, decimation %u\n", b.port.c_str(),
-              capture.records.size(),
-              static_cast<unsigned long long>(capture.decoder.missing_records),
-              capture.records.back().frame.decimation);
-  std::printf("  e_m       %.1f nm (r - y_measured)\n  L2[e]     %.1f nm\n  sat[u]_m  %.4f V\n",
-              metrics["e_m_nm"].get<double>(), metrics["l2_nm"].get<double>(),
-              metrics["sat_u_m_v"].get<double>());
-  std::printf("  wrote     %s/{metrics.json, trace.csv}\n", o.out.c_str());
+  print_summary(b, capture, metrics, o.out + "/{" + written + "}");
 }
 
 }  // namespace
@@ -123,15 +141,16 @@ void add_board_monitor(CLI::App& board, std::shared_ptr<const BoardOptions> shar
   auto o = std::make_shared<MonitorOptions>();
   CLI::App* monitor = board.add_subcommand(
       "monitor",
-      "Listen to the board's telemetry and write DIR/trace.csv and DIR/metrics.json with the\n"
-      "keys and window rule of `nanoservo sim` (e = r - y_measured; lost records counted, never\n"
-      "filled in). Progress (frames received, lost) on stderr. A port lost mid-capture: exit 3,\n"
-      "nothing written.");
+      "Listen to the board's telemetry and write DIR/trace.csv, DIR/metrics.json (with the\n"
+      "keys and window rule of `nanoservo sim`; e = r - y_measured; lost records counted, never\n"
+      "filled in) and the figures. Progress (frames received, lost) on stderr. A port lost\n"
+      "mid-capture, or an interrupt: nothing written (exit 3 for the lost port).");
   monitor->add_option("--seconds", o->seconds, "how long to listen [s]")->required();
   monitor->add_option("--out", o->out, "output directory")->required();
   monitor->add_option("--controller", o->controller_dir,
                       "directory with the running controller.bin: its actuator bounds for "
                       "sat[u]_m (default [0, 10] V) and full scales (needed for q31 telemetry)");
+  monitor->add_flag("--no-plots", o->no_plots, "skip the figures");
   monitor->callback([o, shared] { run(*o, *shared); });
 }
 

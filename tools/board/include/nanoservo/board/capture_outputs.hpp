@@ -12,10 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nanoservo/base/control_rate.hpp"
 #include "nanoservo/board/telemetry_capture.hpp"
 #include "nanoservo/control/coefficients.hpp"
+#include "run.hpp"
 #include "scenario.hpp"
 
 namespace nanoservo::board {
@@ -41,7 +43,12 @@ struct CaptureWindow {
   std::optional<double> tf_s;
 };
 
-// Throws CaptureError when no record arrived or the channel mask lacks r, y or u.
+// The capture as sim's RunResult (its indices; no trace). Throws CaptureError when no record
+// arrived or the channel mask lacks r, y or u.
+sim::RunResult capture_run_result(const sim::Scenario& scenario, const CaptureResult& capture,
+                                  const CaptureWindow& window, const CaptureContext& context);
+
+// Throws CaptureError as capture_run_result.
 nlohmann::json capture_metrics_json(const sim::Scenario& scenario, const CaptureResult& capture,
                                     const CaptureWindow& window, const CaptureContext& context);
 
@@ -51,5 +58,14 @@ nlohmann::json capture_metrics_json(const sim::Scenario& scenario, const Capture
 // are selected.
 void write_capture_trace_csv(const CaptureResult& capture, const CaptureWindow& window,
                              const CaptureContext& context, const std::filesystem::path& file);
+
+// sim's figures (tracking.png, control.png) of the capture: y is the measured position, the
+// drive the firmware's saturated command u_m. Returns the file names written. Throws
+// CaptureError as capture_run_result, plot::PlotError when gnuplot fails.
+std::vector<std::string> write_capture_plots(const sim::Scenario& scenario,
+                                             const CaptureResult& capture,
+                                             const CaptureWindow& window,
+                                             const CaptureContext& context,
+                                             const std::filesystem::path& dir);
 
 }  // namespace nanoservo::board
