@@ -99,6 +99,11 @@ TEST(CaptureMetrics, RefusesAMaskWithoutTheIndicesSignals) {
   EXPECT_THROW(capture_metrics_json(sim::Scenario{}, c, window(), CaptureContext{}), CaptureError);
   EXPECT_THROW(capture_metrics_json(sim::Scenario{}, CaptureResult{}, window(), CaptureContext{}),
                CaptureError);
+  // A mask that loses u after the first record: its u would read as 0 V.
+  CaptureResult changed = synthetic_capture(10, -1);
+  changed.records[5].frame.channel_mask = 0x0003;
+  EXPECT_THROW(capture_metrics_json(sim::Scenario{}, changed, window(), CaptureContext{}),
+               CaptureError);
 }
 
 }  // namespace

@@ -104,6 +104,8 @@ if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
   nanoservo_bad_input(virtual_board_negative_load "--load-g -3" virtual-board --load-g -3)
   nanoservo_bad_input(virtual_board_unknown_scenario "unknown scenario 'no-such-scenario'"
     virtual-board --scenario no-such-scenario)
+  nanoservo_bad_input(virtual_board_link_file_nowhere "--link-file /no-such-dir/link: cannot write in"
+    virtual-board --link-file /no-such-dir/link)
   nanoservo_bad_input(board_missing_port "no such port: /dev/no-such-port"
     board --port /dev/no-such-port monitor --seconds 1 --out OUT)
   nanoservo_bad_input(board_not_a_tty "not a tty: /dev/null"
@@ -114,7 +116,8 @@ if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
     board --port /dev/null --baud 12345 monitor --seconds 1 --out OUT)
   set_tests_properties(cli.bad_input.virtual_board_zero_speed cli.bad_input.virtual_board_unknown_stage
                        cli.bad_input.virtual_board_negative_load
-                       cli.bad_input.virtual_board_unknown_scenario PROPERTIES TIMEOUT 20)
+                       cli.bad_input.virtual_board_unknown_scenario
+                       cli.bad_input.virtual_board_link_file_nowhere PROPERTIES TIMEOUT 20)
 endif()
 
 if(TARGET nanoservo_bench_target)

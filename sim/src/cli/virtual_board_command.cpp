@@ -1,6 +1,9 @@
 // `nanoservo virtual-board`: the firmware on the simulated stage, in real time, behind a pty.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -29,6 +32,12 @@ void check(const sim::VirtualBoardOptions& o) {
   }
   if (o.stage.resonance_scale) check_positive("--resonance-scale", *o.stage.resonance_scale);
   if (o.stage.damping_scale) check_positive("--damping-scale", *o.stage.damping_scale);
+  if (!o.link_file.empty()) {
+    const std::filesystem::path dir = std::filesystem::absolute(o.link_file).parent_path();
+    if (!std::filesystem::is_directory(dir) || ::access(dir.c_str(), W_OK | X_OK) != 0) {
+      throw UserError("--link-file " + o.link_file + ": cannot write in " + dir.string());
+    }
+  }
 }
 
 void run(const sim::VirtualBoardOptions& o) {

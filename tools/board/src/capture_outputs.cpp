@@ -34,12 +34,15 @@ void check_channels(const CaptureResult& c) {
   if (c.records.empty()) {
     throw CaptureError("no telemetry record arrived: is telemetry enabled on the board?");
   }
-  const telemetry::DecodedFrame& f = c.records.front().frame;
-  if (!f.has(Channel::kR) || !f.has(Channel::kY) || !f.has(Channel::kU)) {
+  // Every record: a mask changed mid-capture would read its missing channels as zeros.
+  for (const CapturedRecord& rec : c.records) {
+    const telemetry::DecodedFrame& f = rec.frame;
+    if (f.has(Channel::kR) && f.has(Channel::kY) && f.has(Channel::kU)) continue;
     char mask[8];
     std::snprintf(mask, sizeof mask, "0x%04x", f.channel_mask);
-    throw CaptureError(std::string("the telemetry's channel mask ") + mask +
-                       " lacks r, y or u (bits 0, 1, 7): the indices need all three");
+    throw CaptureError(std::string("the telemetry's channel mask ") + mask + " (sample " +
+                       std::to_string(rec.sample) +
+                       ") lacks r, y or u (bits 0, 1, 7): the indices need all three");
   }
 }
 

@@ -61,6 +61,10 @@ void write_capture_trace_csv(const CaptureResult& capture, const CaptureWindow& 
     for (std::size_t i = 0; i < telemetry::kChannelCount; ++i) {
       if ((mask & (1U << i)) == 0U) continue;
       const auto c = static_cast<Channel>(i);
+      if (!f.has(c)) {  // the mask changed after the first record: absent, not zero
+        out << ",nan";
+        continue;
+      }
       const double v = telemetry::physical_value(f, c, context.scaling);
       std::snprintf(field, sizeof field, i < 10 ? (i < 5 ? ",%.6f" : ",%.7f") : ",%.0f", v);
       out << field;
