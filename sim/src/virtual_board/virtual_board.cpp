@@ -46,6 +46,8 @@ BoardLoopStats serve(const VirtualStage& stage, PtyPort& port, double speed, std
   SimBoard board(stage.loop.plant_setup(), false, hal::kFirmwareUnderflow,
                  closed_loop::dac_latch(in));
   auto servo = std::make_unique<app::ServoApp<SimBoard, Format>>(board);
+  // The integration point (board_loop.hpp, Link): the command link runtime, constructed over
+  // the app, this port and a NullStore, replaces this line.
   TelemetryOnlyLink link(*servo, board, port);
   WallPacer pacer(in.run.sample_rate_hz, speed);
   return run_board_loop(board, *servo, link, pacer, g_stop, kLagWarningS, [&](double lag_s) {

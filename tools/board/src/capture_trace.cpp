@@ -14,22 +14,23 @@ using telemetry::Channel;
 namespace {
 
 // The channels' names in trace.csv: sim's where the quantity is the same (outputs.hpp).
-constexpr std::array<const char*, telemetry::kChannelCount> kColumn = {"r",
-                                                                       "y_measured",
-                                                                       "y_d",
-                                                                       "y_lin",
-                                                                       "e_controller",
-                                                                       "u_lin",
-                                                                       "u_d",
-                                                                       "u",
-                                                                       "u_m",
-                                                                       "u_tilde",
-                                                                       "cycles_encoder",
-                                                                       "cycles_checks",
-                                                                       "cycles_reference",
-                                                                       "cycles_control",
-                                                                       "cycles_output",
-                                                                       "encoder_count"};
+constexpr std::array<const char*, telemetry::kChannelCount> kColumn = {  // by channel bit
+    "r",
+    "y_measured",
+    "y_d",
+    "y_lin",
+    "e_controller",
+    "u_lin",
+    "u_d",
+    "u",
+    "u_m",
+    "u_tilde",
+    "cycles_encoder",
+    "cycles_checks",
+    "cycles_reference",
+    "cycles_control",
+    "cycles_output",
+    "encoder_count"};
 
 std::string header(std::uint16_t mask) {
   std::string h = "t,sample,state,fault,dac_code";
