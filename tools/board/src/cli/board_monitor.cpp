@@ -151,6 +151,7 @@ void add_board_monitor(CLI::App& board, std::shared_ptr<const BoardOptions> shar
                       "directory with the running controller.bin: its actuator bounds for "
                       "sat[u]_m (default [0, 10] V) and full scales (needed for q31 telemetry)");
   monitor->add_flag("--no-plots", o->no_plots, "skip the figures");
+  monitor->fallthrough();  // `board monitor --port P` as well as `board --port P monitor`
   monitor->callback([o, shared] { run(*o, *shared); });
 }
 
