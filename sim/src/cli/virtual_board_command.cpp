@@ -63,7 +63,7 @@ void add_virtual_board_command(CLI::App& app) {
       "and it says so on stderr. Stops cleanly on SIGINT or SIGTERM (exit 0).\n"
       "Bad options: one message, exit 2.");
   vb->add_option("--speed", o->speed,
-                 "simulated seconds per wall second (faster than real time > 1)")
+                 "simulated seconds per wall second (above 1: faster than real time)")
       ->capture_default_str();
   vb->add_option("--scenario", o->stage.scenario,
                  "scenario (name or .toml) whose [stage], [actuator] and [sensor] the board has, "
