@@ -15,8 +15,10 @@ nanoservo_component(telemetry TARGET PATHS firmware/telemetry DEPENDS control)
 nanoservo_component(blob TARGET PATHS firmware/blob DEPENDS control)
 # app owns the board interface it needs (app/board.hpp); hal and sim implement it.
 nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob)
+# link: the framed command protocol by which a host operates a board (firmware/link/README.md).
+nanoservo_component(link TARGET PATHS firmware/link DEPENDS app)
 nanoservo_component(generated TARGET PATHS firmware/generated DEPENDS control)
-nanoservo_component(firmware TARGET DEPENDS app generated)
+nanoservo_component(firmware TARGET DEPENDS app link generated)
 
 # ---- boards: drivers, and the physical and simulated stage -----------------------------------
 nanoservo_component(hal TARGET PATHS hal/include DEPENDS app)

@@ -52,6 +52,15 @@ concept TelemetrySink = requires(T sink, std::span<const std::byte> bytes) {
   { sink.write(bytes) } -> std::convertible_to<std::size_t>;  // bytes accepted
 };
 
+// The board's command link (firmware/link): one byte stream both ways, non-blocking. read()
+// returns the bytes received so far (at most into.size()), write() the bytes it accepted,
+// which may be fewer than offered; the link runtime keeps the rest and never cuts a frame.
+template <class T>
+concept LinkPort = requires(T port, std::span<std::byte> into, std::span<const std::byte> bytes) {
+  { port.read(into) } -> std::convertible_to<std::size_t>;
+  { port.write(bytes) } -> std::convertible_to<std::size_t>;
+};
+
 template <class T>
 concept DigitalOutput = requires(T pin, bool level) {
   { pin.set(level) } -> std::same_as<void>;

@@ -321,6 +321,12 @@ class ServoApp {
   std::size_t service_telemetry(std::size_t max_frames = 8) {
     return telemetry_.service(board_.telemetry(), max_frames);
   }
+  // Main loop: the same onto another sink. The link runtime (firmware/link) shares one port
+  // between its responses and the telemetry frames, so it writes them itself.
+  template <class Sink>
+  std::size_t service_telemetry(Sink& sink, std::size_t max_frames) {
+    return telemetry_.service(sink, max_frames);
+  }
 
   const supervisor::Supervisor& supervisor() const { return supervisor_; }
   const Controller& controller() const { return controller_; }
@@ -342,6 +348,10 @@ class ServoApp {
   std::uint32_t last_dac_code() const { return last_code_; }
   const UnitConversion<Format>& conversion() const { return conversion_; }
   const ServoConfig& config() const { return config_; }
+  // The blob decoded by the last load_coefficients(), accepted or not: the link reports the
+  // design rate of a refused controller from it.
+  const blob::CoefficientSet& staged_coefficients() const { return staging_; }
+  Board& board() { return board_; }
 
  private:
   static const Coefficients& controller_coefficients(const blob::CoefficientSet& set) {
