@@ -43,8 +43,8 @@ Message round_trip(const Message& m) {
   Message other{};
   EXPECT_FALSE(link::decode_message(longer, other));
   if (!bytes.empty()) {
-    EXPECT_FALSE(link::decode_message(std::span<const std::byte>(bytes).first(bytes.size() - 1),
-                                      other));
+    EXPECT_FALSE(
+        link::decode_message(std::span<const std::byte>(bytes).first(bytes.size() - 1), other));
   }
   return back;
 }
@@ -75,8 +75,8 @@ TEST(LinkCodec, ResponseFrameRoundTrips) {
   const link::Refusal detail{3, 5, 0x01020304U, 0xA0B0C0D0U};
   const std::vector<std::byte> payload = test::payload_of(detail);
   std::vector<std::byte> line(link::kMaxResponseLineBytes);
-  line.resize(link::encode_response({7, 0x08, Status::kRefused, Reason::kNoController}, payload,
-                                    line));
+  line.resize(
+      link::encode_response({7, 0x08, Status::kRefused, Reason::kNoController}, payload, line));
   const std::vector<std::byte> frame = unframe(line);
   const link::ParsedResponse parsed = link::parse_response(frame);
   ASSERT_EQ(parsed.error, FrameError::kNone);
@@ -109,8 +109,8 @@ TEST(LinkCodec, LongNonZeroRunsTakeTheCobsFullBlockPath) {
   ASSERT_EQ(last, link::Assembly::kFrame);
   const link::ParsedCommand parsed = link::parse_command(assembler.frame());
   ASSERT_EQ(parsed.error, FrameError::kNone);
-  EXPECT_TRUE(std::equal(payload.begin(), payload.end(), parsed.payload.begin(),
-                         parsed.payload.end()));
+  EXPECT_TRUE(
+      std::equal(payload.begin(), payload.end(), parsed.payload.begin(), parsed.payload.end()));
 }
 
 TEST(LinkCodec, ParsersRejectByReason) {
@@ -225,9 +225,9 @@ TEST(LinkCodec, MessagesRoundTripFieldByField) {
 }
 
 TEST(LinkCodec, NamesLongerThanTheLimitDoNotDecode) {
-  std::vector<std::byte> bytes = {std::byte{0}, std::byte{0}, std::byte{0}, std::byte{0},
-                                  std::byte{0}, std::byte{0}, std::byte{0}, std::byte{0},
-                                  std::byte{33}};
+  std::vector<std::byte> bytes = {std::byte{0}, std::byte{0}, std::byte{0},
+                                  std::byte{0}, std::byte{0}, std::byte{0},
+                                  std::byte{0}, std::byte{0}, std::byte{33}};
   bytes.resize(bytes.size() + 33, std::byte{'a'});
   link::LoadBeginRequest begin;
   EXPECT_FALSE(link::decode_message(bytes, begin));
@@ -288,9 +288,9 @@ TEST(LinkCodec, DescribeNamesTheReasonWithItsNumbers) {
     r.size = bytes.size();
     return link::describe(r);
   };
-  EXPECT_EQ(with({10, 0, std::bit_cast<std::uint32_t>(10000.0F),
-                  std::bit_cast<std::uint32_t>(20000.0F)}),
-            "refused: controller designed for 10000 Hz, loop runs at 20000 Hz");
+  EXPECT_EQ(
+      with({10, 0, std::bit_cast<std::uint32_t>(10000.0F), std::bit_cast<std::uint32_t>(20000.0F)}),
+      "refused: controller designed for 10000 Hz, loop runs at 20000 Hz");
   r.header.reason = Reason::kBlobRejected;
   EXPECT_EQ(with({5, static_cast<std::uint8_t>(blob::BlobError::kBadCrc), 12, 0}),
             "refused: blob rejected: CRC-32 mismatch at byte offset 12");

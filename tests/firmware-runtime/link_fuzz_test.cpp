@@ -7,6 +7,7 @@
 // and UndefinedBehaviorSanitizer (tests/firmware-runtime/CMakeLists.txt).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -68,9 +69,9 @@ std::vector<std::vector<std::byte>> valid_lines(const LinkBench& bench,
                                                 std::span<const std::byte> blob) {
   std::vector<std::vector<std::byte>> lines;
   std::uint16_t seq = 1;
-  for (const CommandId id : {CommandId::kHello, CommandId::kStatus, CommandId::kArm,
-                             CommandId::kStop, CommandId::kDisarm, CommandId::kClearFault,
-                             CommandId::kLoadCommit}) {
+  for (const CommandId id :
+       {CommandId::kHello, CommandId::kStatus, CommandId::kArm, CommandId::kStop,
+        CommandId::kDisarm, CommandId::kClearFault, CommandId::kLoadCommit}) {
     lines.push_back(test::command_frame(seq++, id));
   }
   link::ConfigureRequest c = link::request_from(bench.app->config(), 0);
@@ -81,7 +82,9 @@ std::vector<std::vector<std::byte>> valid_lines(const LinkBench& bench,
   lines.push_back(test::command_frame(seq++, CommandId::kLoadBegin,
                                       test::payload_of(test::begin_request(blob, "fuzz"))));
   lines.push_back(test::command_frame(
-      seq++, CommandId::kLoadChunk, test::chunk_payload(200, blob.subspan(200, link::kMaxChunkBytes))));
+      seq++, CommandId::kLoadChunk,
+      test::chunk_payload(
+          200, blob.subspan(200, std::min<std::size_t>(link::kMaxChunkBytes, blob.size() - 200)))));
   return lines;
 }
 
@@ -106,7 +109,9 @@ class Mutator {
   }
 
  private:
-  std::size_t below(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  std::size_t below(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+  }
   std::byte any_byte() { return static_cast<std::byte>(below(256)); }
   std::byte non_zero() { return static_cast<std::byte>(1 + below(255)); }
   const std::vector<std::byte>& seed() { return seeds_[below(seeds_.size())]; }
@@ -172,11 +177,12 @@ TEST(LinkFuzz, InvalidFramesChangeNothing) {
   const std::vector<std::byte> blob = test::link_blob();
   bench.load(blob, "loaded");
   // An upload in progress, so that a chunk or commit that got through would show.
-  ASSERT_EQ(bench.host->send(CommandId::kLoadBegin, test::begin_request(blob, "next"))
-                .header.status,
-            link::Status::kOk);
-  ASSERT_EQ(bench.host->send(CommandId::kLoadChunk,
-                             test::chunk_payload(0, std::span<const std::byte>(blob).first(200)))
+  ASSERT_EQ(
+      bench.host->send(CommandId::kLoadBegin, test::begin_request(blob, "next")).header.status,
+      link::Status::kOk);
+  ASSERT_EQ(bench.host
+                ->send(CommandId::kLoadChunk,
+                       test::chunk_payload(0, std::span<const std::byte>(blob).first(200)))
                 .header.status,
             link::Status::kOk);
   Mutator mutator(valid_lines(bench, blob));
@@ -194,8 +200,8 @@ TEST(LinkFuzz, InvalidFramesChangeNothing) {
     }
   }
   const link::LinkCounters& c = bench.runtime->counters();
-  const std::uint64_t rejected = std::uint64_t{c.bad_cobs} + c.bad_crc + c.bad_format +
-                                 c.bad_version + c.oversized;
+  const std::uint64_t rejected =
+      std::uint64_t{c.bad_cobs} + c.bad_crc + c.bad_format + c.bad_version + c.oversized;
   EXPECT_GE(rejected, kInvalidFrames * 9 / 10);  // random cases may split into several frames
   EXPECT_GT(c.oversized, kInvalidFrames / 20);   // the long runs
   EXPECT_GT(c.bad_cobs, 0U);
@@ -211,7 +217,9 @@ TEST(LinkFuzz, InvalidFramesChangeNothing) {
 TEST(LinkFuzz, ResealedRandomCommandsEachGetOneAnswer) {
   LinkBench bench;
   std::mt19937_64 rng(42);
-  auto below = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  auto below = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
   const std::array<std::size_t, 6> lengths = {0, 5, 7, 9, link::kConfigureRequestBytes, 255};
   std::size_t answered = 0;
   for (std::size_t i = 0; i < kResealedFrames; ++i) {

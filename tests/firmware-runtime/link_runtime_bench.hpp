@@ -26,7 +26,7 @@ inline constexpr std::uint32_t kSafeCode = 1000;
 inline constexpr std::uint32_t kFaultRampSamples = 50;
 inline constexpr std::uint32_t kArmingSamples = 10;
 inline constexpr std::uint32_t kReferenceRampSamples = 100;
-inline constexpr std::int32_t kRestCount = 41667;  // 50 µm at 1.2 nm
+inline constexpr std::int32_t kRestCount = 41667;   // 50 µm at 1.2 nm
 inline constexpr std::uint32_t kCodeAt4V = 419430;  // 4/10 · (2^20 − 1)
 
 inline app::ServoConfig link_board_config() {
@@ -54,9 +54,8 @@ inline std::vector<std::byte> stored_record(std::span<const std::byte> blob, con
   std::vector<std::byte> record(link::kRecordHeaderBytes + blob.size());
   link::Name n;
   n.assign(name);
-  link::write_record_header(std::span<std::byte, link::kRecordHeaderBytes>(record.data(),
-                                                                           link::kRecordHeaderBytes),
-                            n);
+  link::write_record_header(
+      std::span<std::byte, link::kRecordHeaderBytes>(record.data(), link::kRecordHeaderBytes), n);
   std::copy(blob.begin(), blob.end(), record.begin() + link::kRecordHeaderBytes);
   return record;
 }
@@ -113,7 +112,8 @@ struct LinkBench {
 // Expects the DAC codes from `first` on to move monotonically toward the safe code by at most
 // the supervisor's step ⌈|Δ| / fault_ramp_samples⌉ per tick (supervisor.hpp, "DAC ramp
 // bound") and to reach it within fault_ramp_samples ticks; Δ from the code before `first`.
-inline void expect_bounded_ramp_to_safe(const std::vector<std::uint32_t>& writes, std::size_t first) {
+inline void expect_bounded_ramp_to_safe(const std::vector<std::uint32_t>& writes,
+                                        std::size_t first) {
   ASSERT_GT(first, 0U);
   ASSERT_GE(writes.size(), first + kFaultRampSamples);
   const std::uint32_t start = writes[first - 1];
@@ -124,7 +124,8 @@ inline void expect_bounded_ramp_to_safe(const std::vector<std::uint32_t>& writes
     const std::uint32_t now = writes[i];
     const std::uint32_t step = now > before ? now - before : before - now;
     EXPECT_LE(step, bound) << "tick " << i - first;
-    const std::uint32_t to_safe_before = before > kSafeCode ? before - kSafeCode : kSafeCode - before;
+    const std::uint32_t to_safe_before =
+        before > kSafeCode ? before - kSafeCode : kSafeCode - before;
     const std::uint32_t to_safe_now = now > kSafeCode ? now - kSafeCode : kSafeCode - now;
     EXPECT_LE(to_safe_now, to_safe_before) << "tick " << i - first;  // monotone, no overshoot
   }

@@ -98,9 +98,9 @@ TEST(LinkRuntime, LoadWhileArmedOrTrackingIsRefused) {
   bench.load(blob, "first");
   const std::uint32_t generation = bench.app->coefficient_generation();
   // Begun while idle, committed after arming: refused at the commit.
-  ASSERT_EQ(bench.host->send(CommandId::kLoadBegin, test::begin_request(blob, "second"))
-                .header.status,
-            Status::kOk);
+  ASSERT_EQ(
+      bench.host->send(CommandId::kLoadBegin, test::begin_request(blob, "second")).header.status,
+      Status::kOk);
   ASSERT_EQ(bench.host->send_chunks(blob).header.status, Status::kOk);
   ASSERT_EQ(bench.host->send(CommandId::kArm).header.status, Status::kOk);
   expect_refused(bench.host->send(CommandId::kLoadCommit), Status::kRefused, Reason::kNotIdle);
@@ -218,8 +218,8 @@ TEST(LinkRuntime, ControllerForAnotherRateIsRefusedWithBothRates) {
 TEST(LinkRuntime, BlobWithoutThisFormatsControllerIsRefused) {
   LinkBench bench;
   ControllerQ31 q31 = test::sample_controller_q31();
-  expect_refused(bench.host->upload(test::serialize({nullptr, &q31}), "q31-only"),
-                 Status::kRefused, Reason::kFormatMissing);
+  expect_refused(bench.host->upload(test::serialize({nullptr, &q31}), "q31-only"), Status::kRefused,
+                 Reason::kFormatMissing);
 }
 
 TEST(LinkRuntime, CommitSavesTheRecordAndTheNextBootLoadsIt) {
@@ -354,9 +354,9 @@ TEST(LinkRuntime, ConfigureMapsOntoServoConfigOnlyWhileIdle) {
   EXPECT_EQ(bench.host->status().watchdog_ms, 750U);
   EXPECT_EQ(test::payload_of(link::request_from(config, 750)), test::payload_of(c));
 
-  ASSERT_EQ(bench.host->send(CommandId::kTelemetry, link::TelemetryRequest{0x0003, 5, 1})
-                .header.status,
-            Status::kOk);
+  ASSERT_EQ(
+      bench.host->send(CommandId::kTelemetry, link::TelemetryRequest{0x0003, 5, 1}).header.status,
+      Status::kOk);
   EXPECT_EQ(bench.app->telemetry().config().channel_mask, 0x0003);
   EXPECT_EQ(bench.app->telemetry().config().decimation, 5U);
 
@@ -401,8 +401,7 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
   const link::Response length = host.send(CommandId::kConfigure, one);
   expect_refused(length, Status::kBadRequest, Reason::kBadPayloadLength);
   EXPECT_EQ(link::describe(length), "bad request: payload of 1 bytes, expected 76");
-  expect_refused(host.send(CommandId::kHello, one), Status::kBadRequest,
-                 Reason::kBadPayloadLength);
+  expect_refused(host.send(CommandId::kHello, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kArm, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kTelemetry, link::TelemetryRequest{1, 0, 1}),
                  Status::kBadRequest, Reason::kBadField);
@@ -434,8 +433,8 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
 
 TEST(LinkRuntime, ResponsesEchoTheSequenceNumber) {
   LinkBench bench;
-  for (const std::uint16_t sequence : {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{0xFFFF},
-                                       std::uint16_t{0x0100}}) {
+  for (const std::uint16_t sequence :
+       {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{0xFFFF}, std::uint16_t{0x0100}}) {
     bench.port.send(test::command_frame(sequence, CommandId::kStatus));
     const auto r = bench.host->await_response();
     ASSERT_TRUE(r.has_value());
@@ -449,8 +448,8 @@ TEST(LinkRuntime, AnotherProtocolVersionIsAnsweredNotExecuted) {
   LinkBench bench;
   bench.load(test::link_blob(), "c");
   std::vector<std::byte> line(link::kMaxCommandLineBytes);
-  line.resize(link::encode_command({0x1234, static_cast<std::uint8_t>(CommandId::kArm), 2}, {},
-                                   line));
+  line.resize(
+      link::encode_command({0x1234, static_cast<std::uint8_t>(CommandId::kArm), 2}, {}, line));
   bench.port.send(line);
   const auto r = bench.host->await_response();
   ASSERT_TRUE(r.has_value());
@@ -492,10 +491,11 @@ TEST(LinkRuntime, BadFramesAreCountedAndGetNoExecution) {
 // A port that takes 3 bytes per write: responses and telemetry frames still arrive whole.
 TEST(LinkRuntime, ResponsesAndTelemetryShareThePortWithoutCuttingFrames) {
   LinkBench bench;
-  ASSERT_EQ(bench.host->send(CommandId::kTelemetry,
-                             link::TelemetryRequest{telemetry::kAllChannelsMask, 4, 1})
-                .header.status,
-            Status::kOk);
+  ASSERT_EQ(
+      bench.host
+          ->send(CommandId::kTelemetry, link::TelemetryRequest{telemetry::kAllChannelsMask, 4, 1})
+          .header.status,
+      Status::kOk);
   bench.track();
   bench.port.write_limit = 3;
   bench.port.bytes_per_pass = 40;  // frames span several main-loop passes

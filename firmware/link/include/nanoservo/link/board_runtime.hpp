@@ -173,8 +173,8 @@ class BoardRuntime {
 
   void queue_response(const CommandHeader& command, const Reply& reply) {
     const ResponseHeader header{command.sequence, command.command, reply.status, reply.reason};
-    tx_size_ = encode_response(header, std::span<const std::byte>(reply.buffer.data(), reply.size),
-                               tx_);
+    tx_size_ =
+        encode_response(header, std::span<const std::byte>(reply.buffer.data(), reply.size), tx_);
     tx_offset_ = 0;
   }
 
@@ -333,7 +333,8 @@ class BoardRuntime {
 
   Reply configure(std::span<const std::byte> payload) {
     ConfigureRequest request;
-    if (!decode_message(payload, request)) return bad_length(payload.size(), kConfigureRequestBytes);
+    if (!decode_message(payload, request))
+      return bad_length(payload.size(), kConfigureRequestBytes);
     const FieldCheck check = check_fields(request);
     if (!check.ok) return bad_request(Reason::kBadField, {0, 0, check.field, 0});
     if (!idle()) return not_idle();

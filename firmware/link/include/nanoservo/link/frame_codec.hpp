@@ -143,7 +143,8 @@ constexpr ParsedCommand parse_command(std::span<const std::byte> frame) {
   parsed.header.sequence = r.u16();
   parsed.header.command = r.u8();
   if (parsed.error == FrameError::kNone) {
-    parsed.payload = frame.subspan(kCommandHeaderBytes, frame.size() - kCommandHeaderBytes - kCrcBytes);
+    parsed.payload =
+        frame.subspan(kCommandHeaderBytes, frame.size() - kCommandHeaderBytes - kCrcBytes);
   }
   return parsed;
 }

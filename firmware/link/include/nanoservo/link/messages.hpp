@@ -157,16 +157,16 @@ constexpr void decode(ByteReader& r, LinkCounters& c) {
 constexpr void encode(ByteWriter& w, const StatusInfo& s) {
   for (const std::uint8_t v : {s.state, s.latched_fault}) w.u8(v);
   w.u16(s.fault_mask);
-  for (const std::uint8_t v : {s.boot_load, s.boot_app_status, s.boot_blob_error, s.upload_active}) {
+  for (const std::uint8_t v :
+       {s.boot_load, s.boot_app_status, s.boot_blob_error, s.upload_active}) {
     w.u8(v);
   }
   w.u32(s.upload_received);
   w.u32(s.sample_index);
   encode(w, s.link);
-  for (const std::uint32_t v :
-       {s.overruns, s.telemetry_overflows, s.telemetry_frames, s.rejected_blobs,
-        s.coefficient_generation, s.uploads_abandoned, s.watchdog_trips, s.watchdog_ms,
-        s.fault_count}) {
+  for (const std::uint32_t v : {s.overruns, s.telemetry_overflows, s.telemetry_frames,
+                                s.rejected_blobs, s.coefficient_generation, s.uploads_abandoned,
+                                s.watchdog_trips, s.watchdog_ms, s.fault_count}) {
     w.u32(v);
   }
   for (const std::uint32_t v : s.max_cycles.cycles) w.u32(v);
@@ -182,10 +182,9 @@ constexpr bool decode(ByteReader& r, StatusInfo& s) {
   s.upload_received = r.u32();
   s.sample_index = r.u32();
   decode(r, s.link);
-  for (std::uint32_t* v :
-       {&s.overruns, &s.telemetry_overflows, &s.telemetry_frames, &s.rejected_blobs,
-        &s.coefficient_generation, &s.uploads_abandoned, &s.watchdog_trips, &s.watchdog_ms,
-        &s.fault_count}) {
+  for (std::uint32_t* v : {&s.overruns, &s.telemetry_overflows, &s.telemetry_frames,
+                           &s.rejected_blobs, &s.coefficient_generation, &s.uploads_abandoned,
+                           &s.watchdog_trips, &s.watchdog_ms, &s.fault_count}) {
     *v = r.u32();
   }
   for (std::uint32_t& v : s.max_cycles.cycles) v = r.u32();
@@ -337,7 +336,9 @@ struct ChunkAck {
   std::uint32_t received = 0;
 };
 
-constexpr void encode(ByteWriter& w, const ChunkAck& a) { w.u32(a.received); }
+constexpr void encode(ByteWriter& w, const ChunkAck& a) {
+  w.u32(a.received);
+}
 
 constexpr bool decode(ByteReader& r, ChunkAck& a) {
   a.received = r.u32();
@@ -392,7 +393,9 @@ struct VersionInfo {
   std::uint8_t firmware_version = kProtocolVersion;
 };
 
-constexpr void encode(ByteWriter& w, const VersionInfo& v) { w.u8(v.firmware_version); }
+constexpr void encode(ByteWriter& w, const VersionInfo& v) {
+  w.u8(v.firmware_version);
+}
 
 constexpr bool decode(ByteReader& r, VersionInfo& v) {
   v.firmware_version = r.u8();

@@ -44,8 +44,8 @@ class Upload {
     }
     if (chunk.bytes.size() > total_ - received_) {
       abandon();
-      return {Reason::kUploadTooLarge, chunk.offset + static_cast<std::uint32_t>(chunk.bytes.size()),
-              total_};
+      return {Reason::kUploadTooLarge,
+              chunk.offset + static_cast<std::uint32_t>(chunk.bytes.size()), total_};
     }
     for (std::size_t i = 0; i < chunk.bytes.size(); ++i) {
       record_[kRecordHeaderBytes + received_ + i] = chunk.bytes[i];
@@ -82,8 +82,8 @@ class Upload {
     return std::span<const std::byte>(record_).subspan(kRecordHeaderBytes, total_);
   }
   std::span<const std::byte> seal_record() {
-    write_record_header(std::span<std::byte, kRecordHeaderBytes>(record_.data(), kRecordHeaderBytes),
-                        name_);
+    write_record_header(
+        std::span<std::byte, kRecordHeaderBytes>(record_.data(), kRecordHeaderBytes), name_);
     return std::span<const std::byte>(record_).first(kRecordHeaderBytes + total_);
   }
 
