@@ -204,7 +204,7 @@ TEST(LinkCodec, MessagesRoundTripFieldByField) {
   c.ramp_samples = 2000;
   c.travel_min_counts = -4167;
   c.travel_max_counts = 100000;
-  c.safe_dac_code = 12345;
+  c.fault_ramp_samples = 12345;
   c.injection_shape = 2;
   c.injection_start_s = 0.25F;
   c.watchdog_ms = 0;

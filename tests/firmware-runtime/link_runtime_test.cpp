@@ -325,6 +325,25 @@ TEST(LinkRuntime, DisarmRampsAtOnce) {
   EXPECT_EQ(bench.host->send(CommandId::kDisarm).header.status, Status::kOk);
 }
 
+// Configuring resets the supervisor's command to the safe code: while a disarm still ramps,
+// that would be a step, so configure and telemetry wait until the output is there.
+TEST(LinkRuntime, ConfigureWaitsUntilTheOutputIsAtTheSafeCode) {
+  LinkBench bench;
+  bench.track();
+  const link::ConfigureRequest c = link::request_from(bench.app->config(), 500);
+  ASSERT_EQ(bench.host->send(CommandId::kDisarm).header.status, Status::kOk);
+  bench.tick(test::kFaultRampSamples / 2);
+  const link::Response ramping = bench.host->send(CommandId::kConfigure, c);
+  expect_refused(ramping, Status::kRefused, Reason::kStillRamping);
+  EXPECT_EQ(test::refusal_of(ramping).a, bench.app->supervisor().command());
+  expect_refused(bench.host->send(CommandId::kTelemetry, link::TelemetryRequest{1, 1, 1}),
+                 Status::kRefused, Reason::kStillRamping);
+  const std::size_t first = bench.board.dac_.writes.size() - test::kFaultRampSamples / 2;
+  bench.tick(test::kFaultRampSamples);
+  test::expect_bounded_ramp_to_safe(bench.board.dac_.writes, first);
+  EXPECT_EQ(bench.host->send(CommandId::kConfigure, c).header.status, Status::kOk);
+}
+
 TEST(LinkRuntime, ConfigureMapsOntoServoConfigOnlyWhileIdle) {
   LinkBench bench;
   link::ConfigureRequest c = link::request_from(bench.app->config(), 750);
@@ -400,7 +419,7 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
   const std::vector<std::byte> one(1, std::byte{1});
   const link::Response length = host.send(CommandId::kConfigure, one);
   expect_refused(length, Status::kBadRequest, Reason::kBadPayloadLength);
-  EXPECT_EQ(link::describe(length), "bad request: payload of 1 bytes, expected 76");
+  EXPECT_EQ(link::describe(length), "bad request: payload of 1 bytes, expected 72");
   expect_refused(host.send(CommandId::kHello, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kArm, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kTelemetry, link::TelemetryRequest{1, 0, 1}),

@@ -314,6 +314,17 @@ class BoardRuntime {
   }
   bool idle() const { return app_.supervisor().state() == supervisor::State::kIdle; }
 
+  // ServoApp::configure reconfigures the supervisor, which sets the output to the safe code at
+  // once: only when it is there already, or a disarm's ramp would end in a step.
+  Reply refuse_unless_settled() const {
+    if (!idle()) return not_idle();
+    const supervisor::Supervisor& sup = app_.supervisor();
+    if (sup.command() != sup.config().safe_dac_code) {
+      return refuse(Reason::kStillRamping, {0, 0, sup.command(), sup.config().safe_dac_code});
+    }
+    return ok();
+  }
+
   // An AppStatus other than kOk as a refusal, with the numbers that explain it.
   Reply refuse_app(app::AppStatus status) const {
     Refusal detail{static_cast<std::uint8_t>(status), 0, 0, 0};
@@ -337,7 +348,9 @@ class BoardRuntime {
       return bad_length(payload.size(), kConfigureRequestBytes);
     const FieldCheck check = check_fields(request);
     if (!check.ok) return bad_request(Reason::kBadField, {0, 0, check.field, 0});
-    if (!idle()) return not_idle();
+    if (const Reply settled = refuse_unless_settled(); settled.status != Status::kOk) {
+      return settled;
+    }
     const app::AppStatus status = app_.configure(apply_request(request, app_.config()));
     if (status != app::AppStatus::kOk) return refuse_app(status);
     set_watchdog(request.watchdog_ms);
@@ -349,7 +362,9 @@ class BoardRuntime {
     if (!decode_message(payload, request)) return bad_length(payload.size(), 7);
     if (request.decimation == 0) return bad_request(Reason::kBadField, {0, 0, 2, 0});
     if (request.enabled > 1) return bad_request(Reason::kBadField, {0, 0, 6, 0});
-    if (!idle()) return not_idle();
+    if (const Reply settled = refuse_unless_settled(); settled.status != Status::kOk) {
+      return settled;
+    }
     app::ServoConfig config = app_.config();
     config.telemetry = {request.channel_mask, request.decimation, request.enabled != 0};
     const app::AppStatus status = app_.configure(config);

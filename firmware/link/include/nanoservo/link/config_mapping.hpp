@@ -1,7 +1,9 @@
 #pragma once
 // The configure and telemetry requests onto ServoConfig, and the refusal reasons of the
 // ServoApp statuses. The board fixes what the host may not change (encoder and DAC scale,
-// zero count, latch timing, the loop rate): those fields come from the running configuration.
+// zero count, latch timing, the loop rate, the safe DAC code): those fields come from the
+// running configuration. The safe code is the board's because changing it moves the output:
+// Supervisor::configure sets the command to the new safe code at once.
 #include <cstdint>
 
 #include "nanoservo/app/servo_app.hpp"
@@ -50,7 +52,6 @@ inline app::ServoConfig apply_request(const ConfigureRequest& c, app::ServoConfi
   s.saturation_threshold = c.saturation_threshold;
   s.arming_samples = c.arming_samples;
   s.fault_ramp_samples = c.fault_ramp_samples;
-  s.safe_dac_code = c.safe_dac_code;
   reference::InjectionConfig& i = config.injection;
   i.shape = static_cast<reference::InjectionShape>(c.injection_shape);
   i.amplitude_v = c.injection_amplitude_v;
@@ -81,7 +82,6 @@ inline ConfigureRequest request_from(const app::ServoConfig& config, std::uint32
   c.saturation_threshold = s.saturation_threshold;
   c.arming_samples = s.arming_samples;
   c.fault_ramp_samples = s.fault_ramp_samples;
-  c.safe_dac_code = s.safe_dac_code;
   c.injection_shape = static_cast<std::uint8_t>(i.shape);
   c.injection_amplitude_v = i.amplitude_v;
   c.injection_frequency_hz = i.frequency_hz;

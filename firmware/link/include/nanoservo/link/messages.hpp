@@ -208,7 +208,6 @@ struct ConfigureRequest {
   std::uint32_t saturation_threshold = 0;
   std::uint32_t arming_samples = 0;
   std::uint32_t fault_ramp_samples = 0;
-  std::uint32_t safe_dac_code = 0;
   std::uint8_t injection_shape = 0;  // reference::InjectionShape: 0 off, 1 pulse, 2 sine
   float injection_amplitude_v = 0.0F;
   float injection_frequency_hz = 0.0F;
@@ -228,8 +227,7 @@ constexpr void encode(ByteWriter& w, const ConfigureRequest& c) {
   w.u32(c.max_encoder_step_counts);
   w.i32(c.travel_min_counts);
   w.i32(c.travel_max_counts);
-  for (const std::uint32_t v :
-       {c.saturation_threshold, c.arming_samples, c.fault_ramp_samples, c.safe_dac_code}) {
+  for (const std::uint32_t v : {c.saturation_threshold, c.arming_samples, c.fault_ramp_samples}) {
     w.u32(v);
   }
   w.u8(c.injection_shape);
@@ -251,8 +249,7 @@ constexpr bool decode(ByteReader& r, ConfigureRequest& c) {
   c.max_encoder_step_counts = r.u32();
   c.travel_min_counts = r.i32();
   c.travel_max_counts = r.i32();
-  for (std::uint32_t* v :
-       {&c.saturation_threshold, &c.arming_samples, &c.fault_ramp_samples, &c.safe_dac_code}) {
+  for (std::uint32_t* v : {&c.saturation_threshold, &c.arming_samples, &c.fault_ramp_samples}) {
     *v = r.u32();
   }
   c.injection_shape = r.u8();
@@ -268,9 +265,9 @@ constexpr bool decode(ByteReader& r, ConfigureRequest& c) {
 inline constexpr std::uint32_t kFieldWaveform = 0;
 inline constexpr std::uint32_t kFieldRestAtMeasured = 25;
 inline constexpr std::uint32_t kFieldAntiwindup = 26;
-inline constexpr std::uint32_t kFieldInjectionShape = 55;
-inline constexpr std::uint32_t kFieldWatchdog = 72;
-inline constexpr std::size_t kConfigureRequestBytes = 76;
+inline constexpr std::uint32_t kFieldInjectionShape = 51;
+inline constexpr std::uint32_t kFieldWatchdog = 68;
+inline constexpr std::size_t kConfigureRequestBytes = 72;
 
 // telemetry -> request payload.
 struct TelemetryRequest {
