@@ -249,7 +249,7 @@ TEST(LinkCodec, StreamSplitterSeparatesTelemetryFromResponses) {
   telemetry::Record record;
   std::vector<std::byte> response(link::kMaxResponseLineBytes);
   for (std::uint32_t i = 0; i < 5; ++i) {
-    record.sample_index = 20 * i;
+    record.sample_index = 20 * i + (i == 4 ? 40U : 0U);  // two records lost before the last
     record.dac_code = 1000 + i;
     append(std::span<const std::byte>(tele).first(telemetry::encode_frame(
         record, {telemetry::NumericTag::kF32, telemetry::kLoopSignalsMask, 0, 20}, tele)));
@@ -270,7 +270,8 @@ TEST(LinkCodec, StreamSplitterSeparatesTelemetryFromResponses) {
           [&](const telemetry::DecodedFrame& f) { samples.push_back(f.sample_index); },
           [&](const link::Response& r) { sequences.push_back(r.header.sequence); });
     }
-    EXPECT_EQ(samples, (std::vector<std::uint32_t>{0, 20, 40, 60, 80}));
+    EXPECT_EQ(samples, (std::vector<std::uint32_t>{0, 20, 40, 60, 120}));
+    EXPECT_EQ(splitter.counters().missing_records, 2U);
     EXPECT_EQ(sequences, (std::vector<std::uint16_t>{0, 1, 2, 3, 4}));
     EXPECT_EQ(splitter.counters().telemetry_frames, 5U);
     EXPECT_EQ(splitter.counters().responses, 5U);

@@ -222,6 +222,28 @@ TEST(LinkRuntime, BlobWithoutThisFormatsControllerIsRefused) {
                  Reason::kFormatMissing);
 }
 
+// A controller that refuses every coefficient set: ServoApp's kControllerRejected, surfaced.
+struct RefusingController : test::ScriptedController<F32> {
+  ConfigureStatus configure(const Coefficients&) { return ConfigureStatus::kBadK; }
+};
+
+TEST(LinkRuntime, ControllerThatRefusesTheCoefficientsIsSurfaced) {
+  using App = app::ServoApp<test::FakeBoard, F32, RefusingController>;
+  using Runtime = link::BoardRuntime<App, test::FakePort, test::MemoryStore>;
+  test::FakeBoard board;
+  auto app = std::make_unique<App>(board);
+  test::FakePort port;
+  test::MemoryStore store;
+  Runtime runtime(*app, port, store);
+  ASSERT_EQ(runtime.boot(test::link_board_config()).configure, app::AppStatus::kOk);
+  test::Host<Runtime, App> host(runtime, *app, port);
+  const link::Response r = host.upload(test::link_blob(), "refused");
+  expect_refused(r, Status::kRefused, Reason::kControllerRejected);
+  EXPECT_EQ(test::refusal_of(r).app_status,
+            static_cast<std::uint8_t>(app::AppStatus::kControllerRejected));
+  EXPECT_TRUE(store.records.empty());
+}
+
 TEST(LinkRuntime, CommitSavesTheRecordAndTheNextBootLoadsIt) {
   const std::vector<std::byte> blob = test::link_blob();
   std::vector<std::vector<std::byte>> saved;

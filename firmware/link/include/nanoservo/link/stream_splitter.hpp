@@ -38,6 +38,8 @@ struct StreamCounters {
   std::uint32_t bad_crc = 0;
   std::uint32_t bad_format = 0;  // CRC good: unknown type, bad length, bad telemetry fields
   std::uint32_t oversized = 0;
+  std::uint32_t missing_records = 0;  // telemetry records missing between good frames
+  std::uint32_t device_overflow = 0;  // the device's overflow count from the latest record
 };
 
 class StreamSplitter {
@@ -86,10 +88,18 @@ class StreamSplitter {
  private:
   constexpr StreamEvent take_telemetry(std::span<const std::byte> frame) {
     bool crc_failed = false;
-    if (!telemetry::parse_payload(frame, telemetry_, crc_failed)) {
+    telemetry::DecodedFrame decoded;
+    if (!telemetry::parse_payload(frame, decoded, crc_failed)) {
       ++(crc_failed ? counters_.bad_crc : counters_.bad_format);
       return StreamEvent::kNothing;
     }
+    if (counters_.telemetry_frames != 0 && decoded.decimation == telemetry_.decimation) {
+      // As telemetry::FrameDecoder counts them: records are `decimation` samples apart.
+      const std::uint32_t gap = decoded.sample_index - telemetry_.sample_index;
+      if (gap > decoded.decimation) counters_.missing_records += gap / decoded.decimation - 1U;
+    }
+    telemetry_ = decoded;
+    counters_.device_overflow = decoded.overflow_count;
     ++counters_.telemetry_frames;
     return StreamEvent::kTelemetry;
   }
