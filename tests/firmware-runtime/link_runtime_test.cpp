@@ -472,6 +472,43 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
   EXPECT_EQ(status.link.bad_crc + status.link.bad_cobs + status.link.bad_format, 0U);
 }
 
+// The COBS code bytes of one line (its delimiter excluded).
+std::vector<std::uint8_t> cobs_codes(const std::vector<std::byte>& line) {
+  std::vector<std::uint8_t> codes;
+  for (std::size_t i = 0; i + 1 < line.size(); i += static_cast<std::uint8_t>(line[i])) {
+    codes.push_back(static_cast<std::uint8_t>(line[i]));
+  }
+  return codes;
+}
+
+// A chunk of 251 non-zero bytes and a CRC without a zero byte make a run of 255 non-zero bytes:
+// the frame's COBS encoding has a full 0xFF block, and the runtime still executes it.
+TEST(LinkRuntime, AChunkWithAFullCobsBlockIsExecuted) {
+  LinkBench bench;
+  std::vector<std::byte> data(251);
+  std::vector<std::byte> line;
+  for (std::uint8_t tweak = 1; tweak != 0; ++tweak) {
+    for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::byte>(1 + i % 200);
+    data[0] = static_cast<std::byte>(tweak);
+    line = test::command_frame(0x4242, CommandId::kLoadChunk, test::chunk_payload(0, data));
+    const std::vector<std::uint8_t> codes = cobs_codes(line);
+    if (std::find(codes.begin(), codes.end(), 0xFF) != codes.end()) break;
+  }
+  const std::vector<std::uint8_t> codes = cobs_codes(line);
+  ASSERT_NE(std::find(codes.begin(), codes.end(), 0xFF), codes.end());
+  ASSERT_EQ(
+      bench.host->send(CommandId::kLoadBegin, test::begin_request(data, "long")).header.status,
+      Status::kOk);
+  bench.port.send(line);
+  const auto r = bench.host->await_response();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->header.sequence, 0x4242);
+  ASSERT_EQ(r->header.status, Status::kOk);
+  link::ChunkAck ack;
+  ASSERT_TRUE(link::decode_message(r->payload(), ack));
+  EXPECT_EQ(ack.received, 251U);
+}
+
 TEST(LinkRuntime, ResponsesEchoTheSequenceNumber) {
   LinkBench bench;
   for (const std::uint16_t sequence :
