@@ -191,12 +191,10 @@ TEST(LinkFuzz, InvalidFramesChangeNothing) {
   for (std::size_t i = 0; i < kInvalidFrames; ++i) {
     bench.port.send(mutator.next(i));
     drain_port(bench);
-    if (i % 64 == 0 || i + 1 == kInvalidFrames) {
-      if (!(snapshot(bench) == before)) {
-        ++changed;
-        ADD_FAILURE() << "case " << i << " (kind " << i % 5 << ") changed the board";
-        if (changed > 5) break;
-      }
+    if (!(snapshot(bench) == before)) {
+      ++changed;
+      ADD_FAILURE() << "case " << i << " (kind " << i % 5 << ") changed the board";
+      if (changed > 5) break;
     }
   }
   const link::LinkCounters& c = bench.runtime->counters();
