@@ -141,6 +141,18 @@ TEST(LinkCodec, ParsersRejectByReason) {
   EXPECT_EQ(link::parse_command(resealed(lengthy)).error, FrameError::kBadLength);
 }
 
+TEST(LinkCodec, TypedRequestsEncodeAsTheirPayload) {
+  const link::TelemetryRequest request{0x03FF, 20, 1};
+  std::vector<std::byte> line(link::kMaxCommandLineBytes);
+  line.resize(link::encode_request(9, CommandId::kTelemetry, request, line));
+  EXPECT_EQ(line, test::command_frame(9, CommandId::kTelemetry, test::payload_of(request)));
+  const std::vector<std::byte> too_long(252, std::byte{1});
+  std::vector<std::byte> out(link::kMaxCommandLineBytes);
+  EXPECT_EQ(link::encode_request(9, CommandId::kLoadChunk, link::LoadChunk{0, too_long}, out), 0U);
+  const std::vector<std::byte> longest(251, std::byte{1});
+  EXPECT_GT(link::encode_request(9, CommandId::kLoadChunk, link::LoadChunk{0, longest}, out), 0U);
+}
+
 TEST(LinkCodec, EncodersRefuseWhatDoesNotFit) {
   std::vector<std::byte> payload(link::kMaxPayloadBytes + 1, std::byte{1});
   std::vector<std::byte> line(1000);

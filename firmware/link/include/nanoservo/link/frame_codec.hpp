@@ -9,6 +9,7 @@
 
 #include "nanoservo/base/byte_order.hpp"
 #include "nanoservo/base/crc32.hpp"
+#include "nanoservo/link/messages.hpp"
 #include "nanoservo/link/protocol.hpp"
 #include "nanoservo/telemetry/cobs.hpp"
 
@@ -70,6 +71,16 @@ constexpr std::size_t encode_command(const CommandHeader& h, std::span<const std
 constexpr std::size_t encode_command(std::uint16_t sequence, CommandId id,
                                      std::span<const std::byte> payload, std::span<std::byte> out) {
   return encode_command({sequence, static_cast<std::uint8_t>(id), kProtocolVersion}, payload, out);
+}
+
+// One command with its typed payload (a request struct of messages.hpp) onto the line. 0 if
+// the payload exceeds kMaxPayloadBytes (a chunk of more than 251 bytes) or `out` is too small.
+template <class Request>
+constexpr std::size_t encode_request(std::uint16_t sequence, CommandId id, const Request& request,
+                                     std::span<std::byte> out) {
+  std::array<std::byte, kMaxPayloadBytes> payload{};
+  const std::span<const std::byte> bytes = encode_message(request, payload);
+  return bytes.empty() ? 0 : encode_command(sequence, id, bytes, out);
 }
 
 constexpr std::size_t encode_response(const ResponseHeader& h, std::span<const std::byte> payload,
