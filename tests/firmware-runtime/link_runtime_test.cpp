@@ -244,6 +244,31 @@ TEST(LinkRuntime, ControllerThatRefusesTheCoefficientsIsSurfaced) {
   EXPECT_TRUE(store.records.empty());
 }
 
+// Q31: a blob whose position full scale cannot hold the configured reference (50 ± 10 µm in
+// 32 µm) is refused with ServoApp's kScalingChanged; hello says the firmware is Q31.
+TEST(LinkRuntime, Q31BlobWhoseScalingCannotHoldTheReferenceIsRefused) {
+  using App = app::ServoApp<test::FakeBoard, Q31, test::ScriptedController<Q31>>;
+  using Runtime = link::BoardRuntime<App, test::FakePort, test::MemoryStore>;
+  test::FakeBoard board;
+  auto app = std::make_unique<App>(board);
+  test::FakePort port;
+  test::MemoryStore store;
+  Runtime runtime(*app, port, store);
+  ASSERT_EQ(runtime.boot(test::link_board_config()).configure, app::AppStatus::kOk);
+  test::Host<Runtime, App> host(runtime, *app, port);
+  link::HelloInfo hello;
+  ASSERT_TRUE(link::decode_message(host.send(CommandId::kHello).payload(), hello));
+  EXPECT_EQ(hello.numeric, 1);
+  ControllerQ31 q31 = test::sample_controller_q31();
+  q31.scaling.position_full_scale_um = 32.0F;
+  const link::Response r = host.upload(test::serialize({nullptr, &q31}), "narrow");
+  expect_refused(r, Status::kRefused, Reason::kScalingChanged);
+  q31.scaling.position_full_scale_um = 256.0F;
+  app->on_tick();  // the fault latched by the refusal clears once the DAC is at safe
+  ASSERT_EQ(host.send(CommandId::kClearFault).header.status, Status::kOk);
+  EXPECT_EQ(host.upload(test::serialize({nullptr, &q31}), "wide").header.status, Status::kOk);
+}
+
 TEST(LinkRuntime, CommitSavesTheRecordAndTheNextBootLoadsIt) {
   const std::vector<std::byte> blob = test::link_blob();
   std::vector<std::vector<std::byte>> saved;
