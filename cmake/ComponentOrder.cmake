@@ -17,8 +17,10 @@ nanoservo_component(blob TARGET PATHS firmware/blob DEPENDS control)
 nanoservo_component(store TARGET PATHS firmware/store DEPENDS base)
 # app owns the board interface it needs (app/board.hpp); hal and sim implement it.
 nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob)
+# link: the framed command protocol by which a host operates a board (firmware/link/README.md).
+nanoservo_component(link TARGET PATHS firmware/link DEPENDS app store)
 nanoservo_component(generated TARGET PATHS firmware/generated DEPENDS control)
-nanoservo_component(firmware TARGET DEPENDS app generated store)
+nanoservo_component(firmware TARGET DEPENDS app link generated store)
 
 # ---- boards: drivers, and the physical and simulated stage -----------------------------------
 nanoservo_component(hal TARGET PATHS hal/include DEPENDS app store)
