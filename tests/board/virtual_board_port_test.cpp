@@ -1,5 +1,5 @@
-// The virtual board's side of the link: its pty port as the link runtime will use it, and the
-// telemetry it serves there until the runtime is wired in (telemetry_link.hpp).
+// The virtual board's side of the link: its pty port as the link runtime uses it, and the
+// command link's work per batch (command_link.hpp).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "board_loop.hpp"
+#include "command_link.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/closed_loop/loop_setup.hpp"
+#include "nanoservo/link/frame_codec.hpp"
+#include "nanoservo/link/stream_splitter.hpp"
 #include "nanoservo/telemetry/frame_decoder.hpp"
 #include "pty_port.hpp"
-#include "telemetry_link.hpp"
 #include "virtual_stage.hpp"
 
 namespace nanoservo::sim {
@@ -63,12 +65,19 @@ TEST(PtyPort, PassesBytesBothWaysWithAClient) {
   EXPECT_FALSE(port.client_connected());
 }
 
-// A port that takes at most `chunk` bytes a call, none while `blocked`.
+// A port that takes at most `chunk` bytes a call, none while `blocked`; `input` is what the
+// host sent.
 struct SlowPort {
   std::size_t chunk = 7;
   bool blocked = false;
   std::vector<std::byte> line;
-  std::size_t read(std::span<std::byte>) { return 0; }
+  std::vector<std::byte> input;
+  std::size_t read(std::span<std::byte> into) {
+    const std::size_t n = std::min(into.size(), input.size());
+    std::copy_n(input.begin(), n, into.begin());
+    input.erase(input.begin(), input.begin() + static_cast<std::ptrdiff_t>(n));
+    return n;
+  }
   std::size_t write(std::span<const std::byte> b) {
     if (blocked) return 0;
     const std::size_t n = std::min(chunk, b.size());
@@ -83,6 +92,13 @@ struct IdleBoard {
                  closed_loop::dac_latch(stage.loop.input)};
   std::unique_ptr<app::ServoApp<SimBoard, F32>> servo =
       std::make_unique<app::ServoApp<SimBoard, F32>>(board);
+  using Link = CommandLink<app::ServoApp<SimBoard, F32>, SlowPort>;
+  std::unique_ptr<Link> boot(SlowPort& port) {
+    auto link = std::make_unique<Link>(*servo, port, "test");
+    EXPECT_EQ(link->boot(closed_loop::servo_config(stage.loop.input)).configure,
+              app::AppStatus::kOk);
+    return link;
+  }
   void batch() {
     for (std::int64_t i = 0; i < kTicksPerBatch; ++i) {
       board.begin_tick();
@@ -95,13 +111,13 @@ struct IdleBoard {
 // The idle board offers a record every 20 ticks (the telemetry channel's default decimation):
 // 1 kHz, the rate the virtual-board test expects. A port that takes frames in pieces gets them
 // whole and in order; one that takes nothing makes the firmware's ring count what it drops.
-TEST(TelemetryOnlyLink, NeverCutsAFrameAndCountsWhatAFullLineDrops) {
+TEST(CommandLink, NeverCutsAFrameAndCountsWhatAFullLineDrops) {
   IdleBoard b;
   SlowPort port;
-  TelemetryOnlyLink link(*b.servo, b.board, port);
+  auto link = b.boot(port);
   for (int i = 0; i < 200; ++i) {
     b.batch();
-    for (int k = 0; k < 20; ++k) link.service();
+    link->service();
   }
   telemetry::FrameDecoder decoder;
   std::vector<std::uint32_t> samples;
@@ -115,11 +131,43 @@ TEST(TelemetryOnlyLink, NeverCutsAFrameAndCountsWhatAFullLineDrops) {
   port.blocked = true;
   for (int i = 0; i < 100; ++i) {
     b.batch();
-    link.service();
+    link->service();
   }
   // 100 records offered: the 64 of the ring and the frame in progress wait, the rest dropped.
   EXPECT_GT(b.servo->telemetry().overflow_count(), 0U);
   EXPECT_LE(b.servo->telemetry().overflow_count(), 100U - 64U);
+}
+
+// kServicesPerBatch (command_link.hpp): a largest load-chunk frame (214 bytes, 4 reads of 64)
+// is read, executed and answered within the 1 ms batch it arrived in, so an upload of the
+// largest blob takes one batch per chunk, not four; and 20 records a batch at decimation 1 go
+// out without the ring overflowing.
+TEST(CommandLink, AnswersALargestChunkWithinOneBatch) {
+  IdleBoard b;
+  SlowPort port;
+  port.chunk = 4096;
+  auto link = b.boot(port);
+  std::array<std::byte, link::kMaxCommandLineBytes> line{};
+  const std::array<std::byte, link::kMaxChunkBytes> blob{};
+  link::LoadBeginRequest begin{static_cast<std::uint32_t>(link::kMaxBlobBytes), 0, {}};
+  begin.name.assign("test");
+  std::size_t n = link::encode_request(1, link::CommandId::kLoadBegin, begin, line);
+  port.input.assign(line.begin(), line.begin() + static_cast<std::ptrdiff_t>(n));
+  n = link::encode_request(2, link::CommandId::kLoadChunk, link::LoadChunk{0, blob}, line);
+  ASSERT_EQ(n, 214U + 2U);
+  port.input.insert(port.input.end(), line.begin(), line.begin() + static_cast<std::ptrdiff_t>(n));
+  b.batch();
+  link->service();
+  link::StreamSplitter splitter;
+  std::vector<std::uint16_t> answered;
+  splitter.feed(
+      port.line, [](const telemetry::DecodedFrame&) {},
+      [&](const link::Response& r) {
+        EXPECT_EQ(r.header.status, link::Status::kOk) << r.header.sequence;
+        answered.push_back(r.header.sequence);
+      });
+  EXPECT_EQ(answered, (std::vector<std::uint16_t>{1, 2}));
+  EXPECT_EQ(link->runtime().upload_received(), link::kMaxChunkBytes);
 }
 
 }  // namespace

@@ -6,9 +6,8 @@
 // them; here they take turns, so the main loop sees the state between two ticks, as the link
 // runtime's commands must (ServoApp's "between samples" entry points).
 //
-// Link: the main-loop work, one service() per batch. THE INTEGRATION POINT for the command
-// link runtime (firmware/link): pass it instead of TelemetryOnlyLink (telemetry_link.hpp),
-// constructed over the app, the board's PtyPort and a NullStore, and nothing else changes.
+// Link: the main-loop work, one service() per batch: the command link runtime (command_link.hpp),
+// which calls the firmware's BoardRuntime several times per batch.
 #include <csignal>
 #include <cstdint>
 

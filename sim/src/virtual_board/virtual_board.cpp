@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "board_loop.hpp"
+#include "command_link.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/closed_loop/loop_setup.hpp"
 #include "pty_port.hpp"
-#include "telemetry_link.hpp"
 #include "wall_pacer.hpp"
 
 namespace nanoservo::sim {
@@ -46,11 +46,18 @@ BoardLoopStats serve(const VirtualStage& stage, PtyPort& port, double speed, std
   SimBoard board(stage.loop.plant_setup(), false, hal::kFirmwareUnderflow,
                  closed_loop::dac_latch(in));
   auto servo = std::make_unique<app::ServoApp<SimBoard, Format>>(board);
-  // The integration point (board_loop.hpp, Link): the command link runtime, constructed over
-  // the app, this port and a NullStore, replaces this line.
-  TelemetryOnlyLink link(*servo, board, port);
+  // The board's configuration is the scenario's, as `nanoservo sim` configures the app
+  // (loop_setup.hpp): the encoder and DAC scales, latch timing, loop rate and safe code the
+  // host may not change; the reference and limits are the host's to configure.
+  auto runtime = std::make_unique<CommandLink<app::ServoApp<SimBoard, Format>, PtyPort>>(
+      *servo, port, "nanoservo virtual-board");
+  const link::BootReport boot = runtime->boot(closed_loop::servo_config(in));
+  if (boot.configure != app::AppStatus::kOk) {
+    std::fprintf(log, "virtual board: the stage's configuration was refused (app status %d)\n",
+                 static_cast<int>(boot.configure));
+  }
   WallPacer pacer(in.run.sample_rate_hz, speed);
-  return run_board_loop(board, *servo, link, pacer, g_stop, kLagWarningS, [&](double lag_s) {
+  return run_board_loop(board, *servo, *runtime, pacer, g_stop, kLagWarningS, [&](double lag_s) {
     std::fprintf(log,
                  "virtual board: the host cannot keep up: %.0f ms behind the wall clock at "
                  "speed %g (simulated time stays exact; the board runs late)\n",
