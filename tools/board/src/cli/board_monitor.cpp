@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "board_capture_files.hpp"
+#include "board_link.hpp"
 #include "board_options.hpp"
 #include "cli_support.hpp"
 #include "controller_source.hpp"
@@ -59,13 +61,10 @@ void show_progress(const board::CaptureProgress& p, double seconds, bool final_l
   std::fflush(stderr);
 }
 
-board::CaptureResult listen(const MonitorOptions& o, const BoardOptions& b) {
-  std::optional<board::SerialPort> port;
-  try {
-    port.emplace(b.port, b.baud);
-  } catch (const board::PortError& e) {
-    throw UserError(e.what());
-  }
+// The session's capture keeps the link watchdog fed while the board is armed (a status every
+// 100 ms), so monitoring a tracking board keeps it tracking.
+board::CaptureResult listen(board::BoardSession& session, const MonitorOptions& o,
+                            double loop_rate_hz) {
   board::CaptureSettings settings;
   settings.duration = std::chrono::milliseconds(std::llround(o.seconds * 1e3));
   settings.q31_scaling_known = !o.controller_dir.empty();
@@ -75,7 +74,7 @@ board::CaptureResult listen(const MonitorOptions& o, const BoardOptions& b) {
     show_progress(p, o.seconds, false);
   };
   try {
-    board::CaptureResult result = board::capture_telemetry(*port, settings);
+    board::CaptureResult result = session.capture(settings, loop_rate_hz);
     show_progress(last, o.seconds, true);
     return result;
   } catch (const board::PortLost& e) {
@@ -106,33 +105,19 @@ void run(const MonitorOptions& o, const BoardOptions& b) {
   }
   check_output_target(o.out);
   const board::CaptureContext context = capture_context(o, b);
-  const board::CaptureResult capture = listen(o, b);
+  board::CaptureResult capture;
+  // The monitor listens only: a device that does not answer commands (telemetry-only
+  // firmware) is still monitored, so no hello first; the keepalive needs no answer.
+  with_board(b, [&](board::BoardSession& session) {
+    capture = listen(session, o, context.sample_rate_hz);
+  });
   sim::Scenario scenario;
   scenario.name = "board-monitor";
   scenario.title = "telemetry of the board on " + b.port;
-  const board::CaptureWindow window;
   nlohmann::json metrics;
-  try {
-    metrics = board::capture_metrics_json(scenario, capture, window, context);
-  } catch (const board::CaptureError& e) {
-    throw UserError(e.what());
-  }
-  StagedOutputDir out(o.out);
-  board::write_capture_trace_csv(capture, window, context, out.path("trace.csv"));
-  std::ofstream(out.path("metrics.json")) << metrics.dump(2) << "\n";
-  std::string written = "metrics.json, trace.csv";
-  if (!o.no_plots) {
-    try {
-      for (const std::string& f :
-           board::write_capture_plots(scenario, capture, window, context, out.staging())) {
-        written += ", " + f;
-      }
-    } catch (const plot::PlotError& e) {
-      throw UserError(std::string("plot: ") + e.what());
-    }
-  }
-  out.commit();
-  print_summary(b, capture, metrics, o.out + "/{" + written + "}");
+  const std::string wrote = write_capture_files(scenario, capture, board::CaptureWindow{}, context,
+                                                o.out, !o.no_plots, &metrics);
+  print_summary(b, capture, metrics, wrote);
 }
 
 }  // namespace
@@ -143,8 +128,10 @@ void add_board_monitor(CLI::App& board, std::shared_ptr<const BoardOptions> shar
       "monitor",
       "Listen to the board's telemetry and write DIR/trace.csv, DIR/metrics.json (with the\n"
       "keys and window rule of `nanoservo sim`; e = r - y_measured; lost records counted, never\n"
-      "filled in) and the figures. Progress (frames received, lost) on stderr. A port lost\n"
-      "mid-capture, or an interrupt: nothing written (exit 3 for the lost port).");
+      "filled in) and the figures. Progress (frames received, lost) on stderr. While the\n"
+      "board is armed it sends the keepalive (a status every 100 ms) that holds off the link\n"
+      "watchdog. A port lost mid-capture, or an interrupt: nothing written (exit 3 for the\n"
+      "lost port).");
   monitor->add_option("--seconds", o->seconds, "how long to listen [s]")->required();
   monitor->add_option("--out", o->out, "output directory")->required();
   monitor->add_option("--controller", o->controller_dir,

@@ -35,6 +35,10 @@ class LinkStream {
 
   void feed(std::span<const std::byte> bytes);
 
+  // A session hands the one stream to a capture and back (board_session.hpp).
+  void set_on_telemetry(OnTelemetry f) { on_telemetry_ = std::move(f); }
+  void set_on_other_frame(OnOtherFrame f) { on_other_ = std::move(f); }
+
   [[nodiscard]] const telemetry::DecoderStats& telemetry_stats() const { return decoder_.stats(); }
   [[nodiscard]] const SplitStats& split_stats() const { return split_; }
 

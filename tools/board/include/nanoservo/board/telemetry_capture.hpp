@@ -48,6 +48,11 @@ struct CaptureSettings {
   std::chrono::milliseconds progress_interval{250};
   // Polled between reads: true ends the capture early (SIGINT), as interrupted.
   std::function<bool()> should_stop;
+  // Called between reads, at least every 50 ms: the session's keepalive (board_session.hpp).
+  std::function<void(const struct CaptureResult&)> between_reads;
+  // Ends the capture once a record at or past this sample has arrived (`duration` is then the
+  // wall-clock limit; reached_until_sample says whether it got there).
+  std::optional<std::int64_t> until_sample;
 };
 
 struct CaptureResult {
@@ -57,11 +62,16 @@ struct CaptureResult {
   double wall_s = 0.0;
   std::uint64_t bytes = 0;
   bool interrupted = false;  // should_stop() ended it before the duration
+  bool reached_until_sample = false;
 };
 
 // Reads `port` for settings.duration. Throws PortLost (the device went away: the capture is
 // incomplete and its caller writes nothing) and CaptureError.
 CaptureResult capture_telemetry(SerialPort& port, const CaptureSettings& settings);
+// The same on a stream a session has read from before: its callbacks are the capture's until it
+// returns (then unset), and the decoder's counts are the capture's own (the difference).
+CaptureResult capture_telemetry(SerialPort& port, LinkStream& stream,
+                                const CaptureSettings& settings);
 
 // Frames rejected by the decoder, whatever the reason.
 std::uint64_t bad_frames(const telemetry::DecoderStats& s);
