@@ -29,3 +29,11 @@ set_tests_properties(board.virtual_board.idle_telemetry_at_real_time
                      board.virtual_board.stops_on_sigint
                      board.virtual_board.says_when_the_host_cannot_keep_up
                      PROPERTIES TIMEOUT 60 PROCESSORS 1)
+
+# The headline end to end: a fresh virtual board (speed 4), `board load` of the paper-50hz
+# design, `board run --scenario table1-50hz`, against `nanoservo sim` of the same controller,
+# stage and seed; board_run_matches_sim.sh derives the tolerance.
+add_test(NAME board.run.table1_50hz_matches_sim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_run_matches_sim.sh $<TARGET_FILE:nanoservo>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-matches-sim)
+set_tests_properties(board.run.table1_50hz_matches_sim PROPERTIES TIMEOUT 120 PROCESSORS 1)
