@@ -1,7 +1,7 @@
 # tests/board: the host end of the board link and the virtual board (ctest prefix: board.)
 add_executable(board_tests serial_port_test.cpp link_stream_test.cpp telemetry_capture_test.cpp
                            capture_outputs_test.cpp virtual_board_port_test.cpp
-                           virtual_stage_test.cpp)
+                           virtual_stage_test.cpp link_budget_test.cpp)
 target_link_libraries(board_tests PRIVATE nanoservo_board_capture nanoservo_virtual_board
                       nanoservo_host_flags GTest::gtest_main)
 gtest_discover_tests(board_tests TEST_PREFIX "board.")
@@ -37,3 +37,25 @@ add_test(NAME board.run.table1_50hz_matches_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_run_matches_sim.sh $<TARGET_FILE:nanoservo>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-matches-sim)
 set_tests_properties(board.run.table1_50hz_matches_sim PROPERTIES TIMEOUT 120 PROCESSORS 1)
+
+# Bad devices (board_bad_device.sh): a firmware of protocol version 2 and a silent device
+# (fake_link_device.cpp on a pty), a blob designed for 10 kHz, telemetry beyond the link
+# budget, the board lost mid-run.
+add_executable(fake_link_device fake_link_device.cpp)
+target_link_libraries(fake_link_device PRIVATE nanoservo_virtual_board nanoservo_host_flags)
+foreach(case version silent rate budget lost_mid_run)
+  add_test(NAME board.bad_device.${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_bad_device.sh $<TARGET_FILE:nanoservo>
+                   $<TARGET_FILE:fake_link_device> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/bad-device-${case} ${case})
+  set_tests_properties(board.bad_device.${case} PROPERTIES TIMEOUT 60 PROCESSORS 1)
+endforeach()
+
+# The virtual board flooded for 60 s of simulated time (link_flood.cpp, board_flood.sh).
+add_executable(link_flood link_flood.cpp)
+target_link_libraries(link_flood PRIVATE nanoservo_board_capture nanoservo_host_flags)
+add_test(NAME board.virtual_board.flood_keeps_answering_and_its_state
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_flood.sh $<TARGET_FILE:nanoservo>
+                 $<TARGET_FILE:link_flood> ${CMAKE_CURRENT_BINARY_DIR}/flood)
+set_tests_properties(board.virtual_board.flood_keeps_answering_and_its_state
+                     PROPERTIES TIMEOUT 120 PROCESSORS 2)

@@ -114,6 +114,16 @@ if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
     board --port /dev/null monitor --seconds 0 --out OUT)
   nanoservo_bad_input(board_bad_baud "--baud 12345: not a rate this host offers"
     board --port /dev/null --baud 12345 monitor --seconds 1 --out OUT)
+  nanoservo_bad_input(board_info_missing_port "no such port: /dev/no-such-port"
+    board --port /dev/no-such-port info)
+  nanoservo_bad_input(board_load_missing_blob "no-such-dir: no such controller blob"
+    board --port /dev/null load ${fixtures}/no-such-dir)
+  nanoservo_bad_input(board_load_corrupt_blob "corrupt-controller/controller.bin"
+    board --port /dev/null load ${fixtures}/corrupt-controller)
+  nanoservo_bad_input(board_run_unknown_scenario "unknown scenario 'no-such-scenario'"
+    board --port /dev/null run --scenario no-such-scenario --out OUT)
+  nanoservo_bad_input(board_track_off_stroke "the reference leaves the stroke [0, 100] um"
+    board --port /dev/null track --offset 80 --amplitude 50)
   set_tests_properties(cli.bad_input.virtual_board_zero_speed cli.bad_input.virtual_board_unknown_stage
                        cli.bad_input.virtual_board_negative_load
                        cli.bad_input.virtual_board_unknown_scenario

@@ -26,8 +26,8 @@ std::string version_mismatch(const link::Response& r) {
   if (h.status == link::Status::kVersionMismatch && r.size == 1) {
     version = static_cast<std::uint8_t>(r.bytes[0]);
   }
-  return "firmware speaks protocol version " + std::to_string(version) +
-         ", this host speaks " + std::to_string(link::kProtocolVersion);
+  return "firmware speaks protocol version " + std::to_string(version) + ", this host speaks " +
+         std::to_string(link::kProtocolVersion);
 }
 
 BoardSession::BoardSession(const std::string& path, unsigned baud)
@@ -58,8 +58,7 @@ std::uint16_t BoardSession::send(link::CommandId id, std::span<const std::byte> 
   const std::size_t n = link::encode_command(sequence, id, payload, line);
   if (port_.write(std::span<const std::byte>(line.data(), n), kResponseTimeout) != n) {
     throw NoResponse(std::string("the board does not take the command `") + link::to_string(id) +
-                     "` (nothing written for " + std::to_string(kResponseTimeout.count()) +
-                     " ms)");
+                     "` (nothing written for " + std::to_string(kResponseTimeout.count()) + " ms)");
   }
   return sequence;
 }
@@ -95,8 +94,7 @@ link::Response BoardSession::await(std::uint16_t sequence, link::CommandId id,
     if (now >= end) {
       throw NoResponse(std::string("no response to `") + link::to_string(id) + "` within " +
                        std::to_string(timeout.count()) +
-                       " ms: is a nanoservo board with the command link on " + port_.path() +
-                       "?");
+                       " ms: is a nanoservo board with the command link on " + port_.path() + "?");
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - now);
     const std::size_t n = port_.read(buffer, std::min(left, std::chrono::milliseconds(50)));

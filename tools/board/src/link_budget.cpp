@@ -10,11 +10,22 @@
 namespace nanoservo::board {
 namespace {
 
-constexpr const char* kChannelNames[telemetry::kChannelCount] = {
-    "r",          "y",          "y_d",         "y_lin",           "e",
-    "u_lin",      "u_d",        "u",           "u_m",             "u_tilde",
-    "cycles_encoder", "cycles_checks", "cycles_reference", "cycles_control", "cycles_output",
-    "encoder_count"};
+constexpr const char* kChannelNames[telemetry::kChannelCount] = {"r",
+                                                                 "y",
+                                                                 "y_d",
+                                                                 "y_lin",
+                                                                 "e",
+                                                                 "u_lin",
+                                                                 "u_d",
+                                                                 "u",
+                                                                 "u_m",
+                                                                 "u_tilde",
+                                                                 "cycles_encoder",
+                                                                 "cycles_checks",
+                                                                 "cycles_reference",
+                                                                 "cycles_control",
+                                                                 "cycles_output",
+                                                                 "encoder_count"};
 
 double stream_bytes_per_s(unsigned channels, std::uint32_t decimation, double loop_rate_hz) {
   return loop_rate_hz / static_cast<double>(decimation) * telemetry_line_bytes(channels);
@@ -90,16 +101,20 @@ std::optional<std::uint16_t> channel_mask(const std::string& list) {
 std::string describe_refusal(const LinkBudget& b, unsigned baud) {
   if (b.fits) return "";
   char text[512];
+  char mask[8];
+  std::snprintf(mask, sizeof mask, "0x%04x", b.largest_mask);
+  const std::string fits_channels =
+      b.largest_mask == 0 ? std::string("no channel fits")
+                          : "only " + channel_names(b.largest_mask) + " fit (mask " + mask + ")";
   const std::string fits_decimation =
       b.smallest_decimation == 0 ? std::string("no decimation (the keepalive alone fills it)")
                                  : "decimation " + std::to_string(b.smallest_decimation);
   std::snprintf(text, sizeof text,
                 "telemetry of %s at decimation %u needs %.0f bytes/s; %u baud (8N1) carries %.0f "
-                "bytes/s after the keepalive's %.0f: at decimation %u only %s fit (mask 0x%04x); "
-                "all of them need %s",
-                channel_names(b.mask).c_str(), b.decimation, b.bytes_per_s, baud,
-                b.capacity_per_s, kStatusResponseLineBytes / kKeepaliveIntervalS, b.decimation,
-                channel_names(b.largest_mask).c_str(), b.largest_mask, fits_decimation.c_str());
+                "bytes/s after the keepalive's %.0f: at decimation %u %s; all of them need %s",
+                channel_names(b.mask).c_str(), b.decimation, b.bytes_per_s, baud, b.capacity_per_s,
+                kStatusResponseLineBytes / kKeepaliveIntervalS, b.decimation, fits_channels.c_str(),
+                fits_decimation.c_str());
   return text;
 }
 

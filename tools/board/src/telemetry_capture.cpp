@@ -108,7 +108,8 @@ CaptureResult capture_telemetry(SerialPort& port, LinkStream& stream,
     stream.feed(std::span<const std::byte>(buffer.data(), n));
     if (settings.between_reads) settings.between_reads(result);
     if (settings.on_progress && Clock::now() >= next_progress) {
-      settings.on_progress(progress_of(result, stream, before, split_before.oversized, seconds_since_start()));
+      settings.on_progress(
+          progress_of(result, stream, before, split_before.oversized, seconds_since_start()));
       next_progress += settings.progress_interval;
     }
   }
@@ -118,7 +119,9 @@ CaptureResult capture_telemetry(SerialPort& port, LinkStream& stream,
   result.split = stream.split_stats();
   result.split.other_frames -= split_before.other_frames;
   result.split.oversized -= split_before.oversized;
-  if (settings.on_progress) settings.on_progress(progress_of(result, stream, before, split_before.oversized, result.wall_s));
+  if (settings.on_progress)
+    settings.on_progress(
+        progress_of(result, stream, before, split_before.oversized, result.wall_s));
   return result;
 }
 

@@ -86,19 +86,18 @@ std::string state_name(std::uint8_t state) {
 std::string describe(const link::HelloInfo& h) {
   char text[512];
   const std::string controller =
-      h.controller_loaded != 0 ? std::string(h.controller_name.view()) + " (CRC-32 " +
-                                     hex32(h.controller_crc) + ")"
-                               : std::string("none");
+      h.controller_loaded != 0
+          ? std::string(h.controller_name.view()) + " (CRC-32 " + hex32(h.controller_crc) + ")"
+          : std::string("none");
   std::snprintf(text, sizeof text,
                 "firmware   %.*s, build %.*s, protocol version %u\n"
                 "loop       %g Hz, %s\n"
                 "controller %s\n"
                 "upload     blobs up to %u bytes, chunks of %u\n",
                 static_cast<int>(h.firmware_id.size), h.firmware_id.chars.data(),
-                static_cast<int>(h.build_hash.size), h.build_hash.chars.data(),
-                h.protocol_version, static_cast<double>(h.loop_rate_hz),
-                h.numeric == 1 ? "q31" : "f32", controller.c_str(), h.max_blob_bytes,
-                h.max_chunk_bytes);
+                static_cast<int>(h.build_hash.size), h.build_hash.chars.data(), h.protocol_version,
+                static_cast<double>(h.loop_rate_hz), h.numeric == 1 ? "q31" : "f32",
+                controller.c_str(), h.max_blob_bytes, h.max_chunk_bytes);
   return text;
 }
 
@@ -120,11 +119,11 @@ std::string describe(const link::StatusInfo& s) {
       "max cycles encoder %u, checks %u, reference %u, control %u, output %u, telemetry %u, "
       "total %u\n",
       state_name(s.state).c_str(), supervisor::to_string(fault), s.fault_mask, s.fault_count,
-      boot_load_name(s.boot_load), s.upload_active != 0 ? "in progress" : "none",
-      s.upload_received, s.uploads_abandoned, s.sample_index, l.frames_ok, l.bad_cobs, l.bad_crc,
-      l.bad_version, l.bad_format, l.oversized, s.watchdog_ms, s.watchdog_trips,
-      s.telemetry_frames, s.telemetry_overflows, s.overruns, s.rejected_blobs,
-      s.coefficient_generation, c[0], c[1], c[2], c[3], c[4], c[5], c[6]);
+      boot_load_name(s.boot_load), s.upload_active != 0 ? "in progress" : "none", s.upload_received,
+      s.uploads_abandoned, s.sample_index, l.frames_ok, l.bad_cobs, l.bad_crc, l.bad_version,
+      l.bad_format, l.oversized, s.watchdog_ms, s.watchdog_trips, s.telemetry_frames,
+      s.telemetry_overflows, s.overruns, s.rejected_blobs, s.coefficient_generation, c[0], c[1],
+      c[2], c[3], c[4], c[5], c[6]);
   return text;
 }
 

@@ -21,8 +21,7 @@ void show_chunk(std::size_t sent, std::size_t total) {
   std::fflush(stderr);
 }
 
-void load(board::BoardSession& session, const std::string& path) {
-  const ControllerFile c = read_controller(path);
+void load(board::BoardSession& session, const ControllerFile& c) {
   const link::HelloInfo h = hello(session);
   check_against(c, h);
   const link::CommitInfo info = upload(session, c, h, show_chunk);
@@ -44,7 +43,8 @@ void add_board_load(CLI::App& board, std::shared_ptr<const BoardOptions> options
   sub->add_option("controller", *path, "DIR or controller.bin")->required();
   sub->fallthrough();
   sub->callback([options, path] {
-    with_board(*options, [&](board::BoardSession& s) { load(s, *path); });
+    const ControllerFile c = read_controller(*path);  // bad input before the port is opened
+    with_board(*options, [&](board::BoardSession& s) { load(s, c); });
   });
 }
 

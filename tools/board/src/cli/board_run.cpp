@@ -66,7 +66,7 @@ link::TelemetryRequest telemetry_request(const RunOptions& o, const BoardOptions
 // virtual board in different batches: the origin would be a batch, 20 samples, late.)
 std::int64_t arm_at(board::BoardSession& session) {
   constexpr std::array<link::CommandId, 2> kArmThenStatus{link::CommandId::kArm,
-                                                         link::CommandId::kStatus};
+                                                          link::CommandId::kStatus};
   const std::vector<std::uint16_t> seq = session.send_together(kArmThenStatus);
   expect_ok(session.await(seq[0], link::CommandId::kArm), link::CommandId::kArm);
   const link::Response r = session.await(seq[1], link::CommandId::kStatus);
@@ -108,11 +108,13 @@ Prepared prepare(board::BoardSession& s, const RunOptions& o, const BoardOptions
     check_against(*controller, h);
     p.controller_origin = controller->path;
   } else if (h.controller_loaded == 0) {
-    throw UserError("the board has no controller: load one (`board load DIR`) or give "
-                    "--controller DIR");
+    throw UserError(
+        "the board has no controller: load one (`board load DIR`) or give "
+        "--controller DIR");
   } else if (h.numeric == 1) {
-    throw UserError("the board runs q31: give --controller DIR (its full scales read the "
-                    "telemetry)");
+    throw UserError(
+        "the board runs q31: give --controller DIR (its full scales read the "
+        "telemetry)");
   } else {
     p.controller_origin = "the board's " + std::string(h.controller_name.view());
   }
@@ -182,14 +184,15 @@ void run(const RunOptions& o, const BoardOptions& b) {
   const double fs = p->plan.loop.input.run.sample_rate_hz;
   const board::CaptureWindow window{origin, scenario.t0_s, scenario.tf_s};
   nlohmann::json metrics;
-  const std::string wrote =
-      write_capture_files(scenario, capture, window, context_of(p->plan, b, fs, p->controller_origin),
-                          o.out, !o.no_plots, &metrics);
-  std::printf("%s  aw %s  on %s (decimation %u)\n  e_m       %.1f nm (r - y_measured)\n"
-              "  L2[e]     %.1f nm\n  sat[u]_m  %.4f V\n  wrote     %s\n",
-              scenario.name.c_str(), o.aw.c_str(), b.port.c_str(), p->telemetry.decimation,
-              metrics["e_m_nm"].get<double>(), metrics["l2_nm"].get<double>(),
-              metrics["sat_u_m_v"].get<double>(), wrote.c_str());
+  const std::string wrote = write_capture_files(scenario, capture, window,
+                                                context_of(p->plan, b, fs, p->controller_origin),
+                                                o.out, !o.no_plots, &metrics);
+  std::printf(
+      "%s  aw %s  on %s (decimation %u)\n  e_m       %.1f nm (r - y_measured)\n"
+      "  L2[e]     %.1f nm\n  sat[u]_m  %.4f V\n  wrote     %s\n",
+      scenario.name.c_str(), o.aw.c_str(), b.port.c_str(), p->telemetry.decimation,
+      metrics["e_m_nm"].get<double>(), metrics["l2_nm"].get<double>(),
+      metrics["sat_u_m_v"].get<double>(), wrote.c_str());
 }
 
 }  // namespace
@@ -203,8 +206,7 @@ void add_board_run(CLI::App& board, std::shared_ptr<const BoardOptions> options)
       "load --controller if given, arm, capture the scenario's duration, stop. Writes the files\n"
       "`nanoservo sim` writes (metrics.json with its keys and window, trace.csv, figures), so\n"
       "the two can be put side by side. A lost port: exit 3, nothing written.");
-  sub->add_option("--scenario", o->scenario, "built-in scenario NAME or a .toml FILE")
-      ->required();
+  sub->add_option("--scenario", o->scenario, "built-in scenario NAME or a .toml FILE")->required();
   sub->add_option("--out", o->out, "output directory")->required();
   sub->add_option("--controller", o->controller_dir,
                   "upload DIR/controller.bin first (default: the board's controller)");

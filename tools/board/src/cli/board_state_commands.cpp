@@ -41,8 +41,9 @@ CLI::App* add_plain(CLI::App& board, const char* name, const char* help,
 }  // namespace
 
 void add_board_state_commands(CLI::App& board, std::shared_ptr<const BoardOptions> options) {
-  add_plain(board, "info", "The board's hello: firmware, build, loop rate, numeric format, "
-                           "protocol version, loaded controller.",
+  add_plain(board, "info",
+            "The board's hello: firmware, build, loop rate, numeric format, "
+            "protocol version, loaded controller.",
             options, info);
   add_plain(board, "status", "State, latched fault, counters, largest step cycles.", options,
             show_status);

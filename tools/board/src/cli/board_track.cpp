@@ -46,8 +46,7 @@ sim::Scenario tracking_scenario(const TrackOptions& o) {
   return s;
 }
 
-void track(board::BoardSession& session, const TrackOptions& o) {
-  const sim::Scenario scenario = tracking_scenario(o);
+void track(board::BoardSession& session, const TrackOptions& o, const sim::Scenario& scenario) {
   const link::HelloInfo h = hello(session);
   const BoardPlan plan = plan_for(scenario, o.aw, "", h);
   configure(session, plan, o.watchdog_ms);
@@ -56,9 +55,10 @@ void track(board::BoardSession& session, const TrackOptions& o) {
               o.amplitude_um, o.frequency_hz, o.phase_rad, o.offset_um, o.aw.c_str(),
               static_cast<int>(h.controller_name.size), h.controller_name.chars.data());
   if (o.watchdog_ms != 0) {
-    std::printf("watchdog   %u ms: the board disarms unless a host keeps talking "
-                "(`nanoservo board monitor` does; --watchdog-ms 0 turns it off)\n",
-                o.watchdog_ms);
+    std::printf(
+        "watchdog   %u ms: the board disarms unless a host keeps talking "
+        "(`nanoservo board monitor` does; --watchdog-ms 0 turns it off)\n",
+        o.watchdog_ms);
   }
 }
 
@@ -87,7 +87,8 @@ void add_board_track(CLI::App& board, std::shared_ptr<const BoardOptions> option
       ->capture_default_str();
   sub->fallthrough();
   sub->callback([options, o] {
-    with_board(*options, [&](board::BoardSession& s) { track(s, *o); });
+    const sim::Scenario scenario = tracking_scenario(*o);  // bad input before the port opens
+    with_board(*options, [&](board::BoardSession& s) { track(s, *o, scenario); });
   });
 }
 

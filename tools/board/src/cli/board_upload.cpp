@@ -31,8 +31,9 @@ ControllerFile read_controller(const std::string& dir_or_file) {
   const fs::path file = fs::is_directory(dir_or_file) ? fs::path(dir_or_file) / "controller.bin"
                                                       : fs::path(dir_or_file);
   if (!fs::is_regular_file(file)) {
-    throw UserError(file.string() + ": no such controller blob (give DIR with a controller.bin "
-                                    "written by `nanoservo design --out DIR`, or the file)");
+    throw UserError(file.string() +
+                    ": no such controller blob (give DIR with a controller.bin "
+                    "written by `nanoservo design --out DIR`, or the file)");
   }
   std::ifstream in(file, std::ios::binary);
   const std::vector<char> raw((std::istreambuf_iterator<char>(in)),
@@ -59,13 +60,13 @@ void check_against(const ControllerFile& c, const link::HelloInfo& h) {
     throw UserError(c.path + ": the blob has no " + (q31 ? "q31" : "f32") +
                     " controller, the board's format; nothing uploaded");
   }
-  const float design_hz = q31 ? c.coefficients.q31.sample_rate_hz : c.coefficients.f32.sample_rate_hz;
+  const float design_hz =
+      q31 ? c.coefficients.q31.sample_rate_hz : c.coefficients.f32.sample_rate_hz;
   if (!same_sample_rate(h.loop_rate_hz, design_hz)) {
-    throw UserError(c.path + ": controller designed for " +
-                    config::format_number(static_cast<double>(design_hz)) +
-                    " Hz, the board's loop runs at " +
-                    config::format_number(static_cast<double>(h.loop_rate_hz)) +
-                    " Hz; nothing uploaded");
+    throw UserError(
+        c.path + ": controller designed for " +
+        config::format_number(static_cast<double>(design_hz)) + " Hz, the board's loop runs at " +
+        config::format_number(static_cast<double>(h.loop_rate_hz)) + " Hz; nothing uploaded");
   }
 }
 

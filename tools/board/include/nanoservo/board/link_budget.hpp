@@ -36,7 +36,7 @@ struct LinkBudget {
   double bytes_per_s = 0.0;     // the requested stream
   double capacity_per_s = 0.0;  // telemetry_capacity_bytes_per_s
   bool fits = false;
-  std::uint16_t largest_mask = 0;       // of the requested channels, at the decimation
+  std::uint16_t largest_mask = 0;         // of the requested channels, at the decimation
   std::uint32_t smallest_decimation = 0;  // for all the requested channels
 };
 
