@@ -59,3 +59,11 @@ add_test(NAME board.virtual_board.flood_keeps_answering_and_its_state
                  $<TARGET_FILE:link_flood> ${CMAKE_CURRENT_BINARY_DIR}/flood)
 set_tests_properties(board.virtual_board.flood_keeps_answering_and_its_state
                      PROPERTIES TIMEOUT 120 PROCESSORS 2)
+
+# `board track`, `board monitor` with its keepalive, `board stop`, and the watchdog when the
+# host falls silent (board_track_monitor.sh). Real time: the watchdog is 500 ms of board time.
+add_test(NAME board.track.monitor_keeps_it_tracking_and_silence_trips_the_watchdog
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_track_monitor.sh $<TARGET_FILE:nanoservo>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track-monitor)
+set_tests_properties(board.track.monitor_keeps_it_tracking_and_silence_trips_the_watchdog
+                     PROPERTIES TIMEOUT 60 PROCESSORS 1)
