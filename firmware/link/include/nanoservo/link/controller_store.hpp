@@ -29,7 +29,7 @@ inline constexpr std::size_t kMaxRecordBytes = kRecordHeaderBytes + kMaxBlobByte
 
 // firmware/store's record store, large enough for the biggest record this file writes.
 template <class T>
-concept ControllerStore = store::RecordStore<T> && (T::kMaxRecordBytes >= kMaxRecordBytes);
+concept ControllerStore = store::RecordStore<T> &&(T::kMaxRecordBytes >= kMaxRecordBytes);
 
 // A board without persistent memory (virtual board, QEMU): saves succeed, nothing is kept, so
 // every boot starts without a controller.
