@@ -240,6 +240,8 @@ struct UsartLayout {
 };
 static_assert(offsetof(UsartLayout, brr) == 0x0C);
 static_assert(offsetof(UsartLayout, isr) == 0x1C);
+static_assert(offsetof(UsartLayout, icr) == 0x20);
+static_assert(offsetof(UsartLayout, rdr) == 0x24);
 static_assert(offsetof(UsartLayout, tdr) == 0x28);
 static_assert(offsetof(UsartLayout, presc) == 0x2C);
 namespace usart {
@@ -247,10 +249,20 @@ inline constexpr std::uintptr_t kCr1 = offsetof(UsartLayout, cr1);
 inline constexpr std::uintptr_t kCr3 = offsetof(UsartLayout, cr3);
 inline constexpr std::uintptr_t kBrr = offsetof(UsartLayout, brr);
 inline constexpr std::uintptr_t kIsr = offsetof(UsartLayout, isr);
+inline constexpr std::uintptr_t kIcr = offsetof(UsartLayout, icr);
+inline constexpr std::uintptr_t kRdr = offsetof(UsartLayout, rdr);
 inline constexpr std::uintptr_t kTdr = offsetof(UsartLayout, tdr);
 inline constexpr std::uint32_t kCr1Ue = 1U << 0;
+inline constexpr std::uint32_t kCr1Re = 1U << 2;
 inline constexpr std::uint32_t kCr1Te = 1U << 3;
+inline constexpr std::uint32_t kCr3Dmar = 1U << 6;
 inline constexpr std::uint32_t kCr3Dmat = 1U << 7;
+// Reception errors in USART_ISR; USART_ICR clears each with a 1 in the same bit (PECF, FECF,
+// NECF, ORECF).
+inline constexpr std::uint32_t kIsrPe = 1U << 0;
+inline constexpr std::uint32_t kIsrFe = 1U << 1;
+inline constexpr std::uint32_t kIsrNe = 1U << 2;
+inline constexpr std::uint32_t kIsrOre = 1U << 3;
 inline constexpr std::uint32_t kIsrTxe = 1U << 7;
 }  // namespace usart
 
@@ -264,6 +276,7 @@ namespace dma {
 constexpr std::uintptr_t channel_base(std::uintptr_t dma_base, unsigned channel) {
   return dma_base + 0x08U + 0x14U * (channel - 1U);
 }
+inline constexpr std::uintptr_t kIsr = 0x00U;
 inline constexpr std::uintptr_t kIfcr = 0x04U;
 inline constexpr std::uintptr_t kCcr = offsetof(DmaChannelLayout, ccr);
 inline constexpr std::uintptr_t kCndtr = offsetof(DmaChannelLayout, cndtr);
@@ -271,8 +284,18 @@ inline constexpr std::uintptr_t kCpar = offsetof(DmaChannelLayout, cpar);
 inline constexpr std::uintptr_t kCmar = offsetof(DmaChannelLayout, cmar);
 inline constexpr std::uint32_t kCcrEn = 1U << 0;
 inline constexpr std::uint32_t kCcrDirMemoryToPeripheral = 1U << 4;
+inline constexpr std::uint32_t kCcrCirc = 1U << 5;
 inline constexpr std::uint32_t kCcrMinc = 1U << 7;
 inline constexpr std::uint32_t kCcrPriorityLow = 0x0U << 12;
+inline constexpr std::uint32_t kCcrPriorityMedium = 0x1U << 12;
+// Channel n's flags in DMA_ISR, cleared by a 1 at the same bit in DMA_IFCR: GIF, TCIF, HTIF,
+// TEIF at bits 4 (n - 1) + 0..3.
+constexpr std::uint32_t transfer_complete_flag(unsigned channel) {
+  return 0x2U << (4U * (channel - 1U));
+}
+constexpr std::uint32_t half_transfer_flag(unsigned channel) {
+  return 0x4U << (4U * (channel - 1U));
+}
 // Clear all flags of channel n in IFCR.
 constexpr std::uint32_t clear_all_flags(unsigned channel) {
   return 0xFU << (4U * (channel - 1U));
@@ -285,7 +308,8 @@ namespace dmamux {
 constexpr std::uintptr_t channel_config(unsigned dma1_channel) {
   return kDmaMux1Base + 4U * (dma1_channel - 1U);
 }
-inline constexpr std::uint32_t kRequestUsart2Tx = 27;  // RM0440 Table 91
+inline constexpr std::uint32_t kRequestUsart2Rx = 26;  // RM0440 Table 91
+inline constexpr std::uint32_t kRequestUsart2Tx = 27;
 }  // namespace dmamux
 
 // ---- Interrupt numbers (RM0440 Table 97) ----------------------------------------------------
