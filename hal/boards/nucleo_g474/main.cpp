@@ -1,68 +1,67 @@
-// NUCLEO-G474RE firmware: the firmware's ServoApp<Board, F32> in the TIM6 interrupt at 20 kHz.
+// NUCLEO-G474RE firmware: ServoApp<Board, F32> in the TIM6 interrupt at 20 kHz, operated from a
+// host over the command link (firmware/link/README.md) on USART2, the ST-LINK virtual COM port.
 //
-// The ISR is ServoApp::on_tick() (firmware/app/include/nanoservo/app/servo_app.hpp): DAC latch of
-// the previous code at the tick instant (LDAC), encoder, supervisor checks (including the TIM6
-// overrun count), reference, controller step, DAC write, telemetry record, with DWT cycle
-// stamps between the stages. The timing pin is high while the step runs, so a scope shows the
-// step length and its jitter against the 50 µs period. The main loop frames telemetry onto
-// USART2 (DMA) and sleeps.
-#include <cstddef>
-#include <cstdint>
+// Safe boot: the board comes up idle with the DAC at the safe code and never arms by itself.
+// The link runtime's boot configures the app and loads the controller the NucleoControllerStore
+// kept in flash bank 2 (the last one a host loaded, idle); nothing is compiled in
+// (hal/boards/README.md, "Safe boot"). Only an `arm` command arms.
+//
+// The ISR is ServoApp::on_tick() alone (firmware/app/include/nanoservo/app/servo_app.hpp): DAC
+// latch of the previous code at the tick instant (LDAC), encoder, supervisor checks (including
+// the TIM6 overrun count), reference, controller step, DAC write, telemetry record, with DWT
+// cycle stamps between the stages. The timing pin is high while the step runs. The main loop
+// runs link::BoardRuntime: commands in, responses and telemetry frames out on the same port,
+// flash saves of a newly loaded controller (bank 2, while the ISR runs on from bank 1). No text
+// goes to the port: the host reads frames only.
 #include <new>
 
-#include "board_hooks.hpp"
-#include "console.hpp"
-#include "controller_tables.hpp"
+#include "controller_store.hpp"
 #include "nanoservo/app/servo_app.hpp"
-#include "nanoservo/blob/coefficient_blob.hpp"
+#include "nanoservo/link/board_runtime.hpp"
 #include "nanoservo/numeric/formats.hpp"
 #include "nucleo_board.hpp"
 
 namespace {
 
-using nanoservo::board::nucleo_g474::Board;
-using nanoservo::board::nucleo_g474::board;
-using App = nanoservo::app::ServoApp<Board, nanoservo::F32>;
+namespace nucleo = nanoservo::board::nucleo_g474;
+using App = nanoservo::app::ServoApp<nucleo::Board, nanoservo::F32>;
+using Runtime = nanoservo::link::BoardRuntime<App, nucleo::Link, nucleo::NucleoControllerStore>;
 
+// Placement-constructed in main(), after the reset handler has run the board's init through
+// early_init(): the app and the runtime keep references to the board and its port.
 alignas(App) std::byte app_storage[sizeof(App)];
+alignas(Runtime) std::byte runtime_storage[sizeof(Runtime)];
 App* app = nullptr;
+nucleo::StoreFlash store_flash;
+nucleo::NucleoControllerStore store(store_flash);
 
-#if NANOSERVO_HAVE_FLIGHT_CONTROLLER
-std::byte blob_bytes[nanoservo::blob::kMaxBlobBytes];
-
-bool load_flight_controller() {
-  const nanoservo::blob::BlobContents contents{&nanoservo::generated::paper_50hz::kControllerF32,
-                                               nullptr};
-  const auto written = nanoservo::blob::serialize_coefficient_blob(contents, blob_bytes);
-  return written.ok() && app->load_coefficients(std::span<const std::byte>(
-                             blob_bytes, written.size)) == nanoservo::app::AppStatus::kOk;
+// What the host may not change over the link (firmware/link/README.md, "Commands"): encoder
+// scale, DAC full scale, loop rate and the safe code, which is the board's.
+nanoservo::app::ServoConfig board_config() {
+  nanoservo::app::ServoConfig config{};
+  config.supervisor.safe_dac_code = nucleo::kDacSafeCode;
+  return config;
 }
-#endif
 
 }  // namespace
 
 extern "C" void TIM6_DAC_IRQHandler() {
-  board().timing_pin().set(true);
+  nucleo::board().timing_pin().set(true);
   app->on_tick();
-  board().timing_pin().set(false);
+  nucleo::board().timing_pin().set(false);
 }
 
 int main() {
-  app = new (app_storage) App(board());
-  nanoservo::board::print("nanoservo NUCLEO-G474RE, 170 MHz, 20 kHz tick\n");
-  bool armed = false;
-  if (app->configure(nanoservo::app::ServoConfig{}) != nanoservo::app::AppStatus::kOk) {
-    nanoservo::board::print("configuration rejected: idle at the safe DAC code\n");
-  } else {
-#if NANOSERVO_HAVE_FLIGHT_CONTROLLER
-    armed = load_flight_controller() && app->arm();
-#endif
-    if (!armed) nanoservo::board::print("no controller tables: idle at the safe DAC code\n");
-  }
-  board().start_tick();
+  app = new (app_storage) App(nucleo::board());
+  auto* runtime =
+      new (runtime_storage) Runtime(*app, nucleo::board().link(), store, "nanoservo nucleo-g474re");
+  // Idle at the safe code whatever boot finds; a refused stored blob leaves no controller.
+  static_cast<void>(runtime->boot(board_config()));
+  nucleo::board().start_tick();
   for (;;) {
-    app->service_telemetry();
-    board().telemetry().service();
+    runtime->service(app->sample_index());
+    // TIM6 wakes the core every 50 µs; the receive DMA needs no interrupt and keeps filling
+    // its ring meanwhile.
     __asm__ volatile("wfi");
   }
 }

@@ -52,7 +52,7 @@ void Board::init() {
 
   VcpTx::configure_alternate(7, g4::PinSpeed::kMedium);
   VcpRx::configure_alternate(7, g4::PinSpeed::kMedium);
-  telemetry_.init<g4::kSysclkHz, kTelemetryBaud>();  // USART2 on PCLK1 = SYSCLK (APB1 /1)
+  link_.init<g4::kSysclkHz, kLinkBaud>();  // USART2 on PCLK1 = SYSCLK (APB1 /1)
 
   Cycles::enable();
 }

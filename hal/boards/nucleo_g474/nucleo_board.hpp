@@ -19,6 +19,8 @@
 #include "nanoservo/hal/stm32g4/gpio.hpp"
 #include "nanoservo/hal/stm32g4/quadrature_encoder.hpp"
 #include "nanoservo/hal/stm32g4/registers.hpp"
+#include "nanoservo/hal/stm32g4/usart_dma_port.hpp"
+#include "nanoservo/hal/stm32g4/usart_dma_receiver.hpp"
 #include "nanoservo/hal/stm32g4/usart_dma_sink.hpp"
 
 namespace nanoservo::board::nucleo_g474 {
@@ -43,10 +45,15 @@ using Dac = g4::Ad5791Spi<Bus, g4::kSpi2Base, DacSync, DacLdac>;
 using Encoder = g4::QuadratureEncoder<Bus, g4::kTim2Base, EncoderError>;
 using Tick = g4::BasicTimerTick<Bus, g4::kTim6Base>;
 using Cycles = hal::cortex_m::DwtCycleCounter<Bus>;
+// The command link on the ST-LINK virtual COM port (USART2): transmit on DMA1 channel 1, receive
+// on DMA1 channel 2 into a 2 KB ring, 22 ms of continuous input at the link rate.
 using Telemetry =
     g4::UsartDmaSink<Bus, g4::kUsart2Base, g4::kDma1Base, 1, g4::dmamux::kRequestUsart2Tx>;
+using LinkReceiver =
+    g4::UsartDmaReceiver<Bus, g4::kUsart2Base, g4::kDma1Base, 2, g4::dmamux::kRequestUsart2Rx>;
+using Link = g4::UsartDmaPort<Telemetry, LinkReceiver>;
 
-inline constexpr std::uint32_t kTelemetryBaud = 921'600;
+inline constexpr std::uint32_t kLinkBaud = 921'600;
 inline constexpr std::uint32_t kDacSafeCode = 0;  // 0 V: the stage at rest, no stress on the PZT
 
 class Board {
@@ -61,7 +68,10 @@ class Board {
   Encoder& encoder() { return encoder_; }
   Tick& tick() { return tick_; }
   Cycles& cycles() { return cycles_; }
-  Telemetry& telemetry() { return telemetry_; }
+  // The link's transmit side; only the link runtime writes it (the telemetry frames among its
+  // responses), never the control step.
+  Telemetry& telemetry() { return link_.transmitter(); }
+  Link& link() { return link_; }
   TimingPin& timing_pin() { return timing_pin_; }
   FaultLed& fault_led() { return fault_led_; }
 
@@ -70,11 +80,12 @@ class Board {
   Encoder encoder_;
   Tick tick_;
   Cycles cycles_;
-  Telemetry telemetry_;
+  Link link_;
   TimingPin timing_pin_;
   FaultLed fault_led_;
 };
 static_assert(app::ServoBoard<Board>);
+static_assert(app::LinkPort<Link>);
 
 Board& board();
 
