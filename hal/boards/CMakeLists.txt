@@ -17,6 +17,13 @@ add_library(nanoservo_board_common OBJECT common/startup.cpp common/fault_handle
 target_include_directories(nanoservo_board_common PUBLIC common)
 target_link_libraries(nanoservo_board_common PUBLIC nanoservo_hal nanoservo_firmware_flags)
 target_link_options(nanoservo_board_common INTERFACE -nostartfiles -L${CMAKE_CURRENT_SOURCE_DIR}/common)
+# The reset handler and the fault handlers are part of the NUCLEO image's stack bound
+# (nucleo_g474/CMakeLists.txt): their call graphs too, compiled without ccache (no .ci on a hit).
+set(NANOSERVO_BOARDS_BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR})
+if(NANOSERVO_MCU STREQUAL "cortex-m4f")
+  target_compile_options(nanoservo_board_common PRIVATE -fcallgraph-info=su)
+  set_target_properties(nanoservo_board_common PROPERTIES CXX_COMPILER_LAUNCHER "")
+endif()
 
 add_subdirectory(mps2)
 add_subdirectory(nucleo_g474)
