@@ -65,6 +65,8 @@ void early_init() {
   nucleo_g474::board().init();
 }
 
+// The common startup's text hook. The NUCLEO image itself prints nothing: USART2 carries only the
+// link's frames (main.cpp), and text would reach the host as a bad frame.
 void console_write(const char* text, std::size_t length) {
   nucleo_g474::board().telemetry().write(std::as_bytes(std::span<const char>(text, length)));
 }
