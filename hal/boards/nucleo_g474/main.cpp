@@ -4,7 +4,7 @@
 // Safe boot: the board comes up idle with the DAC at the safe code and never arms by itself.
 // The link runtime's boot configures the app and loads the controller the NucleoControllerStore
 // kept in flash bank 2 (the last one a host loaded, idle); nothing is compiled in
-// (hal/boards/README.md, "Safe boot"). Only an `arm` command arms.
+// (hal/boards/README.md, "NUCLEO-G474RE: safe boot"). Only an `arm` command arms.
 //
 // The ISR is ServoApp::on_tick() alone (firmware/app/include/nanoservo/app/servo_app.hpp): DAC
 // latch of the previous code at the tick instant (LDAC), encoder, supervisor checks (including
