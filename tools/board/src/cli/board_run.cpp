@@ -149,7 +149,8 @@ board::CaptureResult capture_run(board::BoardSession& s, const Prepared& p, std:
   settings.q31_scaling_known = p.plan.request.numeric != "q31" || !p.controller_origin.empty();
   settings.progress_interval = std::chrono::milliseconds(1000);
   board::CaptureResult c = s.capture(settings, fs);
-  show_progress({c.wall_s, c.records.size(), c.decoder.missing_records, 0});
+  show_progress({c.wall_s, c.records.size(), c.decoder.missing_records,
+                 board::bad_frames(c.decoder) + c.split.oversized});
   const link::StatusInfo after = stop_and_wait(s, std::chrono::milliseconds(5000));
   if (!c.reached_until_sample) {
     throw board::NoResponse("the telemetry ended at sample " +

@@ -38,6 +38,8 @@ struct CaptureProgress {
   std::uint64_t bad = 0;   // frames rejected by the decoder (COBS, CRC, format, oversized)
 };
 
+struct CaptureResult;
+
 struct CaptureSettings {
   std::chrono::milliseconds duration{1000};
   // Q31 frames carry fractions of the running coefficients' full scales: refused at the first
@@ -49,7 +51,7 @@ struct CaptureSettings {
   // Polled between reads: true ends the capture early (SIGINT), as interrupted.
   std::function<bool()> should_stop;
   // Called between reads, at least every 50 ms: the session's keepalive (board_session.hpp).
-  std::function<void(const struct CaptureResult&)> between_reads;
+  std::function<void(const CaptureResult&)> between_reads;
   // Ends the capture once a record at or past this sample has arrived (`duration` is then the
   // wall-clock limit; reached_until_sample says whether it got there).
   std::optional<std::int64_t> until_sample;
