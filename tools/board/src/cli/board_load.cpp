@@ -27,8 +27,9 @@ void load(board::BoardSession& session, const ControllerFile& c) {
   const link::CommitInfo info = upload(session, c, h, show_chunk);
   std::printf("loaded     %s as '%s': CRC-32 0x%08x, coefficient generation %u, %s\n",
               c.path.c_str(), c.name.c_str(), info.blob_crc, info.coefficient_generation,
-              info.saved != 0 ? "stored (survives a power cycle where the board has flash)"
-                              : "not stored (the board kept it in RAM only)");
+              info.saved != 0 ? "the board's store accepted it (flash on a NUCLEO; a board "
+                                "without flash keeps it until it restarts)"
+                              : "the board's store did not keep it (it runs until a restart)");
 }
 
 }  // namespace
