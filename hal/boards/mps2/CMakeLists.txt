@@ -41,7 +41,7 @@ endfunction()
 function(nanoservo_add_target_test name)
   nanoservo_add_mps2_image(target_test_${name} ${ARGN})
   nanoservo_add_qemu_test(target.${name} EXIT_CODE 0 FAIL_REGEX "FAILED|FAULT"
-                          IMAGE target_test_${name} TIMEOUT 60)
+                          IMAGE target_test_${name} TIMEOUT 120)
 endfunction()
 
 add_subdirectory(tests)

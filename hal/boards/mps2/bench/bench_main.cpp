@@ -295,6 +295,29 @@ void run_stage(const char* name, const nanoservo::CascadeCoefficients<nanoservo:
   print("\n");
 }
 
+// The Q31 counterpart: the same blocks and single sections with the Q31 kernels. The stage's
+// saturation count lives beside it, as the controller's does.
+template <nanoservo::numeric::CascadeLayout kLayout>
+void run_stage_q31(const char* name,
+                   const nanoservo::CascadeCoefficients<nanoservo::SectionQ31>& c) {
+  static nanoservo::numeric::FixedCascade<nanoservo::Q31, kLayout> cascade;
+  static std::uint32_t saturations;
+  static_cast<void>(cascade.configure(c));
+  for (int i = 0; i < 4; ++i) sink_q31 = cascade.step((i + 1) * 1000000, saturations);
+  input_r_q31 = 5033165;
+  const unsigned id = next_id++;
+  bench_begin(id);
+  sink_q31 = cascade.step(input_r_q31, saturations);
+  bench_end(id);
+  print("case ");
+  print_unsigned(id);
+  print(" stage q31_");
+  print(name);
+  print(" ");
+  print_unsigned(static_cast<unsigned>(kLayout.count));
+  print("\n");
+}
+
 // One sample of the test-signal generator (the table2 pulse shape, 10 samples of delay), measured
 // in the delay, inside a pulse and between pulses: constant time means the three counts agree.
 template <class Format>
@@ -351,6 +374,35 @@ nanoservo::CascadeCoefficients<nanoservo::SectionF32> one_section(float c0) {
   return c;
 }
 
+template <nanoservo::SectionKind kKind>
+nanoservo::CascadeCoefficients<nanoservo::SectionQ31> one_section_q31(float c0) {
+  const auto f = one_section<kKind>(c0);
+  nanoservo::numeric::SectionDouble d{kKind, {}};
+  for (std::size_t i = 0; i < d.c.size(); ++i) d.c[i] = static_cast<double>(f.sections[0].c[i]);
+  nanoservo::CascadeCoefficients<nanoservo::SectionQ31> c{};
+  c.section_count = 1;
+  static_cast<void>(nanoservo::numeric::quantize(d, c.sections[0]));
+  return c;
+}
+
+__attribute__((noinline)) void run_stages_q31() {
+  constexpr nanoservo::ControllerLayout kLayoutQ31 =
+      nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerQ31);
+  const auto& c = nanoservo::bench::kBenchControllerQ31;
+  run_stage_q31<kLayoutQ31.k>("k", c.k);
+  run_stage_q31<kLayoutQ31.internal_model>("internal_model", c.internal_model);
+  run_stage_q31<kLayoutQ31.theta1>("theta1", c.theta1);
+  run_stage_q31<kLayoutQ31.theta2>("theta2", c.theta2);
+  run_stage_q31<kLayoutQ31.theta2_wp>("theta2_wp", c.theta2_wp);
+  using nanoservo::SectionKind;
+  run_stage_q31<kOneSection<SectionKind::kBiquad>>("section_biquad",
+                                                   one_section_q31<SectionKind::kBiquad>(0.25F));
+  run_stage_q31<kOneSection<SectionKind::kDelta1>>("section_delta1",
+                                                   one_section_q31<SectionKind::kDelta1>(1.0e-3F));
+  run_stage_q31<kOneSection<SectionKind::kDelta2>>("section_delta2",
+                                                   one_section_q31<SectionKind::kDelta2>(1.0e-3F));
+}
+
 void run_stages() {
   const auto& c = nanoservo::bench::kBenchControllerF32;
   run_stage<kLayoutF32.k>("k", c.k);
@@ -390,6 +442,7 @@ int main() {
   run_cascade(df1_same_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_cascade(df1_eight_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_stages();
+  run_stages_q31();
 
   // Stack of one robust step, and the controllers' static storage.
   static_cast<void>(controller_f32.configure(nanoservo::bench::kBenchControllerF32));

@@ -32,6 +32,9 @@ class FixedCascade {
       narrow_ = true;
       for (const auto& s : sections_)
         narrow_ = narrow_ && (s.kind == SectionKind::kBiquad || s.narrow);
+    } else if constexpr (std::same_as<Format, Q31> && kArmv7mKernels) {
+      narrow_ = true;
+      for (const auto& s : sections_) narrow_ = narrow_ && s.fast;
     }
     return QuantizeStatus::kOk;
   }
@@ -74,6 +77,14 @@ class FixedCascade {
         ((w = step_chained<kLayout.kinds[I], false>(sections_[I], w, saturations)), ...);
       }
       return static_cast<std::int32_t>(w);
+    } else if constexpr (kArmv7mKernels) {
+      // ARMv7-M kernels (section_q31_armv7m.hpp): one test per step, as above.
+      if (!kHasDelta || narrow_) {
+        ((x = step_fast_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+      } else {
+        ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+      }
+      return x;
     } else {
       ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
       return x;
@@ -99,9 +110,10 @@ class FixedCascade {
   }();
 
   std::array<Prepared, kCount> sections_{};
-  // Host form only (no member on the MCU): every δ section has narrow exponents.
+  // Host form and ARMv7-M kernels only: every δ section has narrow exponents.
   struct NoFlag {};
-  [[no_unique_address]] std::conditional_t<kHostWideWords, bool, NoFlag> narrow_{};
+  [[no_unique_address]] std::conditional_t<kHostWideWords || kArmv7mKernels, bool, NoFlag>
+      narrow_{};
 };
 
 // The cascade type of one block: run-time Cascade for kAnyControllerLayout, else unrolled.

@@ -218,12 +218,15 @@ inline std::int64_t step_section_chained(Prepared& s, std::int64_t x, std::uint3
 }  // namespace nanoservo::numeric
 
 // ---- The form this target runs --------------------------------------------------------------
-// Hosts with kHostWideWords (wide_arithmetic.hpp) run the host form; every other target, the
-// MCU among them, runs the form above and never reads section_q31_host.hpp. The cascades name
+// Hosts with kHostWideWords (wide_arithmetic.hpp) run the host form; ARMv7-M and ARMv7E-M
+// (Cortex-M3, Cortex-M4F) run section_q31_armv7m.hpp, the same integers in assembly, checked
+// against the form above on the target; every other target runs the form above. The cascades name
 // PreparedSectionQ31, prepare, clear_state and the calls below; the *_inline kernels and the
 // chained steps are overloaded on the prepared type.
 #if NANOSERVO_HOST_WIDE_WORDS
 #include "nanoservo/numeric/section_q31_host.hpp"
+#elif NANOSERVO_ARMV7M_KERNELS
+#include "nanoservo/numeric/section_q31_armv7m.hpp"
 #endif
 
 namespace nanoservo::numeric {
@@ -233,6 +236,12 @@ using PreparedSectionQ31 = PreparedSectionQ31Wide;
 // Requires validate(s) == kOk.
 constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
   return prepare_wide(s);
+}
+#elif NANOSERVO_ARMV7M_KERNELS
+using PreparedSectionQ31 = PreparedSectionQ31Armv7m;
+// Requires validate(s) == kOk.
+constexpr PreparedSectionQ31 prepare(const SectionQ31& s) {
+  return prepare_armv7m(s);
 }
 #else
 using PreparedSectionQ31 = PreparedSectionQ31Portable;

@@ -62,6 +62,13 @@ inline constexpr bool kNative64BitShift = kHostConditionalSelect;
 #define NANOSERVO_HOST_WIDE_WORDS 0
 #endif
 inline constexpr bool kHostWideWords = NANOSERVO_HOST_WIDE_WORDS == 1;
+// ARMv7-M and ARMv7E-M run the Q31 kernels of section_q31_armv7m.hpp (inline assembly).
+#if !NANOSERVO_HOST_WIDE_WORDS && (defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
+#define NANOSERVO_ARMV7M_KERNELS 1
+#else
+#define NANOSERVO_ARMV7M_KERNELS 0
+#endif
+inline constexpr bool kArmv7mKernels = NANOSERVO_ARMV7M_KERNELS == 1;
 static_assert(!kHostWideWords || kNative64BitShift);
 
 #if defined(__SIZEOF_INT128__)

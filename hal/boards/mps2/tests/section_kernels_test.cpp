@@ -1,0 +1,171 @@
+// The ARMv7-M section kernels against their portable references, on the target (QEMU mps2-an385
+// for Cortex-M3, mps2-an386 for Cortex-M4F): 10^6 samples per section kind with random
+// coefficients (redrawn every kSamplesPerSet samples, magnitudes spread over every exponent)
+// and random inputs (full-scale noise, INT32_MIN/MAX stretches that drive every clamp, quiet
+// stretches). Every output, state word and saturation count must be identical; the test also
+// requires both saturating and non-saturating samples, so both regimes were exercised.
+#include <array>
+#include <cstdint>
+
+#include "nanoservo/numeric/quantize.hpp"
+#include "nanoservo/numeric/section_q31.hpp"
+#include "target_test.hpp"
+
+namespace {
+
+using namespace nanoservo;
+using namespace nanoservo::numeric;
+
+constexpr unsigned kSamples = 1'000'000;
+constexpr unsigned kSamplesPerSet = 500;
+
+struct Random {
+  std::uint64_t state = 0x9E37'79B9'7F4A'7C15ULL;
+  std::uint32_t next() {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<std::uint32_t>(state >> 32);
+  }
+  int below(int n) { return static_cast<int>(next() % static_cast<std::uint32_t>(n)); }
+  // A mantissa of random magnitude: any bit length, the extremes included.
+  std::int32_t mantissa() {
+    switch (below(8)) {
+      case 0:
+        return 2147483647;
+      case 1:
+        return -2147483647;
+      case 2:
+        return 0;
+      default: {
+        const auto m = static_cast<std::int32_t>(next() >> 1) >> below(31);
+        return (next() & 1U) != 0U ? m : -m;
+      }
+    }
+  }
+  std::int32_t input(unsigned phase) {
+    switch (phase % 4) {
+      case 0:
+        return static_cast<std::int32_t>(next());
+      case 1:
+        return (next() & 1U) != 0U ? INT32_MAX : INT32_MIN;
+      case 2:
+        return static_cast<std::int32_t>(next()) >> (8 + below(20));
+      default:
+        return static_cast<std::int32_t>(next()) >> below(31);
+    }
+  }
+};
+
+SectionQ31 random_section(Random& r, SectionKind kind, bool narrow) {
+  SectionQ31 s;
+  s.kind = kind;
+  if (kind == SectionKind::kBiquad) {
+    const auto post_shift = static_cast<std::int8_t>(r.below(kBiquadMaxPostShift + 1));
+    for (std::size_t i = 0; i < 5; ++i) {
+      s.mantissa[i] = r.mantissa();
+      s.exponent[i] = post_shift;
+    }
+    return s;
+  }
+  const std::size_t used = kind == SectionKind::kDelta1 ? 3 : 5;
+  for (std::size_t i = 0; i < used; ++i) {
+    // Narrow: d exponents >= -28, c exponents >= -29 (section_q31_armv7m.hpp).
+    const bool c_slot = i >= used - (kind == SectionKind::kDelta1 ? 1 : 2);
+    const int low = narrow ? (c_slot ? -29 : -28) : kDeltaMinExponent;
+    s.mantissa[i] = r.mantissa();
+    s.exponent[i] = static_cast<std::int8_t>(low + r.below(kDeltaMaxExponent - low + 1));
+  }
+  return s;
+}
+
+struct Tally {
+  unsigned mismatches = 0;
+  unsigned saturating_samples = 0;
+  unsigned quiet_samples = 0;
+  unsigned fast_sets = 0;
+  unsigned fallback_sets = 0;
+};
+
+bool same_state(const Q31ContractState& a, const Q31ContractState& b, bool biquad) {
+  return a.w1 == b.w1 && a.w2 == b.w2 && (!biquad || (a.x1 == b.x1 && a.x2 == b.x2));
+}
+
+// One coefficient set: kSamplesPerSet samples through both forms.
+void run_set(Random& r, const SectionQ31& q, unsigned& phase, Tally& t) {
+  PreparedSectionQ31Portable reference = prepare_portable(q);
+  PreparedSectionQ31 fast = prepare(q);
+  (fast.fast ? t.fast_sets : t.fallback_sets) += 1;
+  const bool biquad = q.kind == SectionKind::kBiquad;
+  for (unsigned n = 0; n < kSamplesPerSet; ++n) {
+    if (n % 50 == 0) ++phase;
+    const std::int32_t x = r.input(phase);
+    std::uint32_t sat_reference = 0;
+    std::uint32_t sat_fast = 0;
+    // The run-time cascades' calls: kDelta1 runs the kDelta2 path in the reference.
+    const std::int32_t y_reference = biquad ? step_biquad_q31_inline(reference, x, sat_reference)
+                                            : step_delta_q31_inline(reference, x, sat_reference);
+    const std::int32_t y_fast = step_section(fast, x, sat_fast);
+    const bool same = y_reference == y_fast && sat_reference == sat_fast &&
+                      same_state(contract_state(reference), contract_state(fast), biquad);
+    if (!same) ++t.mismatches;
+    (sat_reference != 0 ? t.saturating_samples : t.quiet_samples) += 1;
+  }
+}
+
+void expect_equal_forms(SectionKind kind, bool narrow, unsigned samples) {
+  Random r;
+  r.state ^= static_cast<std::uint64_t>(kind) * 0x1234'5678'9ABCULL + (narrow ? 1U : 0U);
+  Tally t;
+  unsigned phase = 0;
+  for (unsigned done = 0; done < samples; done += kSamplesPerSet) {
+    run_set(r, random_section(r, kind, narrow), phase, t);
+  }
+  board::print("  samples ");
+  board::print_unsigned(samples);
+  board::print(", saturating ");
+  board::print_unsigned(t.saturating_samples);
+  board::print(", fast sets ");
+  board::print_unsigned(t.fast_sets);
+  board::print(", portable-fallback sets ");
+  board::print_unsigned(t.fallback_sets);
+  board::print(", mismatches ");
+  board::print_unsigned(t.mismatches);
+  board::print("\n");
+  NS_EXPECT(t.mismatches == 0);
+  NS_EXPECT(t.saturating_samples > samples / 100);
+  NS_EXPECT(t.quiet_samples > samples / 100);
+  NS_EXPECT(narrow ? t.fallback_sets == 0 : t.fallback_sets > 0);
+}
+
+void biquad_q31() {
+  expect_equal_forms(SectionKind::kBiquad, true, kSamples);
+}
+void delta1_q31() {
+  expect_equal_forms(SectionKind::kDelta1, true, kSamples);
+}
+void delta2_q31() {
+  expect_equal_forms(SectionKind::kDelta2, true, kSamples);
+}
+// Exponents over the whole δ range: the sections outside the narrow one run the portable
+// kernel on the fast form's words.
+void delta1_q31_any_exponent() {
+  expect_equal_forms(SectionKind::kDelta1, false, 100'000);
+}
+void delta2_q31_any_exponent() {
+  expect_equal_forms(SectionKind::kDelta2, false, 100'000);
+}
+
+constexpr std::array kTests{
+    target_test::TestCase{"biquad_q31", biquad_q31},
+    target_test::TestCase{"delta1_q31", delta1_q31},
+    target_test::TestCase{"delta2_q31", delta2_q31},
+    target_test::TestCase{"delta1_q31_any_exponent", delta1_q31_any_exponent},
+    target_test::TestCase{"delta2_q31_any_exponent", delta2_q31_any_exponent},
+};
+
+}  // namespace
+
+int main() {
+  return target_test::run_tests("section_kernels", kTests);
+}
