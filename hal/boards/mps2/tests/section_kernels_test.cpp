@@ -3,11 +3,13 @@
 // coefficients (redrawn every kSamplesPerSet samples, magnitudes spread over every exponent)
 // and random inputs (full-scale noise, INT32_MIN/MAX stretches that drive every clamp, quiet
 // stretches). Every output, state word and saturation count must be identical; the test also
-// requires both saturating and non-saturating samples, so both regimes were exercised.
+// requires both saturating and non-saturating samples, so both regimes were exercised. On the
+// Cortex-M4F the float32 biquad (section_f32.hpp) is compared bit for bit the same way.
 #include <array>
 #include <cstdint>
 
 #include "nanoservo/numeric/quantize.hpp"
+#include "nanoservo/numeric/section_f32.hpp"
 #include "nanoservo/numeric/section_q31.hpp"
 #include "target_test.hpp"
 
@@ -156,12 +158,71 @@ void delta2_q31_any_exponent() {
   expect_equal_forms(SectionKind::kDelta2, false, 100'000);
 }
 
-constexpr std::array kTests{
-    target_test::TestCase{"biquad_q31", biquad_q31},
-    target_test::TestCase{"delta1_q31", delta1_q31},
-    target_test::TestCase{"delta2_q31", delta2_q31},
-    target_test::TestCase{"delta1_q31_any_exponent", delta1_q31_any_exponent},
-    target_test::TestCase{"delta2_q31_any_exponent", delta2_q31_any_exponent},
+#if NANOSERVO_ARMV7EM_F32_BIQUAD
+// A float of random sign and magnitude 2^[lo, hi) (exact zeros of both signs now and then).
+float random_float(Random& r, int lo, int hi) {
+  if (r.below(64) == 0) return (r.next() & 1U) != 0U ? 0.0F : -0.0F;
+  float v = 1.0F + static_cast<float>(r.next() >> 9) * 0x1p-23F;
+  for (int e = lo + r.below(hi - lo); e > 0; --e) v *= 2.0F;
+  for (int e = lo + r.below(hi - lo); e < 0; ++e) v *= 0.5F;
+  return (r.next() & 1U) != 0U ? v : -v;
+}
+
+std::uint32_t float_bits(float v) {
+  std::uint32_t b;
+  __builtin_memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+// Identical bits, or both NaN: which operand's NaN an operation propagates is not fixed by the
+// C++ reference (GCC may swap the operands of a commutative float operation), and no consumer
+// reads a NaN's payload (the controller latches nonfinite on any NaN).
+bool same_float(float a, float b) {
+  return float_bits(a) == float_bits(b) || (a != a && b != b);
+}
+
+// The Cortex-M4F biquad against the C++ recursion, bit for bit (outputs and both states).
+void biquad_f32() {
+  Random r;
+  unsigned mismatches = 0;
+  unsigned overflowed = 0;
+  for (unsigned set = 0; set < kSamples / kSamplesPerSet; ++set) {
+    PreparedSectionF32 reference{};
+    for (float* c : {&reference.p0, &reference.p1, &reference.p2, &reference.q1, &reference.q2}) {
+      *c = random_float(r, -12, 2);
+    }
+    PreparedSectionF32 fast = reference;
+    for (unsigned n = 0; n < kSamplesPerSet; ++n) {
+      const float x = random_float(r, -40, n % 100 < 90 ? 10 : 120);
+      const float y_reference = step_biquad_f32_reference(reference, x);
+      const float y_fast = step_biquad_f32_armv7em(fast, x);
+      if (!same_float(y_reference, y_fast) || !same_float(reference.s1, fast.s1) ||
+          !same_float(reference.s2, fast.s2)) {
+        ++mismatches;
+      }
+      if (!(y_reference - y_reference == 0.0F)) ++overflowed;
+    }
+  }
+  board::print("  samples ");
+  board::print_unsigned(kSamples);
+  board::print(", non-finite outputs ");
+  board::print_unsigned(overflowed);
+  board::print(", mismatches ");
+  board::print_unsigned(mismatches);
+  board::print("\n");
+  NS_EXPECT(mismatches == 0);
+  NS_EXPECT(overflowed > 0 && overflowed < kSamples / 2);
+}
+#endif
+
+constexpr std::array kTests {
+  target_test::TestCase{"biquad_q31", biquad_q31}, target_test::TestCase{"delta1_q31", delta1_q31},
+      target_test::TestCase{"delta2_q31", delta2_q31},
+      target_test::TestCase{"delta1_q31_any_exponent", delta1_q31_any_exponent},
+      target_test::TestCase{"delta2_q31_any_exponent", delta2_q31_any_exponent},
+#if NANOSERVO_ARMV7EM_F32_BIQUAD
+      target_test::TestCase{"biquad_f32", biquad_f32},
+#endif
 };
 
 }  // namespace

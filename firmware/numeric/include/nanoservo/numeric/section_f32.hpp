@@ -108,29 +108,74 @@ inline float step_section(PreparedSectionF32& s, float x) {
   return y;
 }
 
+// The kBiquad recursion as written above: the reference of the ARMv7E-M form below.
+[[gnu::always_inline]] inline float step_biquad_f32_reference(PreparedSectionF32& s, float x) {
+  const float y = s.p0 * x + s.s1;
+  s.s1 = (s.s2 + s.p1 * x) - s.q1 * y;
+  s.s2 = s.p2 * x - s.q2 * y;
+  return y;
+}
+
+#if defined(__ARM_ARCH_7EM__) && defined(__ARM_FP) && (__ARM_FP & 4)
+#define NANOSERVO_ARMV7EM_F32_BIQUAD 1
+// Cortex-M4F: the same nine operations on the same operands in the same order, so the same
+// roundings (only which of two NaN operands propagates may differ, which the C++ form does not
+// fix either: GCC may swap a commutative operation's operands), with one VLDM for the five
+// coefficients and the two states instead of seven VLDRs; GCC keeps a VLDR per field. No
+// multiply-accumulate: the contract keeps separate roundings, and VMLA's addend order differs.
+// hal/boards/mps2/tests (target.section_kernels) compares it with step_biquad_f32_reference.
+[[gnu::always_inline]] inline float step_biquad_f32_armv7em(PreparedSectionF32& s, float x) {
+  float y;
+  __asm__(
+      "vldm %[p], {s8-s14}\n\t"  // p0 p1 p2 q1 q2 s1 s2
+      "vmul.f32 s15, s8, %[x]\n\t"
+      "vadd.f32 %[y], s15, s13\n\t"  // y = p0 x + s1
+      "vmul.f32 s15, s9, %[x]\n\t"
+      "vadd.f32 s13, s14, s15\n\t"
+      "vmul.f32 s15, s11, %[y]\n\t"
+      "vsub.f32 s13, s13, s15\n\t"  // s1 = (s2 + p1 x) - q1 y
+      "vmul.f32 s14, s10, %[x]\n\t"
+      "vmul.f32 s15, s12, %[y]\n\t"
+      "vsub.f32 s14, s14, s15\n\t"  // s2 = p2 x - q2 y
+      "vstr s13, [%[p], #20]\n\t"
+      "vstr s14, [%[p], #24]"
+      : [y] "=&t"(y), "+m"(s)
+      : [p] "r"(&s), [x] "t"(x)
+      : "s8", "s9", "s10", "s11", "s12", "s13", "s14", "s15");
+  return y;
+}
+#else
+#define NANOSERVO_ARMV7EM_F32_BIQUAD 0
+#endif
+
 // The same recursion with the kind known at compile time (FixedCascade): one straight-line
 // path per kind, bit-identical to step_section. kDelta1 also drops the s2 update: s2 stays an
 // exact +0 there for finite inputs ((+0 + 0*x) - 0*y = +0), and s2 + p1*x is kept as
 // 0.0F + p1*x, which is not folded (it maps -0 to +0), so even signed zeros agree.
 template <SectionKind kKind>
 [[gnu::always_inline]] inline float step_section_as(PreparedSectionF32& s, float x) {
-  const float y = s.p0 * x + s.s1;
   if constexpr (kKind == SectionKind::kBiquad) {
-    s.s1 = (s.s2 + s.p1 * x) - s.q1 * y;
-    s.s2 = s.p2 * x - s.q2 * y;
-  } else if constexpr (kKind == SectionKind::kDelta1) {
-    const float t = ((0.0F + s.p1 * x) - s.q1 * y) + s.r1;
-    const float s1 = s.s1 + t;
-    s.r1 = t - (s1 - s.s1);
-    s.s1 = s1;
+#if NANOSERVO_ARMV7EM_F32_BIQUAD
+    return step_biquad_f32_armv7em(s, x);
+#else
+    return step_biquad_f32_reference(s, x);
+#endif
   } else {
-    const float t = ((s.s2 + s.p1 * x) - s.q1 * y) + s.r1;
-    const float s1 = s.s1 + t;
-    s.r1 = t - (s1 - s.s1);
-    s.s2 = (s.s2 + s.p2 * x) - s.q2 * y;
-    s.s1 = s1;
+    const float y = s.p0 * x + s.s1;
+    if constexpr (kKind == SectionKind::kDelta1) {
+      const float t = ((0.0F + s.p1 * x) - s.q1 * y) + s.r1;
+      const float s1 = s.s1 + t;
+      s.r1 = t - (s1 - s.s1);
+      s.s1 = s1;
+    } else {
+      const float t = ((s.s2 + s.p1 * x) - s.q1 * y) + s.r1;
+      const float s1 = s.s1 + t;
+      s.r1 = t - (s1 - s.s1);
+      s.s2 = (s.s2 + s.p2 * x) - s.q2 * y;
+      s.s1 = s1;
+    }
+    return y;
   }
-  return y;
 }
 
 }  // namespace nanoservo::numeric
