@@ -324,28 +324,28 @@ class TrackingController {
     s.y = y;
     s.y_d = y_d_next_;
     s.u_d = u_d_next_;
-    s.y_lin = saturate(std::int64_t{y} + s.y_d);
-    const std::int64_t position_error = std::int64_t{r} - s.y_lin;  // |.| < 2^32
-    s.e = numeric::saturate_to_q31(numeric::shift_left(position_error, error_shift_amount()),
-                                   error_clips_);
+    s.y_lin = numeric::add_saturating_q31(y, s.y_d, saturations_);
+    // (r - y_lin) * 2^(p - e): |r - y_lin| < 2^32 and the shift is at most 30.
+    s.e =
+        numeric::shifted_difference_saturating_q31(r, s.y_lin, error_shift_amount(), error_clips_);
     s.u_lin = k_.step(s.e, saturations_);
-    const std::int32_t u_im =
-        internal_model_.step(saturate(std::int64_t{s.u_lin} - s.u_d), saturations_);
+    const std::int32_t u_im = internal_model_.step(
+        numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations_), saturations_);
     const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
     if constexpr (kInject) {
       s.u = saturate(std::int64_t{u_im} + u_b + d);  // one clamp of the whole sum
     } else {
-      s.u = saturate(std::int64_t{u_im} + u_b);
+      // u_b is an int32: |transfer_wide_| <= 2^63 - 2^32 (a Q31 command times 2^32, decaying).
+      s.u = numeric::add_saturating_q31(u_im, static_cast<std::int32_t>(u_b), saturations_);
     }
     transfer_wide_ -= transfer_wide_ >> 7;
     const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
     s.u_m = upper > sigma1_ ? upper : sigma1_;
-    s.u_tilde = saturate(std::int64_t{s.u} - s.u_m);
+    s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations_);
     step_antiwindup_q31(s.u_tilde);
     return s.u_m;
   }
 
-  // shift_left on a value below 2^32 in magnitude by at most 30 stays below 2^62.
   unsigned error_shift_amount() const { return static_cast<unsigned>(error_shift_); }
 
   [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde) {

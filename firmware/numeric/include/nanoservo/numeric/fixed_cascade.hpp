@@ -80,7 +80,8 @@ class FixedCascade {
     } else if constexpr (kArmv7mKernels) {
       // ARMv7-M kernels (section_q31_armv7m.hpp): one test per step, as above.
       if (!kHasDelta || narrow_) {
-        ((x = step_fast_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+        PreparedSectionQ31* p = sections_.data();
+        ((x = step_fast_as<kLayout.kinds[I]>(p, x, saturations)), ...);
       } else {
         ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
       }

@@ -40,7 +40,7 @@ namespace nanoservo::numeric {
 
 // Word offsets of the fast layouts (the order the kernels' LDMs walk them).
 namespace armv7m {
-inline constexpr std::size_t kWords = 17;  // the δ2 layout; the biquad uses 17 too
+inline constexpr std::size_t kWords = 17;  // the biquad's and the δ2's
 // kBiquad: b0 b1 b2 2^30 x1 x2 | a1 -a1 a2 -a2 v1l v1h v2l v2h | lh hh 2^(postShift + 1)
 inline constexpr std::size_t kBiquadX1 = 4;
 inline constexpr std::size_t kBiquadV1 = 10;
@@ -53,11 +53,14 @@ inline constexpr std::size_t kDeltaFallbackM = 4;
 inline constexpr std::size_t kDeltaFallbackShift = 9;
 }  // namespace armv7m
 
+// The kernels walk a cascade's sections with one pointer: each kernel's LDMs end at the next
+// section, the word after w (kind, fast) included.
 struct PreparedSectionQ31Armv7m {
   std::array<std::int32_t, armv7m::kWords> w{};
   SectionKind kind = SectionKind::kBiquad;
   bool fast = true;  // δ: every exponent in the narrow range (header comment)
 };
+static_assert(sizeof(PreparedSectionQ31Armv7m) == 4 * (armv7m::kWords + 1));
 
 namespace armv7m {
 
@@ -216,10 +219,11 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
 #define NANOSERVO_ARMV7M_CLOBBERS \
   "r4", "r5", "r6", "r7", "r8", "r9", "r10", "r11", "r12", "lr", "cc"
 
-[[gnu::always_inline]] inline std::int32_t step_biquad_armv7m(PreparedSectionQ31Armv7m& s,
+// p points at the section and is left at the next one.
+[[gnu::always_inline]] inline std::int32_t step_biquad_armv7m(PreparedSectionQ31Armv7m*& p,
                                                               std::int32_t x,
                                                               std::uint32_t& saturations) {
-  std::int32_t* p = s.w.data();
+  PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
   __asm__(
       // b0 x + b1 x1 in r10:r11, b2 x2 in r4:r5; x1, x2 <- x, x1
@@ -246,7 +250,7 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
       "smlal r10, r11, r12, r4\n\t"
       "smlal r10, r11, r7, lr\n\t"
       // clamp to [L, H], one count per side that acts
-      "ldm %[p]!, {r4, r5, r6}\n\t"
+      "ldm %[p]!, {r4, r5, r6, r7}\n\t"  // r7: the kind word, skipped
       "cmp r11, r4\n\t"
       "ittt lt\n\t"
       "movlt r10, #0\n\t"
@@ -266,8 +270,8 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
       "lsrs r9, r9, #30\n\t"
       "orr %[x], r9, r12, lsl #2\n\t"
       "add r8, r8, r7, lsr #31\n\t"
-      "strd r7, r8, [%[p], #-28]"
-      : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s.w)
+      "strd r7, r8, [%[p], #-32]"
+      : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
       :
       : NANOSERVO_ARMV7M_CLOBBERS);
   saturations = n;
@@ -344,18 +348,27 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "orr r5, r5, r4, lsr #28\n\t"       \
   "add r5, r5, r10, lsr #31\n\t"
 
-[[gnu::always_inline]] inline std::int32_t step_delta2_armv7m(PreparedSectionQ31Armv7m& s,
+[[gnu::always_inline]] inline std::int32_t step_delta2_armv7m(PreparedSectionQ31Armv7m*& p,
                                                               std::int32_t x,
                                                               std::uint32_t& saturations) {
-  std::int32_t* p = s.w.data();
+  PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
   __asm__(NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_D_TERM("r6", "r7")
               NANOSERVO_ARMV7M_DELTA_OUTPUT NANOSERVO_ARMV7M_C_TERM("r8", "r9")
-                  NANOSERVO_ARMV7M_C_TERM("r6", "r7") "mov r4, #0x10000000\n\t"
-          NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9") NANOSERVO_ARMV7M_STATE_CLAMP("r6", "r7")
-          "strd r8, r9, [%[p], #-68]\n\t"
-          "strd r6, r7, [%[p], #-60]"
-          : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s.w)
+          // the last c term loads -P into r5 (Z is no longer needed) and the kind word into r12
+          "ldr r4, [%[p]], #4\n\t"
+          "smull r11, lr, r4, r10\n\t"
+          "asr r11, lr, #31\n\t"
+          "smlal lr, r11, r4, r5\n\t"
+          "ldm %[p]!, {r4, r5, r12}\n\t"
+          "umull lr, r4, lr, r4\n\t"
+          "subs r6, r6, r4\n\t"
+          "sbc r7, r7, #0\n\t"
+          "smlal r6, r7, r11, r5\n\t"
+          "mov r4, #0x10000000\n\t" NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
+              NANOSERVO_ARMV7M_STATE_CLAMP("r6", "r7") "strd r8, r9, [%[p], #-72]\n\t"
+          "strd r6, r7, [%[p], #-64]"
+          : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
           :
           : NANOSERVO_ARMV7M_CLOBBERS);
   saturations = n;
@@ -363,17 +376,18 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
 }
 
 // kDelta1: S2 stays 0 (section_q31.hpp, step_delta_q31_inline), so its terms are not computed.
-[[gnu::always_inline]] inline std::int32_t step_delta1_armv7m(PreparedSectionQ31Armv7m& s,
+[[gnu::always_inline]] inline std::int32_t step_delta1_armv7m(PreparedSectionQ31Armv7m*& p,
                                                               std::int32_t x,
                                                               std::uint32_t& saturations) {
-  std::int32_t* p = s.w.data();
+  PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
   __asm__(
       NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_DELTA_OUTPUT
           NANOSERVO_ARMV7M_C_TERM("r8", "r9") "mov r4, "
                                               "#0x10000000\n\t" NANOSERVO_ARMV7M_STATE_CLAMP(
-                                                  "r8", "r9") "strd r8, r9, [%[p], #-48]"
-      : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s.w)
+                                                  "r8", "r9") "add %[p], %[p], #24\n\t"
+                                                  "strd r8, r9, [%[p], #-72]"
+      : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
       :
       : NANOSERVO_ARMV7M_CLOBBERS);
   saturations = n;
@@ -410,7 +424,8 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest>
                                                                   std::int32_t x,
                                                                   std::uint32_t& saturations) {
   static_assert(kRounding == Q31Rounding::kNearest, "the ARMv7-M kernels round to nearest");
-  return step_biquad_armv7m(s, x, saturations);
+  PreparedSectionQ31Armv7m* p = &s;
+  return step_biquad_armv7m(p, x, saturations);
 }
 
 template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = true>
@@ -423,20 +438,22 @@ template <Q31Rounding kRounding = Q31Rounding::kNearest, bool kSecondState = tru
     return delta1 ? step_delta_fallback<false>(s, x, saturations)
                   : step_delta_fallback<true>(s, x, saturations);
   }
-  return delta1 ? step_delta1_armv7m(s, x, saturations) : step_delta2_armv7m(s, x, saturations);
+  PreparedSectionQ31Armv7m* p = &s;
+  return delta1 ? step_delta1_armv7m(p, x, saturations) : step_delta2_armv7m(p, x, saturations);
 }
 
 // One section of a known kind whose cascade has only fast sections (FixedCascade tests that once
-// per step): the kernel alone, without the kind and range tests.
+// per step): the kernel alone, without the kind and range tests; p walks the cascade.
 template <SectionKind kKind>
-[[gnu::always_inline]] inline std::int32_t step_fast_as(PreparedSectionQ31Armv7m& s, std::int32_t x,
+[[gnu::always_inline]] inline std::int32_t step_fast_as(PreparedSectionQ31Armv7m*& p,
+                                                        std::int32_t x,
                                                         std::uint32_t& saturations) {
   if constexpr (kKind == SectionKind::kBiquad) {
-    return step_biquad_armv7m(s, x, saturations);
+    return step_biquad_armv7m(p, x, saturations);
   } else if constexpr (kKind == SectionKind::kDelta1) {
-    return step_delta1_armv7m(s, x, saturations);
+    return step_delta1_armv7m(p, x, saturations);
   } else {
-    return step_delta2_armv7m(s, x, saturations);
+    return step_delta2_armv7m(p, x, saturations);
   }
 }
 
@@ -446,7 +463,8 @@ template <SectionKind kKind, class Prepared>
 requires std::same_as<Prepared, PreparedSectionQ31Armv7m>
 [[gnu::always_inline]] inline std::int64_t step_chained(Prepared& s, std::int64_t x,
                                                         std::uint32_t& saturations) {
-  return step_fast_as<kKind>(s, static_cast<std::int32_t>(x), saturations);
+  PreparedSectionQ31Armv7m* p = &s;
+  return step_fast_as<kKind>(p, static_cast<std::int32_t>(x), saturations);
 }
 
 template <class Prepared>

@@ -174,4 +174,79 @@ constexpr std::int32_t saturate_to_q31(std::int64_t v, std::uint32_t& saturation
   return static_cast<std::int32_t>(c);
 }
 
+// ---- Saturating int32 sums with a count --------------------------------------------------------
+// saturate_to_q31(a + b), saturate_to_q31(a - b) and saturate_to_q31(shift_left(a - b, k)) for
+// int32 a, b and k in [0, 30], the same values and counts. On ARMv7-M the overflow flag of the
+// 32-bit add or subtract decides (the result saturates towards the sign of a), and the shifted
+// difference is tested in two words, in IT blocks: a constant instruction count. Elsewhere the
+// 64-bit form. The equivalence is checked on the target (target.section_kernels).
+[[gnu::always_inline]] inline std::int32_t add_saturating_q31(std::int32_t a, std::int32_t b,
+                                                              std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  std::int32_t r;
+  __asm__(
+      "adds %[r], %[a], %[b]\n\t"
+      "ittt vs\n\t"
+      "mvnvs %[r], %[a], asr #31\n\t"
+      "eorvs %[r], %[r], #0x80000000\n\t"
+      "addvs %[n], %[n], #1"
+      : [r] "=&r"(r), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b)
+      : "cc");
+  return r;
+#else
+  return saturate_to_q31(std::int64_t{a} + b, count);
+#endif
+}
+
+[[gnu::always_inline]] inline std::int32_t subtract_saturating_q31(std::int32_t a, std::int32_t b,
+                                                                   std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  std::int32_t r;
+  __asm__(
+      "subs %[r], %[a], %[b]\n\t"
+      "ittt vs\n\t"
+      "mvnvs %[r], %[a], asr #31\n\t"
+      "eorvs %[r], %[r], #0x80000000\n\t"
+      "addvs %[n], %[n], #1"
+      : [r] "=&r"(r), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b)
+      : "cc");
+  return r;
+#else
+  return saturate_to_q31(std::int64_t{a} - b, count);
+#endif
+}
+
+[[gnu::always_inline]] inline std::int32_t shifted_difference_saturating_q31(std::int32_t a,
+                                                                             std::int32_t b,
+                                                                             unsigned k,
+                                                                             std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  std::int32_t lo;
+  std::int32_t hi;
+  std::int32_t t;
+  __asm__(
+      "subs %[lo], %[a], %[b]\n\t"
+      "asr %[hi], %[a], #31\n\t"
+      "sbc %[hi], %[hi], %[b], asr #31\n\t"
+      "lsl %[hi], %[hi], %[k]\n\t"
+      "rsb %[t], %[k], #32\n\t"
+      "lsr %[t], %[lo], %[t]\n\t"
+      "orr %[hi], %[hi], %[t]\n\t"
+      "lsl %[lo], %[lo], %[k]\n\t"
+      "cmp %[hi], %[lo], asr #31\n\t"
+      "ittt ne\n\t"
+      "mvnne %[lo], %[hi], asr #31\n\t"
+      "eorne %[lo], %[lo], #0x80000000\n\t"
+      "addne %[n], %[n], #1"
+      : [lo] "=&r"(lo), [hi] "=&r"(hi), [t] "=&r"(t), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b), [k] "r"(k)
+      : "cc");
+  return lo;
+#else
+  return saturate_to_q31(shift_left(std::int64_t{a} - b, k), count);
+#endif
+}
+
 }  // namespace nanoservo::numeric
