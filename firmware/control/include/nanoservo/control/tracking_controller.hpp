@@ -48,7 +48,7 @@
 //
 // Constant time: for given coefficients and mode the step runs the same instructions for any
 // data; clamps and saturations are min/max selects (on the MCU, checked under QEMU). On 64-bit
-// hosts the Q31 saturations (kernel clamps and saturate(), never the σ1/σ2 clamp of u) are
+// hosts the Q31 saturations (kernel clamps and the int32 saturations, never the σ1/σ2 clamp of u) are
 // predicted branches with the same values, slower only in a sample that saturates
 // (wide_arithmetic.hpp, clamp_counted). Overflow: F32 keeps a sticky nonfinite flag
 // and u_m finite (a NaN u yields σ2's clamp side via min/max ordering, the supervisor then
@@ -314,48 +314,53 @@ class TrackingController {
     }
   }
 
-  std::int32_t saturate(std::int64_t v) { return numeric::saturate_to_q31(v, saturations_); }
-
   template <bool kInject>
   [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t r, std::int32_t y,
                                                       [[maybe_unused]] std::int32_t d) {
     LoopSignals<std::int32_t>& s = signals_;
+    // The saturation count in a local for the step: the section kernels write memory through
+    // pointers the compiler cannot tell apart from saturations_, so it would store and reload
+    // the member around each of them.
+    std::uint32_t saturations = saturations_;
     s.r = r;
     s.y = y;
     s.y_d = y_d_next_;
     s.u_d = u_d_next_;
-    s.y_lin = numeric::add_saturating_q31(y, s.y_d, saturations_);
+    s.y_lin = numeric::add_saturating_q31(y, s.y_d, saturations);
     // (r - y_lin) * 2^(p - e): |r - y_lin| < 2^32 and the shift is at most 30.
     s.e =
         numeric::shifted_difference_saturating_q31(r, s.y_lin, error_shift_amount(), error_clips_);
-    s.u_lin = k_.step(s.e, saturations_);
+    s.u_lin = k_.step(s.e, saturations);
     const std::int32_t u_im = internal_model_.step(
-        numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations_), saturations_);
+        numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations), saturations);
     const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
     if constexpr (kInject) {
-      s.u = saturate(std::int64_t{u_im} + u_b + d);  // one clamp of the whole sum
+      // one clamp of the whole sum
+      s.u = numeric::saturate_to_q31(std::int64_t{u_im} + u_b + d, saturations);
     } else {
       // u_b is an int32: |transfer_wide_| <= 2^63 - 2^32 (a Q31 command times 2^32, decaying).
-      s.u = numeric::add_saturating_q31(u_im, static_cast<std::int32_t>(u_b), saturations_);
+      s.u = numeric::add_saturating_q31(u_im, static_cast<std::int32_t>(u_b), saturations);
     }
     transfer_wide_ -= transfer_wide_ >> 7;
     const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
     s.u_m = upper > sigma1_ ? upper : sigma1_;
-    s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations_);
-    step_antiwindup_q31(s.u_tilde);
+    s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations);
+    step_antiwindup_q31(s.u_tilde, saturations);
+    saturations_ = saturations;
     return s.u_m;
   }
 
   unsigned error_shift_amount() const { return static_cast<unsigned>(error_shift_); }
 
-  [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde) {
+  [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde,
+                                                         std::uint32_t& saturations) {
     switch (mode_) {
       case AntiwindupMode::kRobust:
-        u_d_next_ = theta1_.step(u_tilde, saturations_);
-        y_d_next_ = theta2_.step(u_tilde, saturations_);
+        u_d_next_ = theta1_.step(u_tilde, saturations);
+        y_d_next_ = theta2_.step(u_tilde, saturations);
         break;
       case AntiwindupMode::kWestonPostlethwaite:
-        y_d_next_ = theta2_wp_.step(u_tilde, saturations_);
+        y_d_next_ = theta2_wp_.step(u_tilde, saturations);
         break;
       case AntiwindupMode::kNone:
         break;

@@ -80,8 +80,13 @@ class FixedCascade {
     } else if constexpr (kArmv7mKernels) {
       // ARMv7-M kernels (section_q31_armv7m.hpp): one test per step, as above.
       if (!kHasDelta || narrow_) {
+        // The count in a local: the kernels' memory operands are reached through the walking
+        // pointer, which could alias `saturations` as far as the compiler knows, so it would
+        // store and reload the count around every section.
         PreparedSectionQ31* p = sections_.data();
-        ((x = step_fast_as<kLayout.kinds[I]>(p, x, saturations)), ...);
+        std::uint32_t count = saturations;
+        ((x = step_fast_as<kLayout.kinds[I]>(p, x, count)), ...);
+        saturations = count;
       } else {
         ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
       }

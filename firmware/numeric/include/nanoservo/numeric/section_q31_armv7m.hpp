@@ -297,6 +297,7 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "sbc " hi ", " hi                     \
   ", #0\n\t"                            \
   "smlal " lo ", " hi ", r11, r12\n\t"
+// S clamped to [-2^60, 2^60]: below if the high word is below -2^28, above if S - 1 >= 2^60.
 #define NANOSERVO_ARMV7M_STATE_CLAMP(lo, hi) \
   "cmp " hi                                  \
   ", #0xF0000000\n\t"                        \
@@ -306,16 +307,30 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "movlt " hi                                \
   ", #0xF0000000\n\t"                        \
   "addlt %[n], %[n], #1\n\t"                 \
-  "rsbs r10, " lo                            \
+  "subs r10, " lo                            \
+  ", #1\n\t"                                 \
+  "sbcs r10, " hi                            \
+  ", #0x10000000\n\t"                        \
+  "ittt ge\n\t"                              \
+  "movge " lo                                \
   ", #0\n\t"                                 \
-  "sbcs r10, r4, " hi                        \
-  "\n\t"                                     \
-  "ittt lt\n\t"                              \
-  "movlt " lo                                \
-  ", #0\n\t"                                 \
-  "movlt " hi                                \
-  ", r4\n\t"                                 \
-  "addlt %[n], %[n], #1\n\t"
+  "movge " hi                                \
+  ", #0x10000000\n\t"                        \
+  "addge %[n], %[n], #1\n\t"
+// The last c term of a section: Zl (r10) is free after its product, so m, P and -P come in one
+// LDM, with the kind word (into lr, overwritten) when the walk must cover it.
+#define NANOSERVO_ARMV7M_LAST_C_TERM(lo, hi, list) \
+  "ldm %[p]!, " list                               \
+  "\n\t"                                           \
+  "smull r10, lr, r4, r10\n\t"                     \
+  "asr r10, lr, #31\n\t"                           \
+  "smlal lr, r10, r4, r5\n\t"                      \
+  "umull lr, r4, lr, r11\n\t"                      \
+  "subs " lo ", " lo                               \
+  ", r4\n\t"                                       \
+  "sbc " hi ", " hi                                \
+  ", #0\n\t"                                       \
+  "smlal " lo ", " hi ", r10, r12\n\t"
 #define NANOSERVO_ARMV7M_DELTA_HEAD \
   "ldm %[p]!, {r4, r5, r6, r7}\n\t" \
   "adds r8, r4, r6\n\t"             \
@@ -355,18 +370,10 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   std::uint32_t n = saturations;
   __asm__(NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_D_TERM("r6", "r7")
               NANOSERVO_ARMV7M_DELTA_OUTPUT NANOSERVO_ARMV7M_C_TERM("r8", "r9")
-          // the last c term loads -P into r5 (Z is no longer needed) and the kind word into r12
-          "ldr r4, [%[p]], #4\n\t"
-          "smull r11, lr, r4, r10\n\t"
-          "asr r11, lr, #31\n\t"
-          "smlal lr, r11, r4, r5\n\t"
-          "ldm %[p]!, {r4, r5, r12}\n\t"
-          "umull lr, r4, lr, r4\n\t"
-          "subs r6, r6, r4\n\t"
-          "sbc r7, r7, #0\n\t"
-          "smlal r6, r7, r11, r5\n\t"
-          "mov r4, #0x10000000\n\t" NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
-              NANOSERVO_ARMV7M_STATE_CLAMP("r6", "r7") "strd r8, r9, [%[p], #-72]\n\t"
+                  NANOSERVO_ARMV7M_LAST_C_TERM("r6", "r7", "{r4, r11, r12, lr}")
+                      NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
+                          NANOSERVO_ARMV7M_STATE_CLAMP("r6", "r7")
+          "strd r8, r9, [%[p], #-72]\n\t"
           "strd r6, r7, [%[p], #-64]"
           : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
           :
@@ -381,12 +388,11 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
                                                               std::uint32_t& saturations) {
   PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
-  __asm__(
-      NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_DELTA_OUTPUT
-          NANOSERVO_ARMV7M_C_TERM("r8", "r9") "mov r4, "
-                                              "#0x10000000\n\t" NANOSERVO_ARMV7M_STATE_CLAMP(
-                                                  "r8", "r9") "add %[p], %[p], #24\n\t"
-                                                  "strd r8, r9, [%[p], #-72]"
+  __asm__(NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_DELTA_OUTPUT
+              NANOSERVO_ARMV7M_LAST_C_TERM("r8", "r9", "{r4, r11, r12}")
+                  NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
+          "add %[p], %[p], #24\n\t"
+          "strd r8, r9, [%[p], #-72]"
       : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
       :
       : NANOSERVO_ARMV7M_CLOBBERS);
@@ -396,6 +402,7 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
 
 #undef NANOSERVO_ARMV7M_D_TERM
 #undef NANOSERVO_ARMV7M_C_TERM
+#undef NANOSERVO_ARMV7M_LAST_C_TERM
 #undef NANOSERVO_ARMV7M_STATE_CLAMP
 #undef NANOSERVO_ARMV7M_DELTA_HEAD
 #undef NANOSERVO_ARMV7M_DELTA_OUTPUT
