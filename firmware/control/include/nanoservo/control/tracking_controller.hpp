@@ -48,8 +48,8 @@
 //
 // Constant time: for given coefficients and mode the step runs the same instructions for any
 // data; clamps and saturations are min/max selects (on the MCU, checked under QEMU). On 64-bit
-// hosts the Q31 saturations (kernel clamps and the int32 saturations, never the σ1/σ2 clamp of u) are
-// predicted branches with the same values, slower only in a sample that saturates
+// hosts the Q31 saturations (kernel clamps and the int32 saturations, never the σ1/σ2 clamp of u)
+// are predicted branches with the same values, slower only in a sample that saturates
 // (wide_arithmetic.hpp, clamp_counted). Overflow: F32 keeps a sticky nonfinite flag
 // and u_m finite (a NaN u yields σ2's clamp side via min/max ordering, the supervisor then
 // ramps to safe). The flag probes u only: a non-finite e makes u non-finite in the same step
@@ -352,18 +352,14 @@ class TrackingController {
 
   unsigned error_shift_amount() const { return static_cast<unsigned>(error_shift_); }
 
+  // Robust is tested first, as in step_antiwindup_f32 (its path skips the other test).
   [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde,
                                                          std::uint32_t& saturations) {
-    switch (mode_) {
-      case AntiwindupMode::kRobust:
-        u_d_next_ = theta1_.step(u_tilde, saturations);
-        y_d_next_ = theta2_.step(u_tilde, saturations);
-        break;
-      case AntiwindupMode::kWestonPostlethwaite:
-        y_d_next_ = theta2_wp_.step(u_tilde, saturations);
-        break;
-      case AntiwindupMode::kNone:
-        break;
+    if (mode_ == AntiwindupMode::kRobust) {
+      u_d_next_ = theta1_.step(u_tilde, saturations);
+      y_d_next_ = theta2_.step(u_tilde, saturations);
+    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
+      y_d_next_ = theta2_wp_.step(u_tilde, saturations);
     }
   }
 
