@@ -4,7 +4,8 @@
 // and random inputs (full-scale noise, INT32_MIN/MAX stretches that drive every clamp, quiet
 // stretches). Every output, state word and saturation count must be identical; the test also
 // requires both saturating and non-saturating samples, so both regimes were exercised. On the
-// Cortex-M4F the float32 biquad (section_f32.hpp) is compared bit for bit the same way.
+// Cortex-M4F the float32 biquad (section_f32.hpp) is compared bit for bit the same way, and the
+// controller's int32 saturations (wide_arithmetic.hpp) with their 64-bit form.
 #include <array>
 #include <cstdint>
 
@@ -158,6 +159,37 @@ void delta2_q31_any_exponent() {
   expect_equal_forms(SectionKind::kDelta2, false, 100'000);
 }
 
+// The controller's int32 saturations (wide_arithmetic.hpp) against the 64-bit reference.
+void int32_saturations() {
+  Random r;
+  unsigned mismatches = 0;
+  unsigned saturating = 0;
+  for (unsigned n = 0; n < kSamples; ++n) {
+    const std::int32_t a = r.input(n / 64);
+    const std::int32_t b = r.input(n / 64 + 1 + (n & 1U));
+    const unsigned k = static_cast<unsigned>(r.below(31));
+    std::uint32_t counts[6] = {};
+    const bool same =
+        add_saturating_q31(a, b, counts[0]) == saturate_to_q31(std::int64_t{a} + b, counts[1]) &&
+        subtract_saturating_q31(a, b, counts[2]) ==
+            saturate_to_q31(std::int64_t{a} - b, counts[3]) &&
+        shifted_difference_saturating_q31(a, b, k, counts[4]) ==
+            saturate_to_q31(shift_left(std::int64_t{a} - b, k), counts[5]) &&
+        counts[0] == counts[1] && counts[2] == counts[3] && counts[4] == counts[5];
+    if (!same) ++mismatches;
+    if (counts[1] + counts[3] + counts[5] != 0) ++saturating;
+  }
+  board::print("  samples ");
+  board::print_unsigned(kSamples);
+  board::print(", saturating ");
+  board::print_unsigned(saturating);
+  board::print(", mismatches ");
+  board::print_unsigned(mismatches);
+  board::print("\n");
+  NS_EXPECT(mismatches == 0);
+  NS_EXPECT(saturating > kSamples / 100 && saturating < kSamples - kSamples / 100);
+}
+
 #if NANOSERVO_ARMV7EM_F32_BIQUAD
 // A float of random sign and magnitude 2^[lo, hi) (exact zeros of both signs now and then).
 float random_float(Random& r, int lo, int hi) {
@@ -220,6 +252,7 @@ constexpr std::array kTests {
       target_test::TestCase{"delta2_q31", delta2_q31},
       target_test::TestCase{"delta1_q31_any_exponent", delta1_q31_any_exponent},
       target_test::TestCase{"delta2_q31_any_exponent", delta2_q31_any_exponent},
+      target_test::TestCase{"int32_saturations", int32_saturations},
 #if NANOSERVO_ARMV7EM_F32_BIQUAD
       target_test::TestCase{"biquad_f32", biquad_f32},
 #endif
