@@ -19,6 +19,7 @@
 #include "nanoservo/reference/injection_generator.hpp"
 #include "nanoservo/testing/bench_controllers.hpp"
 #include "reference_cascade.hpp"
+#include "reference_stage.hpp"
 
 extern "C" {
 __attribute__((noinline, used)) void bench_begin(unsigned id) {
@@ -273,12 +274,14 @@ void run_cascade(Cascade& cascade, const char* name, Sample small, Sample large)
 }
 
 // Per-stage cost: each block of the robust step as a stand-alone FixedCascade with the same
-// coefficients and layout as inside the controller, and one section of each kind alone. The
-// step minus its stages is the glue: signal stores, sums, saturation, dead zone, transfer
-// offset, the nonfinite probe, the mode test and the call.
-template <nanoservo::numeric::CascadeLayout kLayout>
-void run_stage(const char* name, const nanoservo::CascadeCoefficients<nanoservo::SectionF32>& c) {
-  static nanoservo::numeric::FixedCascade<nanoservo::F32, kLayout> cascade;
+// coefficients and layout as inside the controller, and one section of each kind alone; the
+// same blocks with the reference kernels (reference_stage.hpp) as "ref_". The step minus its
+// stages is the glue: signal stores, sums, saturation, dead zone, transfer offset, the nonfinite
+// probe, the mode test and the call.
+template <class Cascade>
+void run_stage_f32(const char* prefix, const char* name,
+                   const nanoservo::CascadeCoefficients<nanoservo::SectionF32>& c) {
+  static Cascade cascade;
   static_cast<void>(cascade.configure(c));
   for (int i = 0; i < 4; ++i) sink_f32 = cascade.step(0.01F * static_cast<float>(i + 1));
   input_r_f32 = 0.3F;
@@ -288,19 +291,19 @@ void run_stage(const char* name, const nanoservo::CascadeCoefficients<nanoservo:
   bench_end(id);
   print("case ");
   print_unsigned(id);
-  print(" stage f32_");
+  print(" stage ");
+  print(prefix);
   print(name);
   print(" ");
-  print_unsigned(static_cast<unsigned>(kLayout.count));
+  print_unsigned(static_cast<unsigned>(Cascade::section_count()));
   print("\n");
 }
 
-// The Q31 counterpart: the same blocks and single sections with the Q31 kernels. The stage's
-// saturation count lives beside it, as the controller's does.
-template <nanoservo::numeric::CascadeLayout kLayout>
-void run_stage_q31(const char* name,
+// The Q31 counterpart; the stage's saturation count lives beside it, as the controller's does.
+template <class Cascade>
+void run_stage_q31(const char* prefix, const char* name,
                    const nanoservo::CascadeCoefficients<nanoservo::SectionQ31>& c) {
-  static nanoservo::numeric::FixedCascade<nanoservo::Q31, kLayout> cascade;
+  static Cascade cascade;
   static std::uint32_t saturations;
   static_cast<void>(cascade.configure(c));
   for (int i = 0; i < 4; ++i) sink_q31 = cascade.step((i + 1) * 1000000, saturations);
@@ -311,10 +314,11 @@ void run_stage_q31(const char* name,
   bench_end(id);
   print("case ");
   print_unsigned(id);
-  print(" stage q31_");
+  print(" stage ");
+  print(prefix);
   print(name);
   print(" ");
-  print_unsigned(static_cast<unsigned>(kLayout.count));
+  print_unsigned(static_cast<unsigned>(Cascade::section_count()));
   print("\n");
 }
 
@@ -385,38 +389,86 @@ nanoservo::CascadeCoefficients<nanoservo::SectionQ31> one_section_q31(float c0) 
   return c;
 }
 
-__attribute__((noinline)) void run_stages_q31() {
-  constexpr nanoservo::ControllerLayout kLayoutQ31 =
-      nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerQ31);
-  const auto& c = nanoservo::bench::kBenchControllerQ31;
-  run_stage_q31<kLayoutQ31.k>("k", c.k);
-  run_stage_q31<kLayoutQ31.internal_model>("internal_model", c.internal_model);
-  run_stage_q31<kLayoutQ31.theta1>("theta1", c.theta1);
-  run_stage_q31<kLayoutQ31.theta2>("theta2", c.theta2);
-  run_stage_q31<kLayoutQ31.theta2_wp>("theta2_wp", c.theta2_wp);
+// Every block of the step and one section of each kind, with the kernels the firmware runs
+// (Fixed) and with the reference kernels (Reference).
+template <class Section, template <nanoservo::numeric::CascadeLayout> class Fixed,
+          template <nanoservo::numeric::CascadeLayout> class Reference,
+          nanoservo::ControllerLayout kLayout, class Run>
+void run_blocks(const nanoservo::ControllerCoefficients<Section>& c, const char* prefix,
+                const char* reference_prefix, Run run) {
   using nanoservo::SectionKind;
-  run_stage_q31<kOneSection<SectionKind::kBiquad>>("section_biquad",
-                                                   one_section_q31<SectionKind::kBiquad>(0.25F));
-  run_stage_q31<kOneSection<SectionKind::kDelta1>>("section_delta1",
-                                                   one_section_q31<SectionKind::kDelta1>(1.0e-3F));
-  run_stage_q31<kOneSection<SectionKind::kDelta2>>("section_delta2",
-                                                   one_section_q31<SectionKind::kDelta2>(1.0e-3F));
+  run.template operator()<Fixed<kLayout.k>>(prefix, "k", c.k);
+  run.template operator()<Fixed<kLayout.internal_model>>(prefix, "internal_model",
+                                                         c.internal_model);
+  run.template operator()<Fixed<kLayout.theta1>>(prefix, "theta1", c.theta1);
+  run.template operator()<Fixed<kLayout.theta2>>(prefix, "theta2", c.theta2);
+  run.template operator()<Fixed<kLayout.theta2_wp>>(prefix, "theta2_wp", c.theta2_wp);
+  run.template operator()<Reference<kLayout.k>>(reference_prefix, "k", c.k);
+  run.template operator()<Reference<kLayout.internal_model>>(reference_prefix, "internal_model",
+                                                             c.internal_model);
+  run.template operator()<Reference<kLayout.theta1>>(reference_prefix, "theta1", c.theta1);
+  run.template operator()<Reference<kLayout.theta2>>(reference_prefix, "theta2", c.theta2);
+  run.template operator()<Reference<kLayout.theta2_wp>>(reference_prefix, "theta2_wp", c.theta2_wp);
 }
 
-void run_stages() {
-  const auto& c = nanoservo::bench::kBenchControllerF32;
-  run_stage<kLayoutF32.k>("k", c.k);
-  run_stage<kLayoutF32.internal_model>("internal_model", c.internal_model);
-  run_stage<kLayoutF32.theta1>("theta1", c.theta1);
-  run_stage<kLayoutF32.theta2>("theta2", c.theta2);
-  run_stage<kLayoutF32.theta2_wp>("theta2_wp", c.theta2_wp);
+template <class Section, template <nanoservo::numeric::CascadeLayout> class Fixed,
+          template <nanoservo::numeric::CascadeLayout> class Reference, class Run, class Make>
+void run_sections(const char* prefix, const char* reference_prefix, Run run, Make make) {
   using nanoservo::SectionKind;
-  run_stage<kOneSection<SectionKind::kBiquad>>("section_biquad",
-                                               one_section<SectionKind::kBiquad>(0.25F));
-  run_stage<kOneSection<SectionKind::kDelta1>>("section_delta1",
-                                               one_section<SectionKind::kDelta1>(1.0e-3F));
-  run_stage<kOneSection<SectionKind::kDelta2>>("section_delta2",
-                                               one_section<SectionKind::kDelta2>(1.0e-3F));
+  constexpr auto kB = kOneSection<SectionKind::kBiquad>;
+  constexpr auto kD1 = kOneSection<SectionKind::kDelta1>;
+  constexpr auto kD2 = kOneSection<SectionKind::kDelta2>;
+  const auto biquad = make.template operator()<SectionKind::kBiquad>(0.25F);
+  const auto delta1 = make.template operator()<SectionKind::kDelta1>(1.0e-3F);
+  const auto delta2 = make.template operator()<SectionKind::kDelta2>(1.0e-3F);
+  run.template operator()<Fixed<kB>>(prefix, "section_biquad", biquad);
+  run.template operator()<Fixed<kD1>>(prefix, "section_delta1", delta1);
+  run.template operator()<Fixed<kD2>>(prefix, "section_delta2", delta2);
+  run.template operator()<Reference<kB>>(reference_prefix, "section_biquad", biquad);
+  run.template operator()<Reference<kD1>>(reference_prefix, "section_delta1", delta1);
+  run.template operator()<Reference<kD2>>(reference_prefix, "section_delta2", delta2);
+  // Three copies of the biquad: minus one biquad alone, the cost of two more sections in an
+  // unrolled cascade (`nanoservo bench`'s per-section figure, free of the stage's fixed cost).
+  constexpr nanoservo::numeric::CascadeLayout kB3{
+      3, {SectionKind::kBiquad, SectionKind::kBiquad, SectionKind::kBiquad}};
+  auto three = biquad;
+  three.section_count = 3;
+  three.sections[1] = three.sections[2] = biquad.sections[0];
+  run.template operator()<Fixed<kB3>>(prefix, "three_biquads", three);
+  run.template operator()<Reference<kB3>>(reference_prefix, "three_biquads", three);
+}
+
+template <nanoservo::numeric::CascadeLayout kLayout>
+using FixedF32 = nanoservo::numeric::FixedCascade<nanoservo::F32, kLayout>;
+template <nanoservo::numeric::CascadeLayout kLayout>
+using FixedQ31 = nanoservo::numeric::FixedCascade<nanoservo::Q31, kLayout>;
+
+constexpr auto kRunF32 = []<class Cascade>(const char* prefix, const char* name, const auto& c) {
+  run_stage_f32<Cascade>(prefix, name, c);
+};
+constexpr auto kRunQ31 = []<class Cascade>(const char* prefix, const char* name, const auto& c) {
+  run_stage_q31<Cascade>(prefix, name, c);
+};
+constexpr auto kMakeF32 = []<nanoservo::SectionKind kKind>(float c0) {
+  return one_section<kKind>(c0);
+};
+constexpr auto kMakeQ31 = []<nanoservo::SectionKind kKind>(float c0) {
+  return one_section_q31<kKind>(c0);
+};
+
+void run_stages() {
+  using nanoservo::SectionF32;
+  using nanoservo::SectionQ31;
+  using nanoservo::bench::ReferenceStageF32;
+  using nanoservo::bench::ReferenceStageQ31;
+  constexpr nanoservo::ControllerLayout kLayoutQ31 =
+      nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerQ31);
+  run_blocks<SectionF32, FixedF32, ReferenceStageF32, kLayoutF32>(
+      nanoservo::bench::kBenchControllerF32, "f32_", "f32_ref_", kRunF32);
+  run_sections<SectionF32, FixedF32, ReferenceStageF32>("f32_", "f32_ref_", kRunF32, kMakeF32);
+  run_blocks<SectionQ31, FixedQ31, ReferenceStageQ31, kLayoutQ31>(
+      nanoservo::bench::kBenchControllerQ31, "q31_", "q31_ref_", kRunQ31);
+  run_sections<SectionQ31, FixedQ31, ReferenceStageQ31>("q31_", "q31_ref_", kRunQ31, kMakeQ31);
 }
 
 }  // namespace
@@ -442,7 +494,6 @@ int main() {
   run_cascade(df1_same_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_cascade(df1_eight_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_stages();
-  run_stages_q31();
 
   // Stack of one robust step, and the controllers' static storage.
   static_cast<void>(controller_f32.configure(nanoservo::bench::kBenchControllerF32));
