@@ -1,7 +1,8 @@
 // Checks one claim on a bench.json written by `nanoservo bench` (see CMakeLists.txt). Every
 // value checked was measured in that run; nothing here is a stored number except the limits the
-// project sets (<= 400 instructions, not above the plain df2T cascade;
-// tools/design/README.md, "Acceptance bounds").
+// project sets (<= 400 and <= 280 instructions, not above the plain df2T cascade, a biquad in a
+// cascade within 45 (Q31) and 16 (f32 on the M4F) instructions, the Q31 step below the
+// CMSIS-style cascade; tools/design/README.md, "Acceptance bounds" and "MCU cost").
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -136,6 +137,58 @@ void check_injection_constant_time(const json& report) {
   }
 }
 
+const json* kernel(const json& report, const std::string& target, const std::string& numeric,
+                   const std::string& stage) {
+  for (const json& k : report["kernels_before_after"])
+    if (k["target"] == target && k["numeric"] == numeric && k["stage"] == stage) return &k;
+  return nullptr;
+}
+
+// Every stage and section was measured with both kernel forms on both cores, and no Q31 stage
+// got slower (the M3's soft-float f32 runs the same C++ in both forms and is not compared).
+void check_kernels_before_after(const json& report) {
+  for (const std::string target : {"cortex-m4f", "cortex-m3"}) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      for (const std::string stage : {"k", "internal_model", "theta1", "theta2", "section_biquad",
+                                      "section_delta1", "section_delta2", "biquad_in_cascade"}) {
+        const json* k = kernel(report, target, numeric, stage);
+        const std::string what = target + " " + numeric + " " + stage;
+        expect(k != nullptr, what + ": before and after measured");
+        if (k == nullptr || numeric == "f32") continue;
+        expect((*k)["instructions_after"].get<double>() < (*k)["instructions_before"].get<double>(),
+               what + ": fewer instructions after (" + (*k)["instructions_after"].dump() +
+                   ") than before (" + (*k)["instructions_before"].dump() + ")");
+      }
+    }
+  }
+}
+
+// A biquad inside an unrolled cascade costs at most `limit` instructions (tools/design/README.md,
+// "MCU cost").
+void check_biquad(const json& report, const std::string& target, const std::string& numeric,
+                  double limit) {
+  const json* k = kernel(report, target, numeric, "biquad_in_cascade");
+  expect(k != nullptr, target + " " + numeric + ": biquad in cascade measured");
+  if (k == nullptr) return;
+  const double n = (*k)["instructions_after"].get<double>();
+  expect(n <= limit, target + " " + numeric + " biquad in cascade: " + std::to_string(n) +
+                         " <= " + std::to_string(limit) + " instructions");
+}
+
+// The robust Q31 step stays below the CMSIS-style DF1 32x64 cascade of as many sections.
+void check_q31_below_cmsis_style(const json& report) {
+  int found = 0;
+  for (const json& st : report["robust_step_before_after"]) {
+    if (st["numeric"] != "q31") continue;
+    ++found;
+    expect(st["instructions_after"].get<std::uint64_t>() <
+               st["cmsis_style_cascade_instructions"].get<std::uint64_t>(),
+           st["target"].get<std::string>() + " robust q31 step " + st["instructions_after"].dump() +
+               " < CMSIS-style cascade " + st["cmsis_style_cascade_instructions"].dump());
+  }
+  expect(found == 2, "robust q31 step before/after on both cores");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -161,7 +214,17 @@ int main(int argc, char** argv) {
   } else if (check == "constant_time_q31") {
     check_constant_time(report, "cortex-m4f", "q31");
     check_constant_time(report, "cortex-m3", "q31");
-  } else if (check == "robust_f32_m4f_within_400" || check == "robust_f32_m4f_not_above_df2t") {
+  } else if (check == "kernels_before_after") {
+    check_kernels_before_after(report);
+  } else if (check == "q31_biquad_within_45") {
+    check_biquad(report, "cortex-m3", "q31", 45.0);
+    check_biquad(report, "cortex-m4f", "q31", 45.0);
+  } else if (check == "f32_biquad_m4f_within_16") {
+    check_biquad(report, "cortex-m4f", "f32", 16.0);
+  } else if (check == "robust_q31_below_cmsis_style") {
+    check_q31_below_cmsis_style(report);
+  } else if (check == "robust_f32_m4f_within_280" || check == "robust_f32_m4f_within_400" ||
+             check == "robust_f32_m4f_not_above_df2t") {
     const json* r = row(report, "cortex-m4f", "f32", "robust");
     expect(r != nullptr, "row present");
     if (r != nullptr) {
@@ -169,6 +232,9 @@ int main(int argc, char** argv) {
       if (check == "robust_f32_m4f_within_400") {
         expect(n <= 400,
                "robust f32 step on Cortex-M4F: " + std::to_string(n) + " <= 400 instructions");
+      } else if (check == "robust_f32_m4f_within_280") {
+        expect(n <= 280,
+               "robust f32 step on Cortex-M4F: " + std::to_string(n) + " <= 280 instructions");
       } else {
         std::uint64_t df2t = 0;
         unsigned sections = 0;

@@ -1,12 +1,15 @@
 // `nanoservo bench`: the timing-budget benchmark. Runs the Cortex-M4F and Cortex-M3 benchmark
 // images under QEMU with one trace line per executed instruction, counts the instructions of
 // one control step per configuration, estimates cycles from the TRM timings, relates them to
-// the 50 µs budget, and adds the host ns per step. Every number is measured in this run.
+// the 50 µs budget, and adds the host ns per step. Every number is measured in this run, except
+// the robust step's "before" figures (kRobustStepBefore), stored from the commit before the
+// ARMv7-M kernels; the kernels' before and after are both measured here.
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -135,6 +138,8 @@ struct BenchReport {
   json comparisons = json::array();
   json injected = json::array();
   json stages = json::array();
+  json kernels = json::array();
+  json steps = json::array();
   std::ostringstream table;
 };
 
@@ -311,6 +316,128 @@ void add_stages(const std::vector<bt::ImageResult>& images, BenchReport& r) {
   }
 }
 
+const bt::CaseResult* find_stage(const bt::ImageResult& image, const std::string& name) {
+  for (const auto& c : image.cases)
+    if (c.kind == "stage" && c.numeric == name) return &c;
+  return nullptr;
+}
+
+// A biquad's cost inside an unrolled cascade: three biquads minus one, halved (the stage's fixed
+// cost, volatile I/O and call overhead, cancels).
+double biquad_in_cascade(const bt::ImageResult& image, const std::string& prefix) {
+  const auto* one = find_stage(image, prefix + "section_biquad");
+  const auto* three = find_stage(image, prefix + "three_biquads");
+  if (one == nullptr || three == nullptr) return 0.0;
+  return 0.5 * (static_cast<double>(three->instructions) - static_cast<double>(one->instructions));
+}
+
+// Each stage and section with the firmware's kernels ("after") and the reference kernels
+// ("before", hal/boards/mps2/bench/reference_stage.hpp), both measured in this run.
+void add_kernel_comparison(const std::vector<bt::ImageResult>& images, BenchReport& r) {
+  const std::vector<std::string> names{"k",
+                                       "internal_model",
+                                       "theta1",
+                                       "theta2",
+                                       "theta2_wp",
+                                       "section_biquad",
+                                       "section_delta1",
+                                       "section_delta2",
+                                       "three_biquads"};
+  r.table << "\nkernels before (portable C++ reference) and after (firmware kernels), same run; "
+             "biquad in cascade = (three biquads - one) / 2:\n";
+  for (const auto& image : images) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      for (const auto& name : names) {
+        const auto* after = find_stage(image, numeric + "_" + name);
+        const auto* before = find_stage(image, numeric + "_ref_" + name);
+        if (after == nullptr || before == nullptr) continue;
+        const double ratio =
+            static_cast<double>(after->instructions) / static_cast<double>(before->instructions);
+        r.kernels.push_back({{"target", image.spec.target},
+                             {"numeric", numeric},
+                             {"stage", name},
+                             {"sections", after->sections},
+                             {"instructions_before", before->instructions},
+                             {"instructions_after", after->instructions},
+                             {"ratio_after_to_before", ratio}});
+        r.table << "  " << std::left << std::setw(11) << image.spec.target << std::setw(5)
+                << numeric << std::setw(16) << name << std::right << std::setw(2) << after->sections
+                << " sections: " << std::setw(5) << before->instructions << " -> " << std::setw(5)
+                << after->instructions << " (x" << fixed(ratio, 2) << ")\n";
+      }
+      const double before = biquad_in_cascade(image, numeric + "_ref_");
+      const double after = biquad_in_cascade(image, numeric + "_");
+      if (before > 0.0 && after > 0.0) {
+        r.kernels.push_back({{"target", image.spec.target},
+                             {"numeric", numeric},
+                             {"stage", "biquad_in_cascade"},
+                             {"sections", 1},
+                             {"instructions_before", before},
+                             {"instructions_after", after},
+                             {"ratio_after_to_before", after / before}});
+        r.table << "  " << std::left << std::setw(11) << image.spec.target << std::setw(5)
+                << numeric << std::setw(16) << "biquad in casc." << std::right
+                << " 1 sections: " << std::setw(5) << fixed(before, 1) << " -> " << std::setw(5)
+                << fixed(after, 1) << " (x" << fixed(after / before, 2) << ")\n";
+      }
+    }
+  }
+}
+
+// The robust step before this kernel set (measured by this tool at commit 37b46a0, paper_50hz,
+// the same images' sources otherwise) and now, each against the CMSIS-style cascade of the same
+// section count measured in this run. The only stored figures of the report.
+struct StepBaseline {
+  const char* target;
+  const char* numeric;
+  std::uint64_t instructions;
+};
+constexpr std::array<StepBaseline, 4> kRobustStepBefore{{{"cortex-m4f", "f32", 337},
+                                                         {"cortex-m4f", "q31", 1740},
+                                                         {"cortex-m3", "f32", 6449},
+                                                         {"cortex-m3", "q31", 1770}}};
+
+std::uint64_t cascade_count(const bt::ImageResult& image, const std::string& kernel,
+                            unsigned sections) {
+  for (const auto& c : image.cases)
+    if (c.kind == "cascade" && !c.saturated && c.numeric == kernel && c.sections == sections)
+      return c.instructions;
+  return 0;
+}
+
+void add_step_before_after(const std::vector<bt::ImageResult>& images, BenchReport& r) {
+  r.table << "\nrobust step before (37b46a0, stored) and after (this run), and against the "
+             "CMSIS-style cascade of as many sections (this run):\n";
+  for (const auto& image : images) {
+    const unsigned sections =
+        image.figures.count("comparison_sections") ? image.figures.at("comparison_sections") : 0;
+    for (const auto& b : kRobustStepBefore) {
+      if (image.spec.target != b.target) continue;
+      const std::string numeric = b.numeric;
+      const auto* now = find_case(image, numeric, "robust", false);
+      const std::uint64_t cascade =
+          cascade_count(image, numeric == "f32" ? "df2t_f32" : "df1_32x64_q31", sections);
+      if (now == nullptr || cascade == 0) continue;
+      const double c = static_cast<double>(cascade);
+      r.steps.push_back(
+          {{"target", image.spec.target},
+           {"numeric", numeric},
+           {"aw", "robust"},
+           {"instructions_before", b.instructions},
+           {"instructions_after", now->instructions},
+           {"cmsis_style_cascade_sections", sections},
+           {"cmsis_style_cascade_instructions", cascade},
+           {"ratio_before_to_cmsis_style", static_cast<double>(b.instructions) / c},
+           {"ratio_after_to_cmsis_style", static_cast<double>(now->instructions) / c}});
+      r.table << "  " << std::left << std::setw(11) << image.spec.target << std::setw(5) << numeric
+              << std::right << std::setw(6) << b.instructions << " -> " << std::setw(5)
+              << now->instructions << " instructions; CMSIS-style " << sections << " sections "
+              << cascade << ": x" << fixed(static_cast<double>(b.instructions) / c, 2) << " -> x"
+              << fixed(static_cast<double>(now->instructions) / c, 2) << "\n";
+    }
+  }
+}
+
 void add_host_rows(const std::map<std::string, double>& host, const Options& o, json& rows) {
   for (const std::string numeric : {"f32", "q31"}) {
     for (const std::string aw : {"none", "wp", "robust"}) {
@@ -387,6 +514,8 @@ json report_json(const std::vector<bt::ImageResult>& images, const Options& o,
       {"comparisons", r.comparisons},
       {"comparison_definition", kComparisonDefinition},
       {"stages", r.stages},
+      {"kernels_before_after", r.kernels},
+      {"robust_step_before_after", r.steps},
       {"injected_steps", r.injected},
       {"marker_overhead_instructions",
        {{"cortex-m4f", images[0].calibration_instructions},
@@ -421,6 +550,8 @@ void run(const Options& o) {
   add_injected_steps(images, r);
   r.table << "\ncomparison: " << kComparisonDefinition << "\n";
   add_stages(images, r);
+  add_kernel_comparison(images, r);
+  add_step_before_after(images, r);
   add_host_rows(host, o, r.rows);
   write_cascade_table(r.comparisons, r.table);
   write_host_table(host, r.table);
