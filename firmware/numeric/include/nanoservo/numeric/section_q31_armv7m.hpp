@@ -14,8 +14,9 @@
 // 2^(postShift + 3), so V is exact), split as V = vh * 2^32 + (int32)vl, vh = hi(V + 2^31):
 //   floor(a Y / 2^34) = floor(a V / 2^32) = a vh + hi(SMULL(a, vl))
 // needs no shift, and -floor(..) = (-a) vh - hi(..): one SMLAL with the negated mantissa and one
-// with -1. The feed-forward pair and the b2 term keep their floors: (b0 x + b1 x1) >> 2 by a
-// shift, floor(b2 x2 / 4) = hi(b2 x2) * 2^30 + (lo(b2 x2) >> 2) by an SMLAL and an add. The
+// with -1. The feed-forward pair and the b2 term keep their floors: for P = b0 x + b1 x1 and
+// Q = b2 x2, floor(P / 4) + floor(Q / 4) = (hi(P) + hi(Q)) 2^30 + (lo(P) >> 2) + (lo(Q) >> 2),
+// the last two below 2^30 each, so their sum is one 32-bit add and the high words two SMLALs. The
 // accumulator is clamped to [L, H] (section_q31.hpp); L = -2^(60 - postShift) has a zero low
 // word, and H + 1's low word is L's high word. Then V = acc * 2^(postShift + 1) and the output
 // round(Y / 2^32) = floor((V + 2^29) / 2^30).
@@ -226,19 +227,19 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
   __asm__(
-      // b0 x + b1 x1 in r10:r11, b2 x2 in r4:r5; x1, x2 <- x, x1
+      // b2 x2 in r10:r12, b0 x + b1 x1 in r6:r9; x1, x2 <- x, x1
       "ldm %[p]!, {r4, r5, r6, r7, r8, r9}\n\t"
-      "smull r10, r11, r4, %[x]\n\t"
-      "smlal r10, r11, r5, r8\n\t"
-      "smull r4, r5, r6, r9\n\t"
+      "smull r10, r12, r6, r9\n\t"
+      "smull r6, r9, r4, %[x]\n\t"
+      "smlal r6, r9, r5, r8\n\t"
       "strd %[x], r8, [%[p], #-8]\n\t"
-      // acc = floor((b0 x + b1 x1) / 4) + floor(b2 x2 / 4)
+      // acc = floor((b0 x + b1 x1) / 4) + floor(b2 x2 / 4): the two low words shifted by 2 sum
+      // below 2^31, the high words enter times 2^30
       "lsrs r10, r10, #2\n\t"
-      "orr r10, r10, r11, lsl #30\n\t"
-      "asrs r11, r11, #2\n\t"
-      "adds r10, r10, r4, lsr #2\n\t"
-      "adc r11, r11, #0\n\t"
-      "smlal r10, r11, r5, r7\n\t"
+      "add r10, r10, r6, lsr #2\n\t"
+      "mov r11, #0\n\t"
+      "smlal r10, r11, r9, r7\n\t"
+      "smlal r10, r11, r12, r7\n\t"
       // acc -= floor(a1 V1 / 2^32) + floor(a2 V2 / 2^32); V2 <- V1
       "ldm %[p]!, {r4, r5, r6, r7, r8, r9, r12, lr}\n\t"
       "strd r8, r9, [%[p], #-8]\n\t"
