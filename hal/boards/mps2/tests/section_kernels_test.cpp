@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "nanoservo/numeric/fixed_cascade.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 #include "nanoservo/numeric/section_f32.hpp"
 #include "nanoservo/numeric/section_q31.hpp"
@@ -159,6 +160,52 @@ void delta2_q31_any_exponent() {
   expect_equal_forms(SectionKind::kDelta2, false, 100'000);
 }
 
+// A fixed cascade (biquad, δ1, δ2) against the reference kernels chained the same way, with
+// coefficient sets inside and outside the fast δ range: both of FixedCascade's forms (the fast
+// kernels walking the cascade, and the out-of-line general form).
+void fixed_cascade_q31() {
+  constexpr CascadeLayout kLayout{
+      3, {SectionKind::kBiquad, SectionKind::kDelta1, SectionKind::kDelta2}};
+  Random r;
+  unsigned mismatches = 0;
+  unsigned general_sets = 0;
+  unsigned phase = 0;
+  for (unsigned set = 0; set < 200; ++set) {
+    const bool narrow = set % 2 == 0;
+    CascadeCoefficients<SectionQ31> c{};
+    c.section_count = 3;
+    for (std::size_t i = 0; i < 3; ++i) c.sections[i] = random_section(r, kLayout.kinds[i], narrow);
+    static FixedCascade<Q31, kLayout> fixed;
+    if (fixed.configure(c) != QuantizeStatus::kOk) ++mismatches;
+    std::array<PreparedSectionQ31Portable, 3> chain{};
+    bool all_fast = true;
+    for (std::size_t i = 0; i < 3; ++i) {
+      chain[i] = prepare_portable(c.sections[i]);
+      all_fast = all_fast && prepare(c.sections[i]).fast;
+    }
+    if (!all_fast) ++general_sets;
+    for (unsigned n = 0; n < kSamplesPerSet; ++n) {
+      if (n % 50 == 0) ++phase;
+      const std::int32_t x = r.input(phase);
+      std::uint32_t sat_reference = 0;
+      std::uint32_t sat_fixed = 0;
+      std::int32_t y = step_biquad_q31_inline(chain[0], x, sat_reference);
+      y = step_delta_q31_inline<Q31Rounding::kNearest, false>(chain[1], y, sat_reference);
+      y = step_delta_q31_inline<Q31Rounding::kNearest, true>(chain[2], y, sat_reference);
+      if (fixed.step(x, sat_fixed) != y || sat_fixed != sat_reference) ++mismatches;
+    }
+  }
+  board::print("  samples ");
+  board::print_unsigned(200 * kSamplesPerSet);
+  board::print(", general-form sets ");
+  board::print_unsigned(general_sets);
+  board::print(", mismatches ");
+  board::print_unsigned(mismatches);
+  board::print("\n");
+  NS_EXPECT(mismatches == 0);
+  NS_EXPECT(general_sets > 20 && general_sets < 180);
+}
+
 // The controller's int32 saturations (wide_arithmetic.hpp) against the 64-bit reference.
 void int32_saturations() {
   Random r;
@@ -252,6 +299,7 @@ constexpr std::array kTests {
       target_test::TestCase{"delta2_q31", delta2_q31},
       target_test::TestCase{"delta1_q31_any_exponent", delta1_q31_any_exponent},
       target_test::TestCase{"delta2_q31_any_exponent", delta2_q31_any_exponent},
+      target_test::TestCase{"fixed_cascade_q31", fixed_cascade_q31},
       target_test::TestCase{"int32_saturations", int32_saturations},
 #if NANOSERVO_ARMV7EM_F32_BIQUAD
       target_test::TestCase{"biquad_f32", biquad_f32},

@@ -78,23 +78,37 @@ class FixedCascade {
       }
       return static_cast<std::int32_t>(w);
     } else if constexpr (kArmv7mKernels) {
-      // ARMv7-M kernels (section_q31_armv7m.hpp): one test per step, as above.
-      if (!kHasDelta || narrow_) {
-        // The count in a local: the kernels' memory operands are reached through the walking
-        // pointer, which could alias `saturations` as far as the compiler knows, so it would
-        // store and reload the count around every section.
-        PreparedSectionQ31* p = sections_.data();
-        std::uint32_t count = saturations;
-        ((x = step_fast_as<kLayout.kinds[I]>(p, x, count)), ...);
-        saturations = count;
-      } else {
-        ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+      // ARMv7-M kernels (section_q31_armv7m.hpp): one test per step, as above; the other form
+      // out of line, so that the step's registers and its count stay as the fast form needs.
+      if (kHasDelta && !narrow_) [[unlikely]] {
+        return step_q31_general(x, saturations);
       }
+      // The count in a local: the kernels' memory operands are reached through the walking
+      // pointer, which could alias `saturations` as far as the compiler knows, so it would
+      // store and reload the count around every section.
+      PreparedSectionQ31* p = sections_.data();
+      std::uint32_t count = saturations;
+      ((x = step_fast_as<kLayout.kinds[I]>(p, x, count)), ...);
+      saturations = count;
       return x;
     } else {
       ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
       return x;
     }
+  }
+
+  // A cascade with a δ section outside the fast kernels' range (section_q31_armv7m.hpp).
+  [[gnu::noinline, gnu::cold]] std::int32_t step_q31_general(std::int32_t x,
+                                                             std::uint32_t& saturations) {
+    return step_q31_each(x, saturations, std::make_index_sequence<kCount>{});
+  }
+
+  template <std::size_t... I>
+  [[gnu::always_inline]] inline std::int32_t step_q31_each(std::int32_t x,
+                                                           std::uint32_t& saturations,
+                                                           std::index_sequence<I...>) {
+    ((x = step_q31_as<kLayout.kinds[I]>(sections_[I], x, saturations)), ...);
+    return x;
   }
 
   template <SectionKind kKind>
