@@ -223,27 +223,29 @@ constexpr std::int32_t saturate_to_q31(std::int64_t v, std::uint32_t& saturation
                                                                              unsigned k,
                                                                              std::uint32_t& count) {
 #if NANOSERVO_ARMV7M_KERNELS
-  std::int32_t lo;
-  std::int32_t hi;
-  std::int32_t t;
+  // d = a - b in 32 bits: it saturates if the subtraction overflows (V; then d != 0, so Z is
+  // clear) or if d << k does not shift back to d; the bound is chosen by the sign of the true
+  // difference (LT after the subtraction).
+  std::int32_t d;
+  std::int32_t e;
+  std::int32_t bound;
+  std::int32_t back;
   __asm__(
-      "subs %[lo], %[a], %[b]\n\t"
-      "asr %[hi], %[a], #31\n\t"
-      "sbc %[hi], %[hi], %[b], asr #31\n\t"
-      "lsl %[hi], %[hi], %[k]\n\t"
-      "rsb %[t], %[k], #32\n\t"
-      "lsr %[t], %[lo], %[t]\n\t"
-      "orr %[hi], %[hi], %[t]\n\t"
-      "lsl %[lo], %[lo], %[k]\n\t"
-      "cmp %[hi], %[lo], asr #31\n\t"
-      "ittt ne\n\t"
-      "mvnne %[lo], %[hi], asr #31\n\t"
-      "eorne %[lo], %[lo], #0x80000000\n\t"
+      "subs %[d], %[a], %[b]\n\t"
+      "mvn %[bound], #0x80000000\n\t"
+      "it lt\n\t"
+      "movlt %[bound], #0x80000000\n\t"
+      "lsl %[e], %[d], %[k]\n\t"
+      "asr %[back], %[e], %[k]\n\t"
+      "it vc\n\t"
+      "cmpvc %[back], %[d]\n\t"
+      "itt ne\n\t"
+      "movne %[e], %[bound]\n\t"
       "addne %[n], %[n], #1"
-      : [lo] "=&r"(lo), [hi] "=&r"(hi), [t] "=&r"(t), [n] "+r"(count)
+      : [d] "=&r"(d), [e] "=&r"(e), [bound] "=&r"(bound), [back] "=&r"(back), [n] "+r"(count)
       : [a] "r"(a), [b] "r"(b), [k] "r"(k)
       : "cc");
-  return lo;
+  return e;
 #else
   return saturate_to_q31(shift_left(std::int64_t{a} - b, k), count);
 #endif
