@@ -340,25 +340,26 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "smull r10, lr, r10, %[x]\n\t"    \
   "smlal r4, r5, lr, r12\n\t"       \
   "smlal r4, r5, %[x], r11\n\t" NANOSERVO_ARMV7M_D_TERM("r8", "r9")
-// Yc = y clamped to [-2^58, 2^58 - 1 - 2^26], output (Yc + 2^26) >> 27, Z = 16 Yc in r10 (low)
-// and r5 (high word of Z + 2^31).
+// Yc = y clamped to [-2^58, 2^58 - 1 - 2^26] and the output (Yc + 2^26) >> 27: the lower clamp
+// first; t = y + 2^26 gives the output, and t >= 2^58 (its high word alone) is the upper clamp,
+// which sets Yc and the output (INT32_MAX) together. Then Z = 16 Yc in r10 (low) and r5 (high
+// word of Z + 2^31).
 #define NANOSERVO_ARMV7M_DELTA_OUTPUT \
-  "mvn r10, #0xFC000000\n\t"          \
   "cmp r5, #0xFC000000\n\t"           \
   "ittt lt\n\t"                       \
   "movlt r4, #0\n\t"                  \
   "movlt r5, #0xFC000000\n\t"         \
   "addlt %[n], %[n], #1\n\t"          \
-  "subs r11, r4, #0xFC000000\n\t"     \
-  "sbcs r11, r5, r10\n\t"             \
-  "ittt ge\n\t"                       \
-  "mvnge r4, #0x04000000\n\t"         \
-  "movge r5, r10\n\t"                 \
-  "addge %[n], %[n], #1\n\t"          \
   "adds r11, r4, #0x04000000\n\t"     \
   "adc r10, r5, #0\n\t"               \
   "lsrs r11, r11, #27\n\t"            \
   "orr %[x], r11, r10, lsl #5\n\t"    \
+  "cmp r10, #0x04000000\n\t"          \
+  "itttt ge\n\t"                      \
+  "mvnge r4, #0x04000000\n\t"         \
+  "mvnge r5, #0xFC000000\n\t"         \
+  "mvnge %[x], #0x80000000\n\t"       \
+  "addge %[n], %[n], #1\n\t"          \
   "lsls r10, r4, #4\n\t"              \
   "lsls r5, r5, #4\n\t"               \
   "orr r5, r5, r4, lsr #28\n\t"       \
