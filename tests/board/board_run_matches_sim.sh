@@ -5,9 +5,12 @@
 # (controller.bin of `nanoservo design tools/designs/paper-50hz.toml`), stage and seed.
 #
 # What must agree, and the tolerance (tools/board/README.md, "board run against sim"):
-#  1. The configuration and the origin, exactly: the board's r at every record equals sim's r
-#     at the same sample n of the run (to the 1e-6 um trace.csv prints). Lockstep time makes
-#     this exact at any --speed; speed 4 keeps the test short.
+#  1. The configuration and the origin: the board's r at every record equals sim's r at the
+#     same sample n of the run within 2.5 nm. The ramp starts at the measured position: one
+#     encoder reading on the first tracking sample, which on the board is another noise draw
+#     than sim's (it idled first), so the rests differ by up to a count or two (1.2 nm each),
+#     and r by (1 - envelope) times that during the ramp. Lockstep time makes the origin exact at
+#     any --speed; speed 4 keeps the test short.
 #  2. e_m and L2[e] of e = r - y_measured (the board's error_definition; sim's trace has
 #     y_measured, so its indices of the same e are computed here over sim's window):
 #     - decimation: the board sees 1 sample in D (D the smallest the 115 200-baud link carries
@@ -84,7 +87,8 @@ r_diff=$(awk -F, 'NR == FNR { if (FNR > 1) r[int($1 * 20000 + 0.5)] = $2; next }
   FNR > 1 { n = int($1 * 20000 + 0.5); if (!(n in r)) { print "missing", n; exit }
             d = $6 - r[n]; if (d < 0) d = -d; if (d > m) m = d }
   END { printf "%.6f\n", m }' "$work/sim/trace.csv" "$work/board/trace.csv")
-[[ "$r_diff" == "0.000000" || "$r_diff" == "0.000001" ]] ||
+echo "r: largest difference from sim's $r_diff um (bound 0.0025)"
+awk -v d="$r_diff" 'BEGIN { exit !(d <= 0.0025) }' ||
   fail "the board's r differs from sim's by up to $r_diff um: not the same configuration or origin"
 
 # 2. The envelope over the D grid phases, and the realization spread (window: n in [20000, 40000]).
