@@ -41,12 +41,15 @@ namespace nanoservo::numeric {
 
 // Word offsets of the fast layouts (the order the kernels' LDMs walk them).
 namespace armv7m {
-inline constexpr std::size_t kWords = 17;  // the biquad's and the δ2's
-// kBiquad: b0 b1 b2 2^30 x1 x2 | a1 -a1 a2 -a2 v1l v1h v2l v2h | lh hh 2^(postShift + 1)
+inline constexpr std::size_t kWords = 19;  // the biquad's and the δ2's
+// kBiquad: b0 b1 b2 2^30 x1 x2 0 | -1 a1 -a1 a2 -a2 v1l v1h v2l v2h | lh hh 2^(postShift + 1)
+// The constants 0 and -1 ride in the LDMs (one instruction however many words) where a MOV or
+// MVN would cost one each.
 inline constexpr std::size_t kBiquadX1 = 4;
-inline constexpr std::size_t kBiquadV1 = 10;
-inline constexpr std::size_t kBiquadV2 = 12;
-// δ: w1 (lo, hi) w2 (lo, hi) | M0l M0h 1 | M1l M1h | [δ2: M2l M2h] | m3 P3 -P3 | [δ2: m4 P4 -P4]
+inline constexpr std::size_t kBiquadV1 = 12;
+inline constexpr std::size_t kBiquadV2 = 14;
+// δ: w1 (lo, hi) w2 (lo, hi) pad pad | M0l M0h 1 | M1l M1h | [δ2: M2l M2h] | m3 P3 -P3 |
+// [δ2: m4 P4 -P4]; the two pad words make a δ section as long as a biquad for the walk.
 // The portable fallback keeps w1 w2 and then m[0..4] and the five shifts (one byte each).
 inline constexpr std::size_t kDeltaW1 = 0;
 inline constexpr std::size_t kDeltaW2 = 2;
@@ -94,6 +97,8 @@ constexpr void prepare_biquad(const PreparedSectionQ31Portable& p, PreparedSecti
          1 << 30,
          0,
          0,
+         0,
+         -1,
          m[3],
          -m[3],
          m[4],
@@ -139,16 +144,16 @@ constexpr void prepare_delta(const PreparedSectionQ31Portable& p, PreparedSectio
     a.w[kDeltaFallbackShift + 1] = p.shift[4];
     return;
   }
-  put_d(4, p.m[0], p.shift[0], a);
-  a.w[6] = 1;
-  put_d(7, p.m[1], p.shift[1], a);
+  put_d(6, p.m[0], p.shift[0], a);
+  a.w[8] = 1;
+  put_d(9, p.m[1], p.shift[1], a);
   if (a.kind == SectionKind::kDelta1) {
-    put_c(9, p.m[3], p.shift[3], a);
+    put_c(11, p.m[3], p.shift[3], a);
     return;
   }
-  put_d(9, p.m[2], p.shift[2], a);
-  put_c(11, p.m[3], p.shift[3], a);
-  put_c(14, p.m[4], p.shift[4], a);
+  put_d(11, p.m[2], p.shift[2], a);
+  put_c(13, p.m[3], p.shift[3], a);
+  put_c(16, p.m[4], p.shift[4], a);
 }
 
 // The portable form of a fallback δ section, its state included.
@@ -227,28 +232,27 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   PreparedSectionQ31Armv7m& s = *p;
   std::uint32_t n = saturations;
   __asm__(
-      // b2 x2 in r10:r12, b0 x + b1 x1 in r6:r9; x1, x2 <- x, x1
-      "ldm %[p]!, {r4, r5, r6, r7, r8, r9}\n\t"
+      // b2 x2 in r10:r12, b0 x + b1 x1 in r6:r9, r11 = 0; x1, x2 <- x, x1
+      "ldm %[p]!, {r4, r5, r6, r7, r8, r9, r11}\n\t"
       "smull r10, r12, r6, r9\n\t"
       "smull r6, r9, r4, %[x]\n\t"
       "smlal r6, r9, r5, r8\n\t"
-      "strd %[x], r8, [%[p], #-8]\n\t"
+      "strd %[x], r8, [%[p], #-12]\n\t"
       // acc = floor((b0 x + b1 x1) / 4) + floor(b2 x2 / 4): the two low words shifted by 2 sum
       // below 2^31, the high words enter times 2^30
       "lsrs r10, r10, #2\n\t"
       "add r10, r10, r6, lsr #2\n\t"
-      "mov r11, #0\n\t"
       "smlal r10, r11, r9, r7\n\t"
       "smlal r10, r11, r12, r7\n\t"
-      // acc -= floor(a1 V1 / 2^32) + floor(a2 V2 / 2^32); V2 <- V1
-      "ldm %[p]!, {r4, r5, r6, r7, r8, r9, r12, lr}\n\t"
+      // acc -= floor(a1 V1 / 2^32) + floor(a2 V2 / 2^32); V2 <- V1. x is dead until the output,
+      // so it takes the -1 (x is in r0-r3, below r4, as the LDM list needs: the clobbers).
+      "ldm %[p]!, {%[x], r4, r5, r6, r7, r8, r9, r12, lr}\n\t"
       "strd r8, r9, [%[p], #-8]\n\t"
       "smull r4, r8, r4, r8\n\t"
-      "mvn r4, #0\n\t"
-      "smlal r10, r11, r8, r4\n\t"
+      "smlal r10, r11, r8, %[x]\n\t"
       "smlal r10, r11, r5, r9\n\t"
       "smull r5, r12, r6, r12\n\t"
-      "smlal r10, r11, r12, r4\n\t"
+      "smlal r10, r11, r12, %[x]\n\t"
       "smlal r10, r11, r7, lr\n\t"
       // clamp to [L, H], one count per side that acts
       "ldm %[p]!, {r4, r5, r6, r7}\n\t"  // r7: the kind word, skipped
@@ -332,13 +336,13 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "sbc " hi ", " hi                                \
   ", #0\n\t"                                       \
   "smlal " lo ", " hi ", r10, r12\n\t"
-#define NANOSERVO_ARMV7M_DELTA_HEAD \
-  "ldm %[p]!, {r4, r5, r6, r7}\n\t" \
-  "adds r8, r4, r6\n\t"             \
-  "adc r9, r5, r7\n\t"              \
-  "ldm %[p]!, {r10, r11, r12}\n\t"  \
-  "smull r10, lr, r10, %[x]\n\t"    \
-  "smlal r4, r5, lr, r12\n\t"       \
+#define NANOSERVO_ARMV7M_DELTA_HEAD                                     \
+  "ldm %[p]!, {r4, r5, r6, r7, r8, r9}\n\t" /* r8, r9: the pad words */ \
+  "adds r8, r4, r6\n\t"                                                 \
+  "adc r9, r5, r7\n\t"                                                  \
+  "ldm %[p]!, {r10, r11, r12}\n\t"                                      \
+  "smull r10, lr, r10, %[x]\n\t"                                        \
+  "smlal r4, r5, lr, r12\n\t"                                           \
   "smlal r4, r5, %[x], r11\n\t" NANOSERVO_ARMV7M_D_TERM("r8", "r9")
 // Yc = y clamped to [-2^58, 2^58 - 1 - 2^26] and the output (Yc + 2^26) >> 27: the lower clamp
 // first; t = y + 2^26 gives the output, and t >= 2^58 (its high word alone) is the upper clamp,
@@ -375,8 +379,8 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
                   NANOSERVO_ARMV7M_LAST_C_TERM("r6", "r7", "{r4, r11, r12, lr}")
                       NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
                           NANOSERVO_ARMV7M_STATE_CLAMP("r6", "r7")
-          "strd r8, r9, [%[p], #-72]\n\t"
-          "strd r6, r7, [%[p], #-64]"
+          "strd r8, r9, [%[p], #-80]\n\t"
+          "strd r6, r7, [%[p], #-72]"
           : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
           :
           : NANOSERVO_ARMV7M_CLOBBERS);
@@ -394,7 +398,7 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
               NANOSERVO_ARMV7M_LAST_C_TERM("r8", "r9", "{r4, r11, r12}")
                   NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
           "add %[p], %[p], #24\n\t"
-          "strd r8, r9, [%[p], #-72]"
+          "strd r8, r9, [%[p], #-80]"
       : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
       :
       : NANOSERVO_ARMV7M_CLOBBERS);
