@@ -48,8 +48,11 @@ inline constexpr std::size_t kWords = 19;  // the biquad's and the δ2's
 inline constexpr std::size_t kBiquadX1 = 4;
 inline constexpr std::size_t kBiquadV1 = 12;
 inline constexpr std::size_t kBiquadV2 = 14;
-// δ: w1 (lo, hi) w2 (lo, hi) pad pad | M0l M0h 1 | M1l M1h | [δ2: M2l M2h] | m3 P3 -P3 |
-// [δ2: m4 P4 -P4]; the two pad words make a δ section as long as a biquad for the walk.
+// δ2: w1 (lo, hi) w2 (lo, hi) | M0l M0h 1 | M1l M1h | M2l M2h | m3 pad pad P3 -P3 | m4 P4 -P4
+// δ1: w1 (lo, hi) w2 (lo, hi) | M0l M0h 1 | M1l M1h | m3 P3 -P3 | pad...
+// The pad words make a δ section as long as a biquad for the walk; the δ kernels step over them
+// in the post-index of a load (δ2) or in the pointer's final add (δ1), not in an LDM, which
+// would cost a cycle a word.
 // The portable fallback keeps w1 w2 and then m[0..4] and the five shifts (one byte each).
 inline constexpr std::size_t kDeltaW1 = 0;
 inline constexpr std::size_t kDeltaW2 = 2;
@@ -127,12 +130,13 @@ constexpr void put_d(std::size_t at, std::int32_t m, unsigned shift, PreparedSec
   a.w[at + 1] = split_high(big);
 }
 
-// m, P = 2^(31 - k), -P.
-constexpr void put_c(std::size_t at, std::int32_t m, unsigned k, PreparedSectionQ31Armv7m& a) {
+// m, [gap pad words], P = 2^(31 - k), -P.
+constexpr void put_c(std::size_t at, std::int32_t m, unsigned k, PreparedSectionQ31Armv7m& a,
+                     std::size_t gap = 0) {
   const std::uint32_t power = std::uint32_t{1} << (31 - k);
   a.w[at] = m;
-  a.w[at + 1] = bits_of(power);
-  a.w[at + 2] = bits_of(0U - power);
+  a.w[at + gap + 1] = bits_of(power);
+  a.w[at + gap + 2] = bits_of(0U - power);
 }
 
 constexpr void prepare_delta(const PreparedSectionQ31Portable& p, PreparedSectionQ31Armv7m& a) {
@@ -144,15 +148,15 @@ constexpr void prepare_delta(const PreparedSectionQ31Portable& p, PreparedSectio
     a.w[kDeltaFallbackShift + 1] = p.shift[4];
     return;
   }
-  put_d(6, p.m[0], p.shift[0], a);
-  a.w[8] = 1;
-  put_d(9, p.m[1], p.shift[1], a);
+  put_d(4, p.m[0], p.shift[0], a);
+  a.w[6] = 1;
+  put_d(7, p.m[1], p.shift[1], a);
   if (a.kind == SectionKind::kDelta1) {
-    put_c(11, p.m[3], p.shift[3], a);
+    put_c(9, p.m[3], p.shift[3], a);
     return;
   }
-  put_d(11, p.m[2], p.shift[2], a);
-  put_c(13, p.m[3], p.shift[3], a);
+  put_d(9, p.m[2], p.shift[2], a);
+  put_c(11, p.m[3], p.shift[3], a, 2);
   put_c(16, p.m[4], p.shift[4], a);
 }
 
@@ -290,17 +294,17 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "smlal " lo ", " hi                   \
   ", lr, r12\n\t"                       \
   "smlal " lo ", " hi ", %[x], r11\n\t"
-#define NANOSERVO_ARMV7M_C_TERM(lo, hi) \
-  "ldr r4, [%[p]], #4\n\t"              \
-  "smull r11, lr, r4, r10\n\t"          \
-  "asr r11, lr, #31\n\t"                \
-  "smlal lr, r11, r4, r5\n\t"           \
-  "ldm %[p]!, {r4, r12}\n\t"            \
-  "umull lr, r4, lr, r4\n\t"            \
-  "subs " lo ", " lo                    \
-  ", r4\n\t"                            \
-  "sbc " hi ", " hi                     \
-  ", #0\n\t"                            \
+#define NANOSERVO_ARMV7M_C_TERM(lo, hi)                       \
+  "ldr r4, [%[p]], #12\n\t" /* m3, then over the pad words */ \
+  "smull r11, lr, r4, r10\n\t"                                \
+  "asr r11, lr, #31\n\t"                                      \
+  "smlal lr, r11, r4, r5\n\t"                                 \
+  "ldm %[p]!, {r4, r12}\n\t"                                  \
+  "umull lr, r4, lr, r4\n\t"                                  \
+  "subs " lo ", " lo                                          \
+  ", r4\n\t"                                                  \
+  "sbc " hi ", " hi                                           \
+  ", #0\n\t"                                                  \
   "smlal " lo ", " hi ", r11, r12\n\t"
 // S clamped to [-2^60, 2^60]: below if the high word is below -2^28, above if S - 1 >= 2^60.
 #define NANOSERVO_ARMV7M_STATE_CLAMP(lo, hi) \
@@ -336,13 +340,13 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   "sbc " hi ", " hi                                \
   ", #0\n\t"                                       \
   "smlal " lo ", " hi ", r10, r12\n\t"
-#define NANOSERVO_ARMV7M_DELTA_HEAD                                     \
-  "ldm %[p]!, {r4, r5, r6, r7, r8, r9}\n\t" /* r8, r9: the pad words */ \
-  "adds r8, r4, r6\n\t"                                                 \
-  "adc r9, r5, r7\n\t"                                                  \
-  "ldm %[p]!, {r10, r11, r12}\n\t"                                      \
-  "smull r10, lr, r10, %[x]\n\t"                                        \
-  "smlal r4, r5, lr, r12\n\t"                                           \
+#define NANOSERVO_ARMV7M_DELTA_HEAD \
+  "ldm %[p]!, {r4, r5, r6, r7}\n\t" \
+  "adds r8, r4, r6\n\t"             \
+  "adc r9, r5, r7\n\t"              \
+  "ldm %[p]!, {r10, r11, r12}\n\t"  \
+  "smull r10, lr, r10, %[x]\n\t"    \
+  "smlal r4, r5, lr, r12\n\t"       \
   "smlal r4, r5, %[x], r11\n\t" NANOSERVO_ARMV7M_D_TERM("r8", "r9")
 // Yc = y clamped to [-2^58, 2^58 - 1 - 2^26] and the output (Yc + 2^26) >> 27: the lower clamp
 // first; t = y + 2^26 gives the output, and t >= 2^58 (its high word alone) is the upper clamp,
@@ -397,7 +401,7 @@ constexpr Q31ContractState contract_state(const PreparedSectionQ31Portable& s) {
   __asm__(NANOSERVO_ARMV7M_DELTA_HEAD NANOSERVO_ARMV7M_DELTA_OUTPUT
               NANOSERVO_ARMV7M_LAST_C_TERM("r8", "r9", "{r4, r11, r12}")
                   NANOSERVO_ARMV7M_STATE_CLAMP("r8", "r9")
-          "add %[p], %[p], #24\n\t"
+          "add %[p], %[p], #32\n\t"
           "strd r8, r9, [%[p], #-80]"
       : [p] "+r"(p), [x] "+r"(x), [n] "+r"(n), "+m"(s)
       :
