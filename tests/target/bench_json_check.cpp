@@ -175,6 +175,16 @@ void check_biquad(const json& report, const std::string& target, const std::stri
                          " <= " + std::to_string(limit) + " instructions");
 }
 
+// The robust Q31 step within its instruction bound on one core.
+void check_robust_q31_within(const json& report, const std::string& target, std::uint64_t limit) {
+  const json* r = row(report, target, "q31", "robust");
+  expect(r != nullptr, target + " q31 robust row present");
+  if (r == nullptr) return;
+  const auto n = (*r)["instructions_per_step"].get<std::uint64_t>();
+  expect(n <= limit, "robust q31 step on " + target + ": " + std::to_string(n) +
+                         " <= " + std::to_string(limit) + " instructions");
+}
+
 // The robust Q31 step stays below the CMSIS-style DF1 32x64 cascade of as many sections.
 void check_q31_below_cmsis_style(const json& report) {
   int found = 0;
@@ -221,6 +231,9 @@ int main(int argc, char** argv) {
     check_biquad(report, "cortex-m4f", "q31", 45.0);
   } else if (check == "f32_biquad_m4f_within_16") {
     check_biquad(report, "cortex-m4f", "f32", 16.0);
+  } else if (check == "robust_q31_within_800") {
+    check_robust_q31_within(report, "cortex-m3", 800);
+    check_robust_q31_within(report, "cortex-m4f", 800);
   } else if (check == "robust_q31_below_cmsis_style") {
     check_q31_below_cmsis_style(report);
   } else if (check == "robust_f32_m4f_within_280" || check == "robust_f32_m4f_within_400" ||
