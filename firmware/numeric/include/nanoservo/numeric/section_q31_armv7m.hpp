@@ -41,10 +41,10 @@ namespace nanoservo::numeric {
 
 // Word offsets of the fast layouts (the order the kernels' LDMs walk them).
 namespace armv7m {
-inline constexpr std::size_t kWords = 19;  // the biquad's and the δ2's
+inline constexpr std::size_t kWords = 19;  // the biquad's; the δ layouts pad to it
 // kBiquad: b0 b1 b2 2^30 x1 x2 0 | -1 a1 -a1 a2 -a2 v1l v1h v2l v2h | lh hh 2^(postShift + 1)
 // The constants 0 and -1 ride in the LDMs (one instruction however many words) where a MOV or
-// MVN would cost one each.
+// MVN would cost one each (the cycles are the same: an LDM takes one a word).
 inline constexpr std::size_t kBiquadX1 = 4;
 inline constexpr std::size_t kBiquadV1 = 12;
 inline constexpr std::size_t kBiquadV2 = 14;
