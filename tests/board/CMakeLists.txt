@@ -38,6 +38,12 @@ add_test(NAME board.run.table1_50hz_matches_sim
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-matches-sim)
 set_tests_properties(board.run.table1_50hz_matches_sim PROPERTIES TIMEOUT 120 PROCESSORS 1)
 
+# Ctrl-C during `board run` stops the board before the program leaves, and writes nothing.
+add_test(NAME board.run.interrupt_stops_the_board
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_run_interrupted.sh $<TARGET_FILE:nanoservo>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-interrupted)
+set_tests_properties(board.run.interrupt_stops_the_board PROPERTIES TIMEOUT 60 PROCESSORS 1)
+
 # Bad devices (board_bad_device.sh): a firmware of protocol version 2 and a silent device
 # (fake_link_device.cpp on a pty), a blob designed for 10 kHz, telemetry beyond the link
 # budget, the board lost mid-run.

@@ -21,6 +21,13 @@ class DeviceLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The user interrupted a job (SIGINT, SIGTERM) that then wound down cleanly: nothing written.
+// main() prints its message once, exits 130 (128 + SIGINT, the shells' code for an interrupt).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Refuses, before any work, an output directory that StagedOutputDir could not create or fill:
 // the target exists as a file or as a directory it cannot write in, or its nearest existing
 // ancestor is a file or not writable. Creates

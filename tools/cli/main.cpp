@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   } catch (const nanoservo::cli::DeviceLost& error) {
     std::fprintf(stderr, "nanoservo: error: %s\n", error.what());
     return 3;
+  } catch (const nanoservo::cli::Interrupted& error) {
+    std::fprintf(stderr, "nanoservo: %s\n", error.what());
+    return 130;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "nanoservo: internal error: %s\n", error.what());
     return 3;

@@ -16,7 +16,8 @@ void add_board_command(CLI::App& app) {
       "virtual-board` or the QEMU image (the pty they print). Bad input (a missing, busy or\n"
       "unreadable port, a firmware of another protocol version, a command the board refuses):\n"
       "one message, exit 2; a port that goes away or a board that does not answer: exit 3,\n"
-      "with nothing written.");
+      "with nothing written; Ctrl-C during monitor or run: exit 130, nothing written (run\n"
+      "stops the board first).");
   board->add_option("--port", options->port, "serial device or pty of the board")->required();
   board->add_option("--baud", options->baud, "baud rate (" + board::supported_bauds() + ")")
       ->capture_default_str();

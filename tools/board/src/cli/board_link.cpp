@@ -1,5 +1,8 @@
 #include "board_link.hpp"
 
+#include <signal.h>
+
+#include <csignal>
 #include <cstdio>
 #include <thread>
 
@@ -142,6 +145,33 @@ link::StatusInfo stop_and_wait(board::BoardSession& session, std::chrono::millis
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+}
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+struct sigaction g_previous_int {};
+struct sigaction g_previous_term {};
+extern "C" void note_interrupt(int /*signal*/) {
+  g_interrupted = 1;
+}
+}  // namespace
+
+InterruptCatcher::InterruptCatcher() {
+  g_interrupted = 0;
+  struct sigaction action {};
+  action.sa_handler = note_interrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &g_previous_int);
+  sigaction(SIGTERM, &action, &g_previous_term);
+}
+
+InterruptCatcher::~InterruptCatcher() {
+  sigaction(SIGINT, &g_previous_int, nullptr);
+  sigaction(SIGTERM, &g_previous_term, nullptr);
+}
+
+bool InterruptCatcher::caught() {
+  return g_interrupted != 0;
 }
 
 }  // namespace nanoservo::cli

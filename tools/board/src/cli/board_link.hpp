@@ -33,4 +33,16 @@ std::string state_name(std::uint8_t state);
 // idle within `bound` (naming the state it is in).
 link::StatusInfo stop_and_wait(board::BoardSession& session, std::chrono::milliseconds bound);
 
+// While it lives, SIGINT and SIGTERM set a flag instead of ending the program, so a capture can
+// end early and the command can still put the board in a safe state (stop) before it leaves.
+// The previous handlers come back when it goes.
+class InterruptCatcher {
+ public:
+  InterruptCatcher();
+  InterruptCatcher(const InterruptCatcher&) = delete;
+  InterruptCatcher& operator=(const InterruptCatcher&) = delete;
+  ~InterruptCatcher();
+  static bool caught();
+};
+
 }  // namespace nanoservo::cli

@@ -73,9 +73,14 @@ board::CaptureResult listen(board::BoardSession& session, const MonitorOptions& 
     last = p;
     show_progress(p, o.seconds, false);
   };
+  settings.should_stop = [] { return InterruptCatcher::caught(); };
   try {
     board::CaptureResult result = session.capture(settings, loop_rate_hz);
     show_progress(last, o.seconds, true);
+    if (result.interrupted) {
+      throw Interrupted("interrupted after " + std::to_string(result.records.size()) +
+                        " records; nothing written");
+    }
     return result;
   } catch (const board::PortLost& e) {
     show_progress(last, o.seconds, true);
@@ -106,6 +111,7 @@ void run(const MonitorOptions& o, const BoardOptions& b) {
   check_output_target(o.out);
   const board::CaptureContext context = capture_context(o, b);
   board::CaptureResult capture;
+  const InterruptCatcher interrupts;  // Ctrl-C ends the capture: nothing written, exit 130
   // The monitor listens only: a device that does not answer commands (telemetry-only
   // firmware) is still monitored, so no hello first; the keepalive needs no answer.
   with_board(b, [&](board::BoardSession& session) {

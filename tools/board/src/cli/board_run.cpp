@@ -148,10 +148,17 @@ board::CaptureResult capture_run(board::BoardSession& s, const Prepared& p, std:
   settings.until_sample = last;
   settings.q31_scaling_known = p.plan.request.numeric != "q31" || !p.controller_origin.empty();
   settings.progress_interval = std::chrono::milliseconds(1000);
+  settings.should_stop = [] { return InterruptCatcher::caught(); };
   board::CaptureResult c = s.capture(settings, fs);
   show_progress({c.wall_s, c.records.size(), c.decoder.missing_records,
                  board::bad_frames(c.decoder) + c.split.oversized});
   const link::StatusInfo after = stop_and_wait(s, std::chrono::milliseconds(5000));
+  if (c.interrupted) {
+    throw Interrupted("interrupted at sample " +
+                      std::to_string(c.records.empty() ? origin : c.records.back().sample) +
+                      " of the run: the board stopped (" + state_name(after.state) +
+                      "); nothing written");
+  }
   if (!c.reached_until_sample) {
     throw board::NoResponse("the telemetry ended at sample " +
                             std::to_string(c.records.empty() ? origin : c.records.back().sample) +
@@ -174,6 +181,7 @@ void run(const RunOptions& o, const BoardOptions& b) {
   std::optional<Prepared> p;
   board::CaptureResult capture;
   std::int64_t origin = 0;
+  const InterruptCatcher interrupts;  // Ctrl-C stops the board, then leaves
   with_board(
       b,
       [&](board::BoardSession& s) {
