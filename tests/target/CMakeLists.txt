@@ -6,7 +6,7 @@ target_link_libraries(target_bench_parser_tests PRIVATE nanoservo_bench_target n
 gtest_discover_tests(target_bench_parser_tests TEST_PREFIX "target.")
 
 nanoservo_find_test_tool(NANOSERVO_QEMU NAMES qemu-system-arm
-  TESTS target.equivalence.* target.bench.* target.pil.*)
+  TESTS target.equivalence.* target.bench.* target.pil.* target.qemu_board.*)
 # Without the images (tools/bench/target warned or stopped about the cross compiler) or QEMU
 # there is nothing to run.
 if(NOT NANOSERVO_HAVE_TARGET_IMAGES OR NOT NANOSERVO_QEMU)
@@ -89,5 +89,48 @@ if(TARGET nanoservo_sim_runner)
                      ${NANOSERVO_PIL_IMAGE_${id}} ${CMAKE_CURRENT_BINARY_DIR}/pil interference)
     set_tests_properties(target.pil.table2-saturation_interference_${mcu}_${numeric}
                          PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
+
+# The QEMU board image (hal/boards/mps2/qemu_board) driven over its pty by target_qemu_board
+# (qemu_board/checks.hpp): the link smoke test, the flood, the bound on the main loop's link
+# work and the ISR's per-tick count with and without the link, on each core. The controller is
+# paper-50hz as `nanoservo design` writes it.
+if(TARGET nanoservo_virtual_board)
+  add_executable(target_qemu_board
+    qemu_board/main.cpp qemu_board/qemu_process.cpp qemu_board/link_client.cpp
+    qemu_board/board_session.cpp qemu_board/trace_counter.cpp qemu_board/trace_session.cpp
+    qemu_board/serve.cpp qemu_board/smoke.cpp qemu_board/flood.cpp qemu_board/service_bound.cpp
+    qemu_board/isr_untouched.cpp)
+  target_link_libraries(target_qemu_board PRIVATE nanoservo_board_port nanoservo_virtual_board
+                        nanoservo_sim_runner nanoservo_bench_target nanoservo_closed_loop
+                        nanoservo_link nanoservo_host_flags)
+  add_dependencies(target_qemu_board nanoservo_target_images_cortex-m4f
+                   nanoservo_target_images_cortex-m3)
+  set(qemu_board_work ${CMAKE_CURRENT_BINARY_DIR}/qemu-board)
+  add_test(NAME target.qemu_board.design_paper_50hz
+           COMMAND nanoservo design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml
+                   --out ${qemu_board_work}/paper-50hz --no-plots -q)
+  set_tests_properties(target.qemu_board.design_paper_50hz PROPERTIES
+                       FIXTURES_SETUP qemu_board_controller)
+  foreach(combo "cortex-m4f;mps2-an386" "cortex-m3;mps2-an385")
+    list(GET combo 0 mcu)
+    list(GET combo 1 machine)
+    string(REPLACE "-" "_" id ${mcu})
+    foreach(check smoke flood service-bound isr-untouched)
+      string(REPLACE "-" "_" name ${check})
+      if(check STREQUAL "isr-untouched")
+        set(name isr_untouched_by_the_link)
+      endif()
+      add_test(NAME target.qemu_board.${mcu}.${name}
+               COMMAND target_qemu_board ${check} --qemu ${NANOSERVO_QEMU} --machine ${machine}
+                       --image ${NANOSERVO_QEMU_BOARD_IMAGE_${id}}
+                       --nolink-image ${NANOSERVO_QEMU_BOARD_NOLINK_IMAGE_${id}}
+                       --controller ${qemu_board_work}/paper-50hz/controller.bin
+                       --work ${qemu_board_work}/${mcu}-${check})
+      # QEMU takes a processor of its own (and the host side a little of another).
+      set_tests_properties(target.qemu_board.${mcu}.${name} PROPERTIES TIMEOUT 600 PROCESSORS 2
+                           FIXTURES_REQUIRED qemu_board_controller)
+    endforeach()
   endforeach()
 endif()

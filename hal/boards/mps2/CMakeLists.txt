@@ -72,9 +72,28 @@ nanoservo_add_mps2_image(nanoservo_pil_${NANOSERVO_MCU} SOURCES pil/pil_main.cpp
 target_link_libraries(nanoservo_pil_${NANOSERVO_MCU} PRIVATE nanoservo_closed_loop)
 target_compile_options(nanoservo_pil_${NANOSERVO_MCU} PRIVATE -O2)
 
+# QEMU board image: ServoApp on the simulated stage in the SysTick handler, the command link
+# (BoardRuntime) on UART0 in the main loop (qemu_board/qemu_board_main.cpp); the host tests drive
+# it over a pty (tests/target, target.qemu_board.*). -O2 like the PIL image, whose stage it runs.
+# The `_nolink` variant: the same tick handler, the link compiled out (its main loop arms itself
+# with the stage file's blob), for target.qemu_board.*.isr_untouched_by_the_link.
+foreach(variant qemu_board qemu_board_nolink)
+  set(image nanoservo_${variant}_${NANOSERVO_MCU})
+  nanoservo_add_mps2_image(${image} SOURCES qemu_board/qemu_board_main.cpp)
+  target_include_directories(${image} PRIVATE qemu_board)
+  target_link_libraries(${image} PRIVATE nanoservo_closed_loop nanoservo_link)
+  target_compile_options(${image} PRIVATE -O2)
+  if(NANOSERVO_MCU STREQUAL "cortex-m3")
+    target_compile_definitions(${image} PRIVATE NANOSERVO_QEMU_BOARD_Q31=1)
+  endif()
+  if(variant STREQUAL "qemu_board_nolink")
+    target_compile_definitions(${image} PRIVATE NANOSERVO_QEMU_BOARD_WITHOUT_LINK=1)
+  endif()
+endforeach()
+
 # Sizes of the MPS2 images (arm-none-eabi-size; the build also prints them and writes .map).
 foreach(image nanoservo_bench_${NANOSERVO_MCU} nanoservo_determinism_${NANOSERVO_MCU}
-              nanoservo_pil_${NANOSERVO_MCU})
+              nanoservo_pil_${NANOSERVO_MCU} nanoservo_qemu_board_${NANOSERVO_MCU})
   add_test(NAME target.size.${image}
            COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DIMAGE=$<TARGET_FILE:${image}>
                    -DFLASH_BYTES=4194304 -DRAM_BYTES=4194304

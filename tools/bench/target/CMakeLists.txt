@@ -6,7 +6,8 @@
 # Without the cross compiler there are no images: `nanoservo bench` then needs --m4f-image and
 # --m3-image, and tests/target registers none of its QEMU tests.
 nanoservo_find_test_tool(NANOSERVO_ARM_GXX NAMES arm-none-eabi-g++
-  TESTS "nanoservo bench's default images" target.equivalence.* target.bench.* target.pil.*)
+  TESTS "nanoservo bench's default images" target.equivalence.* target.bench.* target.pil.*
+        target.qemu_board.*)
 
 include(ExternalProject)
 set(NANOSERVO_TARGET_IMAGES_DIR ${CMAKE_BINARY_DIR}/target-images)
@@ -14,6 +15,9 @@ foreach(mcu cortex-m4f cortex-m3)
   set(image ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}/bin/nanoservo_bench_${mcu}.elf)
   set(determinism ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}/bin/nanoservo_determinism_${mcu}.elf)
   set(pil ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}/bin/nanoservo_pil_${mcu}.elf)
+  set(qemu_board ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}/bin/nanoservo_qemu_board_${mcu}.elf)
+  set(qemu_board_nolink
+      ${NANOSERVO_TARGET_IMAGES_DIR}/${mcu}/bin/nanoservo_qemu_board_nolink_${mcu}.elf)
   if(NANOSERVO_ARM_GXX)
     ExternalProject_Add(nanoservo_target_images_${mcu}
       SOURCE_DIR ${PROJECT_SOURCE_DIR}
@@ -24,15 +28,18 @@ foreach(mcu cortex-m4f cortex-m3)
                  -DNANOSERVO_REQUIRE_ALL_TOOLS=OFF
       BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target nanoservo_bench_${mcu}
                     nanoservo_determinism_${mcu} nanoservo_pil_${mcu}
+                    nanoservo_qemu_board_${mcu} nanoservo_qemu_board_nolink_${mcu}
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON
-      BUILD_BYPRODUCTS ${image} ${determinism} ${pil})
+      BUILD_BYPRODUCTS ${image} ${determinism} ${pil} ${qemu_board} ${qemu_board_nolink})
   endif()
   # Read by tests/target (processed later, in another directory scope).
   string(REPLACE "-" "_" id ${mcu})
   set(NANOSERVO_BENCH_IMAGE_${id} ${image} CACHE INTERNAL "")
   set(NANOSERVO_DETERMINISM_IMAGE_${id} ${determinism} CACHE INTERNAL "")
   set(NANOSERVO_PIL_IMAGE_${id} ${pil} CACHE INTERNAL "")
+  set(NANOSERVO_QEMU_BOARD_IMAGE_${id} ${qemu_board} CACHE INTERNAL "")
+  set(NANOSERVO_QEMU_BOARD_NOLINK_IMAGE_${id} ${qemu_board_nolink} CACHE INTERNAL "")
 endforeach()
 
 add_library(nanoservo_bench_target STATIC

@@ -11,54 +11,15 @@
 #include "nanoservo/closed_loop/pil_run.hpp"
 #include "nanoservo/closed_loop/wire_format.hpp"
 #include "nanoservo/hal/cmsdk/uart.hpp"
-#include "semihosting.hpp"
+#include "semihosting_input.hpp"
 
 namespace {
 
-namespace semihosting = nanoservo::board::semihosting;
 namespace closed_loop = nanoservo::closed_loop;
 using nanoservo::board::print;
 
-constexpr std::uint32_t kSysOpen = 0x01;
-constexpr std::uint32_t kSysClose = 0x02;
-constexpr std::uint32_t kSysRead = 0x06;
-constexpr std::uint32_t kSysFlen = 0x0C;
-constexpr std::uint32_t kSysGetCmdline = 0x15;
-constexpr std::uint32_t kOpenReadBinary = 1;  // "rb"
-
-char command_line[256];
 std::byte file_bytes[closed_loop::kMaxEncodedBytes];
 closed_loop::PilStorage storage;
-
-// Reads the whole file named on the command line; returns its size or -1.
-long read_input_file() {
-  std::uint32_t cmdline_block[2] = {reinterpret_cast<std::uintptr_t>(command_line),
-                                    sizeof command_line - 1};
-  if (semihosting::call(kSysGetCmdline, cmdline_block) != 0U) return -1;
-  // QEMU reports "<kernel> <-append text>": the input path is the last word (no spaces).
-  std::size_t length = 0;
-  std::size_t start = 0;
-  while (length < sizeof command_line && command_line[length] != '\0') {
-    if (command_line[length] == ' ') start = length + 1;
-    ++length;
-  }
-  const char* path = command_line + start;
-  const std::uint32_t open_block[3] = {reinterpret_cast<std::uintptr_t>(path), kOpenReadBinary,
-                                       static_cast<std::uint32_t>(length - start)};
-  const std::uint32_t handle = semihosting::call(kSysOpen, open_block);
-  if (handle == 0xFFFF'FFFFU) return -1;
-  const std::uint32_t flen_block[1] = {handle};
-  const std::uint32_t size = semihosting::call(kSysFlen, flen_block);
-  long result = -1;
-  if (size <= sizeof file_bytes) {
-    const std::uint32_t read_block[3] = {handle, reinterpret_cast<std::uintptr_t>(file_bytes),
-                                         size};
-    if (semihosting::call(kSysRead, read_block) == 0U) result = static_cast<long>(size);
-  }
-  const std::uint32_t close_block[1] = {handle};
-  semihosting::call(kSysClose, close_block);
-  return result;
-}
 
 // Telemetry leaves on UART1 (QEMU: the second -serial), the console stays on UART0.
 using TelemetryUart = nanoservo::hal::cmsdk::Uart<nanoservo::hal::MmioBus, 0x4000'5000U>;
@@ -66,7 +27,8 @@ using TelemetryUart = nanoservo::hal::cmsdk::Uart<nanoservo::hal::MmioBus, 0x400
 }  // namespace
 
 int main() {
-  const long size = read_input_file();
+  const long size = nanoservo::board::mps2::read_input_file(
+      nanoservo::board::mps2::read_command_line(), file_bytes);
   if (size < 0) {
     print("pil: cannot read the input file named by -append\n");
     return 2;

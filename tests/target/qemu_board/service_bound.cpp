@@ -1,0 +1,95 @@
+// The main loop's link work is bounded: instructions per BoardRuntime::service() call, counted
+// under QEMU from the instruction trace (trace_counter.hpp) while the host sends every kind of
+// frame, the largest first: hello (the longest response), status, configure (the longest
+// request but a chunk), telemetry, load-begin, the 200-byte load chunks, load-commit (the blob's
+// validation), arm, and tracking with telemetry at decimation 1 and every channel (a response
+// and four telemetry frames in one call).
+#include <cstdio>
+
+#include "board_session.hpp"
+#include "checks.hpp"
+#include "trace_session.hpp"
+
+namespace nanoservo::qemu_board {
+namespace {
+
+// The worst call measured when this test was written was the load-commit: 27 164 instructions
+// (mps2-an386) and 28 070 (mps2-an385), its CRC-32 over the 1 346-byte blob and the
+// field-by-field validation. The bound keeps 25 % above the larger: a change that makes the
+// main loop's longest call a quarter longer fails here and has to be looked at. At one
+// instruction per cycle on the 170 MHz G474 that is 0.21 ms of main-loop time, 4 control
+// periods, far below the host's 100 ms keep-alive period.
+constexpr std::uint64_t kBoundInstructions = 35'000;
+
+constexpr auto kNoPayload = std::span<const std::byte>{};
+
+void phase(TraceCounter& trace, const char* name) {
+  trace.settle(200'000);  // the last phase's calls have left QEMU's log buffer
+  trace.set_phase(name);
+}
+
+bool drive(LinkClient& client, TraceCounter& trace, const Options& o) {
+  const std::string numeric = numeric_of(o.launch.machine);
+  bool ok = true;
+  phase(trace, "hello");
+  for (int i = 0; i < 3; ++i) ok = check(hello(client).has_value(), "hello") && ok;
+  phase(trace, "status");
+  for (int i = 0; i < 3; ++i) ok = check(status(client).has_value(), "status") && ok;
+  phase(trace, "configure");
+  const auto configured =
+      client.request(link::CommandId::kConfigure, scenario_configuration(numeric), kAnswerTimeout);
+  ok = check(configured && configured->header.status == link::Status::kOk, "configure") && ok;
+  phase(trace, "telemetry");
+  const auto telemetry = client.request(link::CommandId::kTelemetry,
+                                        link::TelemetryRequest{0xFFFF, 1, 1}, kAnswerTimeout);
+  ok = check(telemetry && telemetry->header.status == link::Status::kOk,
+             "telemetry: every channel, decimation 1") &&
+       ok;
+  phase(trace, "load (begin, 200-byte chunks, commit)");
+  ok = check(load_controller(client, o.controller.string()), "load") && ok;
+  phase(trace, "arm");
+  const auto armed = client.request(link::CommandId::kArm, kNoPayload, kAnswerTimeout);
+  ok = check(armed && armed->header.status == link::Status::kOk, "arm") && ok;
+  phase(trace, "tracking, status + telemetry");
+  const auto s = wait_samples(client, 600);
+  ok = check(s && s->state == 2, "tracking") && ok;
+  phase(trace, "stop");
+  const auto stopped = client.request(link::CommandId::kStop, kNoPayload, kAnswerTimeout);
+  ok = check(stopped && stopped->header.status == link::Status::kOk, "stop") && ok;
+  phase(trace, "after");
+  return ok;
+}
+
+}  // namespace
+
+int run_service_bound(const Options& o) {
+  TraceSession session = start_traced(o, o.launch.image, {"measure"}, "service-bound");
+  TraceCounter& trace = *session.counter;
+  bool ok = false;
+  {
+    LinkClient client(session.qemu->pty());
+    ok = drive(client, trace, o);
+    trace.settle(200'000);
+  }
+  session.qemu->stop();
+  std::uint64_t worst = 0;
+  for (const auto& [name, f] : trace.service_by_phase()) {
+    std::printf("service() during %s: %llu calls, %llu..%llu instructions\n", name.c_str(),
+                static_cast<unsigned long long>(f.count), static_cast<unsigned long long>(f.min),
+                static_cast<unsigned long long>(f.max));
+    worst = std::max(worst, f.max);
+  }
+  const RegionFigures handler = trace.handler();
+  std::printf("tick handler (stage + on_tick): %llu ticks, %llu..%llu instructions\n",
+              static_cast<unsigned long long>(handler.count),
+              static_cast<unsigned long long>(handler.min),
+              static_cast<unsigned long long>(handler.max));
+  std::printf("worst-case instructions per service() call: %llu (bound %llu)\n",
+              static_cast<unsigned long long>(worst),
+              static_cast<unsigned long long>(kBoundInstructions));
+  ok = check(worst > 0 && worst <= kBoundInstructions, "the longest service() call is bounded") &&
+       ok;
+  return ok ? 0 : 1;
+}
+
+}  // namespace nanoservo::qemu_board
