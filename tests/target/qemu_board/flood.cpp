@@ -85,7 +85,7 @@ int run_flood(const Options& o) {
   const auto before = status(client);
   if (!check(before.has_value(), "status before the flood")) return 1;
   print_status("before", *before);
-  Burst burst = make_burst(client.next_sequence());
+  Burst burst = make_burst(0xF000);  // apart from the client's own sequence numbers
   std::uint64_t bytes = 0, bursts = 0;
   std::optional<link::StatusInfo> now = before;
   while (now && now->sample_index - before->sample_index < kFloodSamples) {

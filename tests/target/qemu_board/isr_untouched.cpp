@@ -50,6 +50,12 @@ Histogram without_link(const Options& o) {
   TraceSession session = start_traced(o, o.nolink_image, {}, "isr-nolink");
   while (session.qemu->running()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   session.counter->finish();
+  const RegionFigures handler = session.counter->handler();
+  std::printf(
+      "tick handler (stage + on_tick), link compiled out: %llu ticks, %llu..%llu "
+      "instructions\n",
+      static_cast<unsigned long long>(handler.count), static_cast<unsigned long long>(handler.min),
+      static_cast<unsigned long long>(handler.max));
   return histogram(session.counter->on_tick(), kSettleTicks, kWindowTicks);
 }
 

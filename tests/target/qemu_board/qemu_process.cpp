@@ -30,7 +30,7 @@ std::vector<std::string> qemu_arguments(const LaunchSpec& spec, const std::strin
                                    "-monitor",
                                    "none",
                                    "-icount",
-                                   "shift=" + std::to_string(kIcountShift),
+                                   kIcount,
                                    "-serial",
                                    "pty",
                                    "-semihosting-config",
@@ -83,6 +83,7 @@ std::filesystem::path write_stage_file(const std::filesystem::path& work,
 
 QemuProcess::QemuProcess(const LaunchSpec& spec) : log_path_(spec.work / "qemu.log") {
   const std::filesystem::path stage = write_stage_file(spec.work, numeric_of(spec.machine));
+  std::filesystem::remove(log_path_);  // a previous run's announcement is not this one's
   pid_ = spawn(qemu_arguments(spec, stage.string()), log_path_);
   const std::regex announced("char device redirected to (/dev/pts/[0-9]+)");
   for (int i = 0; i < 200 && pty_.empty(); ++i) {

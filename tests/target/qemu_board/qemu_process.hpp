@@ -2,21 +2,25 @@
 // Launches the QEMU board image (hal/boards/mps2/qemu_board) with its UART0 on a pty and stops
 // it again: the stage file it boots with, the QEMU command line, the pty path QEMU announces.
 //
-// Virtual time: -icount shift=1, one instruction = 2 ns, so a 50 us control period holds 25 000
-// instructions. The tick's handler (stage step + ServoApp::on_tick) takes about 10 300 of them
-// idle (the simulated stage's double-precision arithmetic is libgcc soft-float on both cores),
-// so it fits with the main loop keeping more than half of every period; shift=2 (12 500 per
-// period) would leave the main loop under a fifth, shift=3 (6 250) overruns every tick. With
-// -icount the virtual clock advances by instructions only, not with the host's load: the tick
-// rate, the overrun counts and the watchdog's sample time do not depend on how busy the host
-// machine is (hal/boards/README.md, "The QEMU board image").
+// Virtual time: -icount shift=0,sleep=off. Each instruction is 1 ns of virtual time, so a 50 us
+// control period holds 50 000 instructions: ServoApp::on_tick takes about 830-1 070 of them and
+// the simulated stage about 9 000-10 000 on an ordinary sample (its double-precision arithmetic is
+// libgcc soft-float on both cores), but up to about 61 000 on the rare samples that take its
+// sub-step path (a reversal, discrete_stage.hpp), more than any shift > 0 leaves in a period
+// (shift=1: 25 000, one tick lost at every reversal; shift=3 overruns every tick). At shift=0 such
+// a sample delays the next tick by at most a fifth of a period and no tick is lost (the image runs
+// the stage after on_tick, qemu_board_main.cpp). sleep=off: while the main loop sleeps (WFI
+// after each service() call) the virtual clock jumps to the next timer event instead of waiting
+// in real time, so idle time costs no wall time. The virtual clock advances by instructions and
+// those jumps only, not with the host's load: the tick rate, the overrun counts and the
+// watchdog's sample time do not depend on how busy the host machine is.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace nanoservo::qemu_board {
 
-inline constexpr int kIcountShift = 1;
+inline constexpr const char* kIcount = "shift=0,sleep=off";
 
 struct LaunchSpec {
   std::string qemu = "qemu-system-arm";

@@ -30,9 +30,8 @@ int run_serve(const Options& o) {
     std::ofstream(temporary) << qemu.pty() << "\n";
     std::filesystem::rename(temporary, o.link_file);
   }
-  std::fprintf(stderr,
-               "qemu board: %s, %s, idle, no controller; -icount shift=%d; stop with Ctrl-C\n",
-               o.launch.machine.c_str(), numeric_of(o.launch.machine).c_str(), kIcountShift);
+  std::fprintf(stderr, "qemu board: %s, %s, idle, no controller; -icount %s; stop with Ctrl-C\n",
+               o.launch.machine.c_str(), numeric_of(o.launch.machine).c_str(), kIcount);
   while (g_stop == 0 && qemu.running()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const bool ended_by_itself = !qemu.running();
   qemu.stop();

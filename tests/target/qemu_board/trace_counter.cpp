@@ -28,10 +28,12 @@ Markers read_markers(const std::filesystem::path& elf, const std::string& nm) {
   for (const bench_target::FunctionSymbol& s : bench_target::parse_function_symbols(listing)) {
     found[s.name] = {s.address, s.size};
   }
+  // The `_nolink` image has no service markers (nothing calls them, the link drops them).
   const auto get = [&](const std::string& name) {
     const auto it = found.find(name);
-    if (it == found.end()) throw std::runtime_error(elf.string() + " has no marker " + name);
-    return it->second;
+    if (it != found.end()) return it->second;
+    if (name.rfind("link_service", 0) == 0) return MarkerRange{0xFFFF'FFFFU, 0};
+    throw std::runtime_error(elf.string() + " has no marker " + name);
   };
   Markers m;
   const char* names[kRegions] = {"link_service", "control_tick", "servo_tick"};

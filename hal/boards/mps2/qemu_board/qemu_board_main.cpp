@@ -8,8 +8,9 @@
 // sensor and supervisor limits, and ignores the run and its blob). mps2-an386 runs the float32
 // build, mps2-an385 the Q31 build.
 //
-// Control: SysTick at the loop rate; its handler steps the stage and runs ServoApp::on_tick()
-// (stage_board.hpp). Main loop: BoardRuntime::service() over UART0, forever.
+// Control: SysTick at the loop rate; its handler runs ServoApp::on_tick() and steps the stage
+// (stage_board.hpp). Main loop: BoardRuntime::service() over UART0, then sleep until the next
+// interrupt, forever.
 //
 // The word `measure` in -append brackets every service() call with the markers
 // link_service_begin/link_service_end and masks interrupts over it, so that an instruction trace
@@ -100,14 +101,28 @@ void service_measured() {
 
 }  // namespace
 
-// One lockstep tick: the stage at t = nT, the firmware step, the stage's period n.
+// One control tick: the firmware step of tick n, then the stage's period n and its instant
+// n + 1 (the lockstep order of sim_board.hpp, begin_tick(n) having run at the end of the last
+// tick, or in main for n = 0). The stage runs after ServoApp::on_tick(), so on_tick's overrun
+// detection (SysTick COUNTFLAG between its begin_step and end_step) sees the firmware's own
+// step, not the simulated plant's, which a real board does not compute: the stage's rare
+// sub-step path (discrete_stage.hpp) takes up to about 61 000 instructions, more than a period
+// at the launcher's -icount shift=0, and delays the next tick's start by up to a fifth of a
+// period but loses none (tests/target/qemu_board/qemu_process.hpp).
 extern "C" void SysTick_Handler() {
   control_tick_begin();
-  board->stage().begin_tick();
+  // QEMU's SysTick holds 0 for one count of its 25 MHz clock (40 instructions at shift=0) before
+  // it reloads, and the exception is taken at once: on_tick's stage stamps (now() = reload - CVR)
+  // would see that 0 as a full period. A board's SysTick counts at the core clock, where the 0
+  // lasts one cycle, shorter than the exception entry.
+  while ((nanoservo::hal::MmioBus::read(nanoservo::hal::cortex_m::kSysTickCvr) & 0x00FF'FFFFU) ==
+         0U) {
+  }
   servo_tick_begin();
   servo->on_tick();
   servo_tick_end();
   board->stage().end_tick();
+  board->stage().begin_tick();
   control_tick_end();
 }
 
@@ -139,9 +154,11 @@ int run_without_link() {
   if (closed_loop::start_loop(stage_input, *servo).step != closed_loop::StartStep::kStarted) {
     return 5;
   }
+  board->stage().begin_tick();
   board->tick().start(mps2::kCoreClockHz, nanoservo::kControlRateHz, true);
   while (servo->sample_index() < kWithoutLinkTicks) {
     static_cast<void>(servo->service_telemetry(board->link(), 4));
+    __asm__ volatile("wfi");
   }
   return 0;
 }
@@ -162,13 +179,18 @@ int main() {
   const bool measure = line.has_flag("measure");
   runtime = new (runtime_storage) Runtime(*servo, board->link(), store, kFirmwareId);
   static_cast<void>(runtime->boot(closed_loop::servo_config(stage_input)));
+  board->stage().begin_tick();
   board->tick().start(mps2::kCoreClockHz, nanoservo::kControlRateHz, true);
+  // One service() per tick, as on the NUCLEO (its main loop sleeps until the next interrupt):
+  // the UART holds one received byte, and QEMU hands it the next only between two of its own
+  // main-loop rounds, which happen at the timer events anyway (the flood's byte rate).
   for (;;) {
     if (measure) {
       service_measured();
     } else {
       runtime->service(servo->sample_index());
     }
+    __asm__ volatile("wfi");
   }
 #endif
 }
