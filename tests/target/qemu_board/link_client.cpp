@@ -51,20 +51,27 @@ void LinkClient::drain(std::chrono::milliseconds timeout) {
 }
 
 std::optional<link::Response> upload(LinkClient& client, std::span<const std::byte> blob,
-                                     const std::string& name) {
+                                     const std::string& name,
+                                     const std::function<void(const char*)>& before_step) {
   constexpr auto kTimeout = std::chrono::seconds(10);
+  const auto step = [&](const char* what) {
+    if (before_step) before_step(what);
+  };
+  step("load-begin");
   link::LoadBeginRequest begin;
   begin.total_bytes = static_cast<std::uint32_t>(blob.size());
   begin.blob_crc = crc32(blob);
   begin.name.assign(name);
   const auto begun = client.request(link::CommandId::kLoadBegin, begin, kTimeout);
   if (!begun || begun->header.status != link::Status::kOk) return begun;
+  step("load-chunk");
   for (std::size_t offset = 0; offset < blob.size(); offset += link::kMaxChunkBytes) {
     const std::size_t size = std::min(link::kMaxChunkBytes, blob.size() - offset);
     const link::LoadChunk chunk{static_cast<std::uint32_t>(offset), blob.subspan(offset, size)};
     const auto acked = client.request(link::CommandId::kLoadChunk, chunk, kTimeout);
     if (!acked || acked->header.status != link::Status::kOk) return acked;
   }
+  step("load-commit");
   return client.request(link::CommandId::kLoadCommit, std::span<const std::byte>{}, kTimeout);
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -63,8 +64,10 @@ std::optional<Message> ok_payload(const std::optional<link::Response>& r) {
 }
 
 // The host's controller upload: load-begin, 200-byte chunks, load-commit; the commit's answer.
+// `before_step("load-begin" | "load-chunk" | "load-commit")`, if given, runs before each.
 std::optional<link::Response> upload(LinkClient& client, std::span<const std::byte> blob,
-                                     const std::string& name);
+                                     const std::string& name,
+                                     const std::function<void(const char*)>& before_step = {});
 
 std::vector<std::byte> read_file(const std::string& path);
 

@@ -45,8 +45,10 @@ bool drive(LinkClient& client, TraceCounter& trace, const Options& o) {
   ok = check(telemetry && telemetry->header.status == link::Status::kOk,
              "telemetry: every channel, decimation 1") &&
        ok;
-  phase(trace, "load (begin, 200-byte chunks, commit)");
-  ok = check(load_controller(client, o.controller.string()), "load") && ok;
+  const std::vector<std::byte> blob = read_file(o.controller.string());
+  const auto committed = ok_payload<link::CommitInfo>(
+      upload(client, blob, "paper-50hz", [&](const char* step) { phase(trace, step); }));
+  ok = check(committed.has_value(), "load paper-50hz") && ok;
   phase(trace, "arm");
   const auto armed = client.request(link::CommandId::kArm, kNoPayload, kAnswerTimeout);
   ok = check(armed && armed->header.status == link::Status::kOk, "arm") && ok;
