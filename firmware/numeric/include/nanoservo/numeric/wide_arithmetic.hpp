@@ -62,6 +62,13 @@ inline constexpr bool kNative64BitShift = kHostConditionalSelect;
 #define NANOSERVO_HOST_WIDE_WORDS 0
 #endif
 inline constexpr bool kHostWideWords = NANOSERVO_HOST_WIDE_WORDS == 1;
+// ARMv7-M and ARMv7E-M run the Q31 kernels of section_q31_armv7m.hpp (inline assembly).
+#if !NANOSERVO_HOST_WIDE_WORDS && (defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
+#define NANOSERVO_ARMV7M_KERNELS 1
+#else
+#define NANOSERVO_ARMV7M_KERNELS 0
+#endif
+inline constexpr bool kArmv7mKernels = NANOSERVO_ARMV7M_KERNELS == 1;
 static_assert(!kHostWideWords || kNative64BitShift);
 
 #if defined(__SIZEOF_INT128__)
@@ -165,6 +172,83 @@ constexpr std::int32_t saturate_to_q31(std::int64_t v, std::uint32_t& saturation
   const std::int64_t c = clamp64(v, INT32_MIN, INT32_MAX);
   saturations += differs(c, v);
   return static_cast<std::int32_t>(c);
+}
+
+// ---- Saturating int32 sums with a count --------------------------------------------------------
+// saturate_to_q31(a + b), saturate_to_q31(a - b) and saturate_to_q31(shift_left(a - b, k)) for
+// int32 a, b and k in [0, 30], the same values and counts. On ARMv7-M the overflow flag of the
+// 32-bit add or subtract decides (the result saturates towards the sign of a), and the shifted
+// difference is tested in two words, in IT blocks: a constant instruction count. Elsewhere the
+// 64-bit form. The equivalence is checked on the target (target.section_kernels).
+[[gnu::always_inline]] inline std::int32_t add_saturating_q31(std::int32_t a, std::int32_t b,
+                                                              std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  std::int32_t r;
+  __asm__(
+      "adds %[r], %[a], %[b]\n\t"
+      "ittt vs\n\t"
+      "mvnvs %[r], %[a], asr #31\n\t"
+      "eorvs %[r], %[r], #0x80000000\n\t"
+      "addvs %[n], %[n], #1"
+      : [r] "=&r"(r), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b)
+      : "cc");
+  return r;
+#else
+  return saturate_to_q31(std::int64_t{a} + b, count);
+#endif
+}
+
+[[gnu::always_inline]] inline std::int32_t subtract_saturating_q31(std::int32_t a, std::int32_t b,
+                                                                   std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  std::int32_t r;
+  __asm__(
+      "subs %[r], %[a], %[b]\n\t"
+      "ittt vs\n\t"
+      "mvnvs %[r], %[a], asr #31\n\t"
+      "eorvs %[r], %[r], #0x80000000\n\t"
+      "addvs %[n], %[n], #1"
+      : [r] "=&r"(r), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b)
+      : "cc");
+  return r;
+#else
+  return saturate_to_q31(std::int64_t{a} - b, count);
+#endif
+}
+
+[[gnu::always_inline]] inline std::int32_t shifted_difference_saturating_q31(std::int32_t a,
+                                                                             std::int32_t b,
+                                                                             unsigned k,
+                                                                             std::uint32_t& count) {
+#if NANOSERVO_ARMV7M_KERNELS
+  // d = a - b in 32 bits: it saturates if the subtraction overflows (V; then d != 0, so Z is
+  // clear) or if d << k does not shift back to d; the bound is chosen by the sign of the true
+  // difference (LT after the subtraction).
+  std::int32_t d;
+  std::int32_t e;
+  std::int32_t bound;
+  std::int32_t back;
+  __asm__(
+      "subs %[d], %[a], %[b]\n\t"
+      "mvn %[bound], #0x80000000\n\t"
+      "it lt\n\t"
+      "movlt %[bound], #0x80000000\n\t"
+      "lsl %[e], %[d], %[k]\n\t"
+      "asr %[back], %[e], %[k]\n\t"
+      "it vc\n\t"
+      "cmpvc %[back], %[d]\n\t"
+      "itt ne\n\t"
+      "movne %[e], %[bound]\n\t"
+      "addne %[n], %[n], #1"
+      : [d] "=&r"(d), [e] "=&r"(e), [bound] "=&r"(bound), [back] "=&r"(back), [n] "+r"(count)
+      : [a] "r"(a), [b] "r"(b), [k] "r"(k)
+      : "cc");
+  return e;
+#else
+  return saturate_to_q31(shift_left(std::int64_t{a} - b, k), count);
+#endif
 }
 
 }  // namespace nanoservo::numeric
