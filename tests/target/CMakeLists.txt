@@ -134,5 +134,12 @@ if(TARGET nanoservo_virtual_board)
       set_tests_properties(target.qemu_board.${mcu}.${name} PROPERTIES TIMEOUT 600 PROCESSORS 2
                            FIXTURES_REQUIRED qemu_board_controller)
     endforeach()
+    # The same flow through `nanoservo board` (info, load, run, status): board_cli_run.sh.
+    add_test(NAME target.qemu_board.${mcu}.board_run
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu_board/board_cli_run.sh
+                     $<TARGET_FILE:nanoservo> $<TARGET_FILE:target_qemu_board> ${NANOSERVO_QEMU}
+                     ${machine} ${NANOSERVO_QEMU_BOARD_IMAGE_${id}} ${PROJECT_SOURCE_DIR}
+                     ${qemu_board_work}/${mcu}-board-run)
+    set_tests_properties(target.qemu_board.${mcu}.board_run PROPERTIES TIMEOUT 120 PROCESSORS 2)
   endforeach()
 endif()

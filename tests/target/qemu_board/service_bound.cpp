@@ -13,13 +13,15 @@
 namespace nanoservo::qemu_board {
 namespace {
 
-// The worst call measured when this test was written was the load-commit: 27 164 instructions
-// (mps2-an386) and 28 070 (mps2-an385), its CRC-32 over the 1 346-byte blob and the
-// field-by-field validation. The bound keeps 25 % above the larger: a change that makes the
-// main loop's longest call a quarter longer fails here and has to be looked at. At one
-// instruction per cycle on the 170 MHz G474 that is 0.21 ms of main-loop time, 4 control
-// periods, far below the host's 100 ms keep-alive period.
-constexpr std::uint64_t kBoundInstructions = 35'000;
+// The worst call is the load-commit: 57 092 instructions on mps2-an386 and 66 732 on
+// mps2-an385 for the 877-byte paper-50hz blob (its CRC-32, the blob's own CRC and field-by-field
+// validation, the controller's configure, the record for the store), the others at most 14 685
+// (a 200-byte chunk) and 12 894 (a status response and four telemetry frames of every channel).
+// A commit's work grows at most linearly with the blob, so the largest blob the link accepts
+// (1 958 bytes) costs at most 66 732 x 1958 / 877 = 148 986: the bound is 150 000. At one
+// instruction per cycle on the 170 MHz G474 that is 0.9 ms of main-loop time (the ISR preempts
+// it), well inside the host's 100 ms keep-alive period and the 500 ms watchdog.
+constexpr std::uint64_t kBoundInstructions = 150'000;
 
 constexpr auto kNoPayload = std::span<const std::byte>{};
 
