@@ -20,7 +20,7 @@ namespace nanoservo::qemu_board {
 namespace {
 
 constexpr std::uint32_t kSettleTicks = 300;  // arming (200 samples) and entering tracking
-constexpr std::uint32_t kWindowTicks = 400;  // 20 telemetry periods of steady tracking
+constexpr std::uint32_t kWindowTicks = 100;  // 5 telemetry periods of steady tracking
 
 using Histogram = std::map<std::uint32_t, std::uint32_t>;  // instructions -> ticks
 

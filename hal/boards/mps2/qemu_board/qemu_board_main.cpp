@@ -148,7 +148,7 @@ int read_stage(const mps2::CommandLine& line) {
 }
 
 #if NANOSERVO_QEMU_BOARD_WITHOUT_LINK
-constexpr std::uint32_t kWithoutLinkTicks = 800;
+constexpr std::uint32_t kWithoutLinkTicks = 500;
 
 int run_without_link() {
   if (closed_loop::start_loop(stage_input, *servo).step != closed_loop::StartStep::kStarted) {
