@@ -142,9 +142,12 @@ board::CaptureResult capture_run(board::BoardSession& s, const Prepared& p, std:
   const closed_loop::LoopRun& run = p.plan.loop.input.run;
   const std::int64_t last = origin + run.total_samples - 1;
   board::CaptureSettings settings;
-  // Wall-clock bound: the run's simulated duration at real time, and 5 s for the line.
+  // Wall-clock bound: the capture normally ends at the run's last sample (telemetry flows in
+  // every state, so a fault ends it too); the bound is only for a board that goes silent. Ten
+  // times the run's duration, and 5 s for the line: the QEMU board image runs at a fraction of
+  // real time (hal/boards/README.md, "Virtual time").
   settings.duration = std::chrono::milliseconds(
-      std::llround((static_cast<double>(run.total_samples) / fs + 5.0) * 1e3));
+      std::llround((10.0 * static_cast<double>(run.total_samples) / fs + 5.0) * 1e3));
   settings.until_sample = last;
   settings.q31_scaling_known = p.plan.request.numeric != "q31" || !p.controller_origin.empty();
   settings.progress_interval = std::chrono::milliseconds(1000);
