@@ -8,26 +8,10 @@ set -u
 nanoservo=$1 flood=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-vb_pid=''
-cleanup() {
-  if [[ -n "$vb_pid" ]] && kill -0 "$vb_pid" 2>/dev/null; then
-    kill -TERM "$vb_pid" 2>/dev/null
-    sleep 1
-    kill -KILL "$vb_pid" 2>/dev/null
-  fi
-}
-trap cleanup EXIT
-"$nanoservo" virtual-board --speed 6 --link-file "$work/link" >/dev/null 2>"$work/vb.err" &
-vb_pid=$!
-for _ in $(seq 100); do
-  [[ -s "$work/link" ]] && break
-  sleep 0.1
-done
-[[ -s "$work/link" ]] || { echo "FAIL: no --link-file" >&2; exit 1; }
-"$flood" "$(cat "$work/link")" 60
+source "$(dirname "${BASH_SOURCE[0]}")/virtual_board_session.sh"
+start_virtual_board "$nanoservo" "$work" --speed 6
+"$flood" "$vb_link" 60
 status=$?
-kill -TERM "$vb_pid"
-wait "$vb_pid"
-vb_pid=''
+stop_virtual_board
 cat "$work/vb.err"
 exit $status

@@ -8,28 +8,14 @@ set -u
 nanoservo=$1 source=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-vb_pid=''
-cleanup() {
-  if [[ -n "$vb_pid" ]] && kill -0 "$vb_pid" 2>/dev/null; then
-    kill -TERM "$vb_pid" 2>/dev/null
-    sleep 1
-    kill -KILL "$vb_pid" 2>/dev/null
-  fi
-}
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/virtual_board_session.sh"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 "$nanoservo" design "$source/tools/designs/paper-50hz.toml" --out "$work/design" --no-plots \
   --quiet >/dev/null || fail "design"
-"$nanoservo" virtual-board --link-file "$work/link" >/dev/null 2>"$work/vb.err" &
-vb_pid=$!
-for _ in $(seq 100); do
-  [[ -s "$work/link" ]] && break
-  sleep 0.1
-done
-[[ -s "$work/link" ]] || fail "no --link-file"
-board() { "$nanoservo" board --port "$(cat "$work/link")" "$@"; }
+start_virtual_board "$nanoservo" "$work"
+board() { "$nanoservo" board --port "$vb_link" "$@"; }
 board load "$work/design" >/dev/null 2>&1 || fail "load"
-"$nanoservo" board --port "$(cat "$work/link")" run --scenario table1-50hz --out "$work/run" \
+"$nanoservo" board --port "$vb_link" run --scenario table1-50hz --out "$work/run" \
   --no-plots >"$work/run.out" 2>"$work/run.err" &
 run_pid=$!
 sleep 1

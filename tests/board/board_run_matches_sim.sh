@@ -34,15 +34,7 @@ set -u
 nanoservo=$1 source=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-vb_pid=''
-cleanup() {
-  if [[ -n "$vb_pid" ]] && kill -0 "$vb_pid" 2>/dev/null; then
-    kill -TERM "$vb_pid" 2>/dev/null
-    sleep 1
-    kill -KILL "$vb_pid" 2>/dev/null
-  fi
-}
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/virtual_board_session.sh"
 fail() {
   echo "FAIL: $*" >&2
   [[ -e "$work/vb.err" ]] && { echo "--- virtual-board stderr:" >&2; cat "$work/vb.err" >&2; }
@@ -59,22 +51,14 @@ grep -q '^seed = 2$' "$work/seed2.toml" || fail "no 'seed = 1' in table1-50hz.to
 "$nanoservo" sim --scenario "$work/seed2.toml" --controller "$work/design" --out "$work/sim2" \
   --no-plots >/dev/null || fail "sim seed 2"
 
-"$nanoservo" virtual-board --speed 4 --link-file "$work/link" >"$work/vb.out" 2>"$work/vb.err" &
-vb_pid=$!
-for _ in $(seq 100); do
-  [[ -s "$work/link" ]] && break
-  sleep 0.1
-done
-[[ -s "$work/link" ]] || fail "no --link-file within 10 s"
-port=$(cat "$work/link")
+start_virtual_board "$nanoservo" "$work" --speed 4
+port=$vb_link
 "$nanoservo" board --port "$port" load "$work/design" >"$work/load.out" 2>"$work/load.err" ||
   fail "load: $(cat "$work/load.err")"
 grep -q "^loaded" "$work/load.out" || fail "load: $(cat "$work/load.out")"
 "$nanoservo" board --port "$port" run --scenario table1-50hz --out "$work/board" --no-plots \
   >"$work/run.out" 2>"$work/run.err" || fail "run: $(cat "$work/run.err")"
-kill -TERM "$vb_pid"
-wait "$vb_pid"
-vb_pid=''
+stop_virtual_board
 
 m="$work/board/metrics.json"
 D=$(value "$m" decimation)

@@ -3,9 +3,8 @@
 # against the QEMU board image, with the command handler on the target's instruction set:
 # `target_qemu_board serve` (UART0 on a pty), `board info` (the core's numeric format), `board
 # load` of the paper-50hz design, `board run` of table1-50hz shortened to 0.6 s (window 0.35 s +
-# 0.25 s, 12.5 periods: `board run` bounds its wall time by the run's duration at real time plus
-# 5 s, and the image runs at 0.2 to 0.6 times real time, by the machine's load), then `board
-# status`: idle, no overrun, no fault.
+# 0.25 s, 12.5 periods, to keep the test short: the image runs at 0.2 to 0.6 times real time, by
+# the machine's load), then `board status`: idle, no overrun, no fault.
 # Checks: the run wrote metrics.json with no record missing in the window, and its e_m and L2[e]
 # of e = r - y_measured are within the project's acceptance bounds of the scenario ([targets]:
 # 450 nm, 160 nm; the window starts 0.1 s after the ramp, 5 time constants of the slowest
