@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <span>
 
+#include "mcu_check_board.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/link/board_runtime.hpp"
 #include "nanoservo/link/controller_store.hpp"
@@ -12,47 +13,13 @@
 
 namespace {
 
-struct CheckDac {
-  static constexpr unsigned kBits = 20;
-  void write(std::uint32_t) {}
-  void latch() {}
-};
-struct CheckEncoder {
-  nanoservo::app::EncoderSample read() { return {}; }
-};
-struct CheckTick {
-  std::uint32_t overrun_count() const { return 0; }
-  void begin_step() {}
-  void end_step() {}
-};
-struct CheckCycles {
-  std::uint32_t now() { return 0; }
-};
-struct CheckPin {
-  void set(bool) {}
-  void toggle() {}
-};
 struct CheckPort {
   std::size_t read(std::span<std::byte> into) { return into.empty() ? 0 : 1; }
   std::size_t write(std::span<const std::byte> bytes) { return bytes.size() / 2; }
 };
 static_assert(nanoservo::app::LinkPort<CheckPort>);
-struct CheckBoard {
-  CheckDac dac_;
-  CheckEncoder encoder_;
-  CheckTick tick_;
-  CheckCycles cycles_;
-  CheckPort port_;
-  CheckPin pin_;
-  CheckPin led_;
-  CheckDac& dac() { return dac_; }
-  CheckEncoder& encoder() { return encoder_; }
-  CheckTick& tick() { return tick_; }
-  CheckCycles& cycles() { return cycles_; }
-  CheckPort& telemetry() { return port_; }
-  CheckPin& timing_pin() { return pin_; }
-  CheckPin& fault_led() { return led_; }
-};
+using CheckBoard = nanoservo::mcu_check::CheckBoard<CheckPort>;
+static_assert(nanoservo::app::ServoBoard<CheckBoard>);
 
 using AppF32 = nanoservo::app::ServoApp<CheckBoard, nanoservo::F32>;
 using AppQ31 = nanoservo::app::ServoApp<CheckBoard, nanoservo::Q31>;
@@ -63,8 +30,8 @@ CheckBoard g_board;
 AppF32 g_app_f32(g_board);
 AppQ31 g_app_q31(g_board);
 NullStore g_store;
-BoardRuntime<AppF32, CheckPort, NullStore> g_link_f32(g_app_f32, g_board.port_, g_store);
-BoardRuntime<AppQ31, CheckPort, NullStore> g_link_q31(g_app_q31, g_board.port_, g_store,
+BoardRuntime<AppF32, CheckPort, NullStore> g_link_f32(g_app_f32, g_board.sink_, g_store);
+BoardRuntime<AppQ31, CheckPort, NullStore> g_link_q31(g_app_q31, g_board.sink_, g_store,
                                                       "nanoservo cortex-m3");
 nanoservo::link::StreamSplitter g_splitter;
 

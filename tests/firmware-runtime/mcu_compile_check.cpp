@@ -66,48 +66,12 @@ std::uint32_t mcu_check_supervisor(const nanoservo::supervisor::SensorObservatio
   return g_supervisor.dac_code(plan.run_controller ? 100U : 0U);
 }
 
+#include "mcu_check_board.hpp"
 #include "nanoservo/app/servo_app.hpp"
 
 namespace {
 
-// A minimal board with every HAL concept, standing in for the real backends.
-struct CheckDac {
-  static constexpr unsigned kBits = 20;
-  std::uint32_t code = 0;
-  void write(std::uint32_t c) { code = c; }
-  void latch() {}
-};
-struct CheckEncoder {
-  nanoservo::app::EncoderSample read() { return {}; }
-};
-struct CheckTick {
-  std::uint32_t overrun_count() const { return 0; }
-  void begin_step() {}
-  void end_step() {}
-};
-struct CheckCycles {
-  std::uint32_t now() { return 0; }
-};
-struct CheckPin {
-  void set(bool) {}
-  void toggle() {}
-};
-struct CheckBoard {
-  CheckDac dac_;
-  CheckEncoder encoder_;
-  CheckTick tick_;
-  CheckCycles cycles_;
-  NullSink sink_;
-  CheckPin pin_;
-  CheckPin led_;
-  CheckDac& dac() { return dac_; }
-  CheckEncoder& encoder() { return encoder_; }
-  CheckTick& tick() { return tick_; }
-  CheckCycles& cycles() { return cycles_; }
-  NullSink& telemetry() { return sink_; }
-  CheckPin& timing_pin() { return pin_; }
-  CheckPin& fault_led() { return led_; }
-};
+using CheckBoard = nanoservo::mcu_check::CheckBoard<NullSink>;
 static_assert(nanoservo::app::ServoBoard<CheckBoard>);
 
 CheckBoard g_board;
