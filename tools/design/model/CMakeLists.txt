@@ -5,6 +5,7 @@ add_library(nanoservo_design STATIC
   src/continuous_design.cpp
   src/design_spec.cpp
   src/discrete_design.cpp
+  src/harmonic_modes.cpp
   src/loop_analysis.cpp
   src/stabilizer.cpp
   src/pipeline.cpp

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "nanoservo/design/model/harmonic_modes.hpp"
+
 namespace nanoservo::design::model {
 
 using lti::Complex;
@@ -15,7 +17,8 @@ ContinuousDesign make_continuous_design(const DesignSpec& spec) {
   d.omega0_rad_s = 2.0 * M_PI * spec.reference.frequency_hz;
   d.plant_a = Polynomial::from_descending({1.0, spec.plant.a2, spec.plant.a1, spec.plant.a0});
   d.plant_b = Polynomial::constant(spec.plant.b0);
-  d.lambda = Polynomial::from_descending({1.0, 0.0, d.omega0_rad_s * d.omega0_rad_s});
+  d.harmonics = spec.reference.harmonics;
+  d.lambda = lambda_polynomial(harmonic_omegas(spec.reference));
   d.plant = TransferFunction(d.plant_b, d.plant_a);
   d.f1 = TransferFunction(-1.0 * d.plant_b, d.plant_a);
   d.f2_polynomial = (d.lambda - d.plant_a) / spec.plant.b0;

@@ -5,6 +5,7 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -80,6 +81,16 @@ void check_plant(TableReader& reader, const PlantSpec& p) {
   }
 }
 
+// The smallest |p| over the plant's poles: the resonance pair's natural frequency for the stage
+// (421 Hz for the identified (33)), in Hz.
+double plant_natural_frequency_hz(const PlantSpec& p) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const lti::Complex& r : roots_of({1.0, p.a2, p.a1, p.a0})) {
+    lowest = std::min(lowest, std::abs(r));
+  }
+  return lowest / (2.0 * M_PI);
+}
+
 bool valid_symbol_name(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   if (!std::isalpha(static_cast<unsigned char>(name[0]))) return false;
@@ -123,12 +134,57 @@ void read_sampling_table(TableReader& top, DesignSpec& spec) {
   }
 }
 
+// [reference] harmonics: distinct positive integers that include 1, the reference itself
+// (tools/design/README.md, "Multi-mode internal model"). Returned ascending.
+std::vector<int> read_harmonics(TableReader& t, const std::vector<double>& values) {
+  std::vector<int> out;
+  for (const double v : values) {
+    if (!(v >= 1.0) || v != std::floor(v) || v > 1000.0) {
+      t.fail("harmonics", "every entry must be an integer from 1 to 1000, got " + format_number(v));
+    }
+    const int k = static_cast<int>(v);
+    if (std::find(out.begin(), out.end(), k) != out.end()) {
+      t.fail("harmonics", "harmonic " + std::to_string(k) + " is listed twice");
+    }
+    out.push_back(k);
+  }
+  if (std::find(out.begin(), out.end(), 1) == out.end()) {
+    t.fail("harmonics", "must include 1: the internal model holds the reference frequency");
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every harmonic below Nyquist, and below half the plant's lowest natural frequency: the loop's
+// crossover cannot usefully go past the stage's resonance, and an internal-model pair costs its
+// phase up to about twice its own frequency (tools/design/README.md, "Multi-mode internal
+// model"). [plant] and [sampling] are read first.
+void check_harmonic_frequencies(TableReader& t, const DesignSpec& spec) {
+  const double fs = spec.sampling.rate_hz;
+  const double limit_hz = 0.5 * plant_natural_frequency_hz(spec.plant);
+  for (const int k : spec.reference.harmonics) {
+    const double fk = k * spec.reference.frequency_hz;
+    if (fk >= 0.5 * fs) {
+      t.fail("harmonics", "harmonic " + std::to_string(k) + " (" + format_number(fk) +
+                              " Hz) is at or above the Nyquist frequency " +
+                              format_number(0.5 * fs) + " Hz");
+    }
+    if (k > 1 && fk >= limit_hz) {
+      t.fail("harmonics", "harmonic " + std::to_string(k) + " (" + format_number(fk) +
+                              " Hz) is beyond the bandwidth the plant allows: it must lie below "
+                              "half the plant's lowest natural frequency, " +
+                              format_number(limit_hz) + " Hz");
+    }
+  }
+}
+
 // [reference]: the tracked sinusoid, within 1 Hz to 0.2·fs ([sampling] is read first).
 void read_reference_table(TableReader& top, DesignSpec& spec) {
   TableReader t = top.table("reference");
   spec.reference.frequency_hz = t.positive("frequency_hz");
   spec.reference.amplitude_m = t.positive("amplitude_m");
   spec.reference.offset_m = t.number_value("offset_m");
+  if (t.has("harmonics")) spec.reference.harmonics = read_harmonics(t, t.numbers("harmonics"));
   t.reject_unknown_keys();
   const double f = spec.reference.frequency_hz;
   const double fs = spec.sampling.rate_hz;
@@ -141,6 +197,7 @@ void read_reference_table(TableReader& top, DesignSpec& spec) {
                                " Hz is outside the supported range 1 Hz to 0.2·fs = " +
                                format_number(0.2 * fs) + " Hz");
   }
+  check_harmonic_frequencies(t, spec);
 }
 
 // [actuator]: the saturation bounds σ1 < σ2 and the DAC resolution.

@@ -8,6 +8,7 @@
 #include "nanoservo/design/lti/balancing.hpp"
 #include "nanoservo/design/lti/conversions.hpp"
 #include "nanoservo/design/lti/state_space_ops.hpp"
+#include "nanoservo/design/model/harmonic_modes.hpp"
 
 namespace nanoservo::design::model {
 
@@ -258,6 +259,11 @@ TransferFunction to_transfer_function(const Zpk& h) {
 
 Zpk discretize_stabilizer(const Zpk& k, const ContinuousDesign& design,
                           const DiscreteDesign& discrete) {
+  // Tustin(Λ) cancels Λ_d below only for the single pair prewarped at ω0; the paper-shape
+  // stand-in, the only user, exists for the single internal model.
+  if (design.harmonics.size() != 1) {
+    throw std::invalid_argument("Tustin(K·A/Λ) is built for the single internal model only");
+  }
   const double t = discrete.sample_time;
   const double w0 = design.omega0_rad_s;
   const double c = w0 / std::tan(w0 * t / 2.0);
@@ -295,17 +301,24 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   d.plant = zoh_zpk(design.plant, t);
   d.plant_measured = d.computation_delay ? multiply(delay(t), d.plant) : d.plant;
 
-  // Λ_d zeros exactly at e^{±jω0T}.
-  const Complex im = std::polar(1.0, design.omega0_rad_s * t);
-  d.lambda.zeros = {im, std::conj(im)};
+  // Λ_d zeros exactly at e^{±jkω0T}, one pair per harmonic held.
+  const std::vector<double> omegas = harmonic_omegas(spec.reference);
+  ComplexVector unit_circle;
+  for (const double w : omegas) {
+    const Complex im = std::polar(1.0, w * t);
+    unit_circle.push_back(im);
+    unit_circle.push_back(std::conj(im));
+  }
+  d.lambda.zeros = unit_circle;
   d.lambda.gain = 1.0;
   d.lambda.sample_time = t;
 
   // IMU = A_d(z^-1)/Λ_d(z^-1) = Π(z − p_i) / (z (z² − 2cz + 1)) for the third-order plant:
   // the degree difference of A_d and Λ_d in z^-1 is a pole at the origin.
   d.internal_model.zeros = d.plant.poles;
-  d.internal_model.poles = {im, std::conj(im)};
-  const int degree_difference = static_cast<int>(d.plant.poles.size()) - 2;
+  d.internal_model.poles = unit_circle;
+  const int degree_difference =
+      static_cast<int>(d.plant.poles.size()) - static_cast<int>(unit_circle.size());
   for (int i = 0; i < degree_difference; ++i) d.internal_model.poles.emplace_back(0.0, 0.0);
   for (int i = 0; i < -degree_difference; ++i) d.internal_model.zeros.emplace_back(0.0, 0.0);
   d.internal_model.gain = 1.0;
@@ -314,9 +327,16 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   // G_A,d = G_m · IMU with A_d cancelled exactly.
   d.augmented = d.plant_measured;
   for (const Complex& p : d.plant.poles) remove_one(d.augmented.poles, p);
-  d.augmented.poles.push_back(im);
-  d.augmented.poles.push_back(std::conj(im));
+  d.augmented.poles.insert(d.augmented.poles.end(), unit_circle.begin(), unit_circle.end());
   for (int i = 0; i < degree_difference; ++i) d.augmented.poles.emplace_back(0.0, 0.0);
+  for (int i = 0; i < -degree_difference; ++i) {
+    const auto origin = std::find(d.augmented.poles.begin(), d.augmented.poles.end(), Complex(0.0));
+    if (origin != d.augmented.poles.end()) {
+      d.augmented.poles.erase(origin);
+    } else {
+      d.augmented.zeros.emplace_back(0.0, 0.0);
+    }
+  }
 
   // θ̃1_d = ZOH(37); θ1_d = θ̃1_d Λ_d/A_d = θ̃1_d / IMU.
   d.theta1_tilde = zoh_zpk(antiwindup.theta1_tilde, t);
@@ -346,8 +366,7 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   const TransferFunction a_over_one = to_transfer_function(
       Zpk{{}, d.plant.poles, 1.0, t});  // 1/A_d(z) in z^-1 storage: 1/(1 + a1 q + ...)
   const Polynomial a_d = a_over_one.denominator() / a_over_one.denominator().coefficient(0);
-  const Polynomial lambda_d =
-      Polynomial::from_ascending({1.0, -2.0 * std::cos(design.omega0_rad_s * t), 1.0});
+  const Polynomial lambda_d = lambda_d_polynomial(omegas, t);
   d.f = TransferFunction(a_d - lambda_d, a_d, t);
 
   // Lemma 2 (13) and G'_A = G_A on a grid that leaves out ω0 itself (both sides infinite).
@@ -357,7 +376,9 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   const double nyquist = M_PI / t;
   for (int i = 0; i <= 400; ++i) {
     const double w = 2.0 * M_PI * 0.1 * std::pow(0.98 * nyquist / (2.0 * M_PI * 0.1), i / 400.0);
-    if (std::abs(w - design.omega0_rad_s) < 1e-6 * design.omega0_rad_s) continue;
+    if (std::any_of(omegas.begin(), omegas.end(),
+                    [&](double wk) { return std::abs(w - wk) < 1e-6 * wk; }))
+      continue;
     const Complex one_minus_f = 1.0 / frequency_response(d.internal_model, w);
     const Complex lhs =
         frequency_response(d.theta2, w) / (one_minus_f + frequency_response(d.theta1, w));

@@ -145,6 +145,10 @@ LoopFigures analyze_loop(const Zpk& loop, double omega0) {
           f.gain_margin_db = gm;
           f.gain_margin_hz = w / (2.0 * M_PI);
         }
+        if (gm < 0.0 && gm > f.lower_gain_margin_db) {
+          f.lower_gain_margin_db = gm;
+          f.lower_gain_margin_hz = w / (2.0 * M_PI);
+        }
       }
     }
   }

@@ -30,6 +30,20 @@ std::string loop_problem(const LoopFigures& f) {
   return {};
 }
 
+// tools/design/README.md, "Multi-mode internal model": every harmonic held must lie below half
+// the loop's bandwidth, where the loop still has the gain and phase to keep its internal-model
+// pair; the design is refused otherwise (never silently thinned).
+std::string harmonic_problem(const DesignSpec& spec, const LoopFigures& f) {
+  for (const int k : spec.reference.harmonics) {
+    const double fk = k * spec.reference.frequency_hz;
+    if (k > 1 && !(fk < 0.5 * f.bandwidth_hz)) {
+      return "harmonic " + std::to_string(k) + " (" + fixed(fk) +
+             " Hz) is not below half the loop bandwidth (" + fixed(f.bandwidth_hz) + " Hz)";
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string symbol_name(const std::string& name) {
@@ -85,6 +99,7 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   in.sigma1_v = spec.actuator.sigma1_v;
   in.sigma2_v = spec.actuator.sigma2_v;
   in.internal_model_frequency_hz = spec.reference.frequency_hz;
+  in.internal_model_harmonics = spec.reference.harmonics;
   in.reference_frequency_hz = spec.reference.frequency_hz;
   in.reference_amplitude_m = spec.reference.amplitude_m;
   in.reference_offset_m = spec.reference.offset_m;
@@ -99,7 +114,8 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
     r.stabilizer = k;
     r.loop = analyze_loop(loop_transfer(k.discrete, r.discrete, r.discrete.plant),
                           r.continuous.omega0_rad_s);
-    const std::string problem = loop_problem(r.loop);
+    std::string problem = loop_problem(r.loop);
+    if (problem.empty()) problem = harmonic_problem(spec, r.loop);
     if (!problem.empty()) return problem;
     say("discrete loop (" + k.method + "): slowest mode " + fixed(r.loop.slowest_pole_real_rad_s) +
         " rad/s, |S|max " + fixed(r.loop.max_sensitivity) + ", bandwidth " +
@@ -158,8 +174,21 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   say(std::string("stabilizer: ") + (spec.stabilizer.method == StabilizerMethod::kHinf
                                          ? "H-infinity mixed sensitivity (10)"
                                          : "paper-shape (requested)"));
+  const bool several_modes = spec.reference.harmonics.size() > 1;
+  if (several_modes && spec.stabilizer.method == StabilizerMethod::kPaperShape) {
+    throw DesignRefused(where +
+                        "the paper-shape stand-in exists for the single internal model "
+                        "only ([reference] harmonics = [1])");
+  }
   StabilizerResult first = design_stabilizer(spec, r.continuous, r.discrete);
+  if (several_modes && first.fallback) {
+    throw DesignRefused(where + "harmonic internal model: " + first.fallback_reason);
+  }
   std::string problem = attempt(first);
+  if (several_modes && !problem.empty()) {
+    throw DesignRefused(where + "harmonic internal model: H-infinity K (gamma = " +
+                        fixed(first.gamma) + "): " + problem);
+  }
   if (!problem.empty() && !first.fallback) {
     r.rejected_hinf_reason = "H-infinity K (gamma = " + fixed(first.gamma) + "): " + problem;
     say("refusing the H-infinity K: " + problem);

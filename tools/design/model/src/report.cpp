@@ -25,6 +25,11 @@ json numbers(const std::vector<double>& values) {
   return out;
 }
 
+std::vector<double> scaled(std::vector<double> values, double factor) {
+  for (double& v : values) v *= factor;
+  return values;
+}
+
 json zpk_json(const Zpk& h) {
   return {{"gain", json_number(h.gain)},
           {"zeros", complex_list(h.zeros)},
@@ -44,6 +49,8 @@ json loop_json(const LoopFigures& f) {
           {"bandwidth_hz", json_number(f.bandwidth_hz)},
           {"gain_margin_db", json_number(f.gain_margin_db)},
           {"gain_margin_hz", json_number(f.gain_margin_hz)},
+          {"lower_gain_margin_db", json_number(f.lower_gain_margin_db)},
+          {"lower_gain_margin_hz", json_number(f.lower_gain_margin_hz)},
           {"phase_margin_deg", json_number(f.phase_margin_deg)},
           {"phase_margin_hz", json_number(f.phase_margin_hz)},
           {"max_pole_radius", json_number(f.max_pole_radius)},
@@ -72,7 +79,9 @@ json design_json(const DesignResult& r) {
                      {"continuous_order", r.stabilizer.continuous_order},
                      {"w2", r.stabilizer.w2_used},
                      {"continuous", zpk_json(r.stabilizer.continuous)},
-                     {"discrete", zpk_json(r.stabilizer.discrete)}};
+                     {"discrete", zpk_json(r.stabilizer.discrete)},
+                     {"resonant_harmonics", r.stabilizer.resonant_harmonics},
+                     {"resonant_decay_rad_s", numbers(r.stabilizer.resonant_decay_rad_s)}};
   j["hinf"] = {{"gamma", json_number(r.stabilizer.gamma)},
                {"gamma_opt", json_number(r.stabilizer.gamma_opt)},
                {"gamma_opt_lower", json_number(r.stabilizer.gamma_opt_lower)},
@@ -152,6 +161,12 @@ json design_json(const DesignResult& r) {
       {"error_mhz",
        {{"f32", json_number(1e3 * vf.internal_model_error_hz)},
         {"q31", json_number(1e3 * vq.internal_model_error_hz)}}},
+      {"harmonics", r.continuous.harmonics},
+      {"harmonic_realized_hz",
+       {{"f32", numbers(vf.harmonic_hz)}, {"q31", numbers(vq.harmonic_hz)}}},
+      {"harmonic_error_mhz",
+       {{"f32", numbers(scaled(vf.harmonic_error_hz, 1e3))},
+        {"q31", numbers(scaled(vq.harmonic_error_hz, 1e3))}}},
       {"f2_numerator_s", numbers(r.continuous.f2_polynomial.descending())},
       {"lemma1_residual", json_number(r.lemma1_residual)}};
   j["lemma2"] = {{"max_rel_residual", json_number(r.discrete.lemma2_max_rel_residual)},

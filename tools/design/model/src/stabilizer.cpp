@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "nanoservo/design/hinf/stage_designs.hpp"
+#include "nanoservo/design/model/harmonic_modes.hpp"
 
 namespace nanoservo::design::model {
 
@@ -88,6 +89,24 @@ Zpk discrete_zpk(const Zpk& continuous, const hinf::DiscreteStabilizer& discrete
 
 }  // namespace
 
+// tools/design/README.md, "Multi-mode internal model": the H∞ K of the single model (the same
+// file with harmonics = [1]) times the resonant factors Π_k N_k(z)/z², so that in front of the
+// multi-mode IMU A_d/Λ_d the controller is C_single·Π_k R_k.
+StabilizerResult multi_mode_stabilizer(const DesignSpec& spec, const DiscreteDesign& discrete) {
+  DesignSpec single = spec;
+  single.reference.harmonics = {1};
+  StabilizerResult r = design_stabilizer(single, make_continuous_design(single), discrete);
+  if (r.fallback) return r;  // refused by the pipeline with the synthesis's reason
+  const ResonantFactors f =
+      resonant_factors(spec.reference, discrete.sample_time, kResonantMaxTimeConstantS);
+  r.resonant_harmonics = f.harmonics;
+  r.resonant_decay_rad_s = f.decay_rad_s;
+  r.discrete = multiply(r.discrete, f.factors);
+  if (r.paper_mode_discrete) r.paper_mode_discrete = multiply(*r.paper_mode_discrete, f.factors);
+  r.method = "hinf-mixed-sensitivity+resonant-modes";
+  return r;
+}
+
 hinf::StageUncertaintySet uncertainty_set(const RobustnessSpec& set) {
   hinf::StageUncertaintySet u;
   u.load_max_kg = set.load_max_kg;
@@ -106,6 +125,7 @@ PrintedStabilizer printed_stabilizer() {
 
 StabilizerResult design_stabilizer(const DesignSpec& spec, const ContinuousDesign& design,
                                    const DiscreteDesign& discrete) {
+  if (spec.reference.harmonics.size() > 1) return multi_mode_stabilizer(spec, discrete);
   if (spec.stabilizer.method == StabilizerMethod::kPaperShape) {
     return paper_shape(spec, design, discrete,
                        "requested by [stabilizer] method = \"paper-shape\"");

@@ -172,6 +172,13 @@ std::string generate_header(const ControllerRealization& r, const std::string& s
       << g(v->max_section_pole_radius, "%.9f") << ", Lemma 2 residual "
       << g(v->lemma2_max_rel_residual, "%.3e") << ", u noise "
       << g(v->noise_u_rms_v_per_lsb, "%.3e") << " V rms\n";
+    // Only a multi-mode design lists its harmonics: the single model's header stays as it was.
+    for (std::size_t i = 0; in.internal_model_harmonics.size() > 1 && i < v->harmonic_hz.size();
+         ++i) {
+      o << "// " << name << ": internal model harmonic " << in.internal_model_harmonics[i] << " "
+        << g(v->harmonic_hz[i], "%.9f") << " Hz (error " << g(v->harmonic_error_hz[i] * 1e3, "%.3e")
+        << " mHz)\n";
+    }
   }
   o << "// Accepted: " << (r.accepted ? "yes" : "NO") << "\n";
   for (const std::string& why : r.refusals) o << "//   refused: " << why << "\n";
@@ -293,6 +300,13 @@ nlohmann::json quantized_json(const ControllerRealization& r) {
     j["max_pole_radius"] = json_number(v->max_section_pole_radius);
     j["internal_model_hz"] = json_number(v->internal_model_hz);
     j["internal_model_error_mhz"] = json_number(v->internal_model_error_hz * 1e3);
+    nlohmann::json harmonics = nlohmann::json::array();
+    for (std::size_t i = 0; i < v->harmonic_hz.size(); ++i) {
+      harmonics.push_back({{"harmonic", r.input.internal_model_harmonics[i]},
+                           {"realized_hz", json_number(v->harmonic_hz[i])},
+                           {"error_mhz", json_number(v->harmonic_error_hz[i] * 1e3)}});
+    }
+    j["internal_model_harmonics"] = harmonics;
     j["lemma2_max_rel_residual"] = json_number(v->lemma2_max_rel_residual);
     j["lemma2_max_rel_residual_including_f0_band"] = json_number(v->lemma2_max_rel_residual_full);
     j["noise_u_rms_v"] = json_number(v->noise_u_rms_v_per_lsb);

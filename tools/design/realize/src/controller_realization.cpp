@@ -44,6 +44,16 @@ double frequency_hz_of(double omega, double fs) {
   return omega * fs / (2.0 * std::numbers::pi);
 }
 
+// Inside the band |f − k·f0| < fraction·k·f0 around a harmonic the internal model holds, where
+// the block responses are infinite or zero and relative errors mean nothing.
+bool near_internal_model(const RealizationInput& in, double hz, double fraction) {
+  for (const int k : in.internal_model_harmonics) {
+    const double fk = k * in.internal_model_frequency_hz;
+    if (std::abs(hz - fk) < fraction * fk) return true;
+  }
+  return false;
+}
+
 std::vector<double> analysis_grid(double fs) {
   std::vector<double> w;
   const double lo = 2.0 * std::numbers::pi * 0.01 / fs;
@@ -95,7 +105,6 @@ struct Lemma2 {
 template <class Response>
 Lemma2 lemma2_residual(const RealizationInput& in, const RealizationOptions& o, Response&& h) {
   Lemma2 r;
-  const double f0 = in.internal_model_frequency_hz;
   for (double w : analysis_grid(in.sample_rate_hz)) {
     const Complex zinv = std::polar(1.0, -w);
     const Complex m = h(1, w);
@@ -105,7 +114,7 @@ Lemma2 lemma2_residual(const RealizationInput& in, const RealizationOptions& o, 
     const double rel = std::abs(theta2 - rhs) / std::abs(rhs);
     if (!std::isfinite(rel)) continue;
     r.full = std::max(r.full, rel);
-    if (std::abs(frequency_hz_of(w, in.sample_rate_hz) - f0) >= o.lemma2_band_fraction * f0) {
+    if (!near_internal_model(in, frequency_hz_of(w, in.sample_rate_hz), o.lemma2_band_fraction)) {
       r.excluding_band = std::max(r.excluding_band, rel);
     }
   }
@@ -190,6 +199,57 @@ CascadeCoefficients<Section> cascade_of(const BlockReport& b, Format f) {
   return c;
 }
 
+// A realized δ2 internal-model pair belongs to the harmonic nearest its frequency; the
+// fundamental's also fills the single-model fields.
+void record_internal_model_section(FormatVerification& v, const RealizationInput& in,
+                                   double realized_hz) {
+  const std::vector<int>& ks = in.internal_model_harmonics;
+  if (v.harmonic_hz.empty()) {
+    v.harmonic_hz.assign(ks.size(), std::numeric_limits<double>::quiet_NaN());
+    v.harmonic_error_hz.assign(ks.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+  std::size_t nearest = 0;
+  for (std::size_t i = 0; i < ks.size(); ++i) {
+    if (std::abs(realized_hz - ks[i] * in.internal_model_frequency_hz) <
+        std::abs(realized_hz - ks[nearest] * in.internal_model_frequency_hz))
+      nearest = i;
+  }
+  v.harmonic_hz[nearest] = realized_hz;
+  v.harmonic_error_hz[nearest] = realized_hz - ks[nearest] * in.internal_model_frequency_hz;
+  if (ks[nearest] == 1) {
+    v.internal_model_hz = realized_hz;
+    v.internal_model_error_hz = v.harmonic_error_hz[nearest];
+  }
+}
+
+// Every harmonic must be realized, each within the format's target (tools/design/README.md,
+// "Acceptance bounds"); a missing one is a failure (NaN never passes the comparison).
+void check_internal_model_frequencies(FormatVerification& v, const RealizationInput& in,
+                                      double im_target, const char* name) {
+  const std::vector<int>& ks = in.internal_model_harmonics;
+  if (v.harmonic_hz.empty()) {
+    v.harmonic_hz.assign(ks.size(), std::numeric_limits<double>::quiet_NaN());
+    v.harmonic_error_hz.assign(ks.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+  if (ks.size() == 1) {
+    if (!(std::abs(v.internal_model_error_hz) <= im_target)) {
+      v.failures.push_back(std::string(name) + ": realized internal-model frequency error " +
+                           fmt(v.internal_model_error_hz * 1e3) + " mHz exceeds " +
+                           fmt(im_target * 1e3) + " mHz");
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < ks.size(); ++i) {
+    if (!(std::abs(v.harmonic_error_hz[i]) <= im_target)) {
+      v.failures.push_back(std::string(name) +
+                           ": realized internal-model frequency error of "
+                           "harmonic " +
+                           std::to_string(ks[i]) + " " + fmt(v.harmonic_error_hz[i] * 1e3) +
+                           " mHz exceeds " + fmt(im_target * 1e3) + " mHz");
+    }
+  }
+}
+
 void verify_format(ControllerRealization& out, const RealizationOptions& o, Format f,
                    const std::vector<double>& u_double,
                    const std::array<detail::ReferenceRun, 2>& starts,
@@ -207,19 +267,15 @@ void verify_format(ControllerRealization& out, const RealizationOptions& o, Form
       for (Complex p : section_poles(c.realized))
         v.max_section_pole_radius = std::max(v.max_section_pole_radius, std::abs(p));
       if (b.sections[i].plan.internal_model) {
-        v.internal_model_hz = delta2_unit_circle_frequency_hz(c.realized.c[4], in.sample_rate_hz);
-        v.internal_model_error_hz = v.internal_model_hz - in.internal_model_frequency_hz;
+        record_internal_model_section(
+            v, in, delta2_unit_circle_frequency_hz(c.realized.c[4], in.sample_rate_hz));
         if (c.realized.c[3] != c.realized.c[4])
           v.failures.push_back(std::string(name) + " internal model: c1 != c0");
       }
     }
   }
-  const double im_target = f == Format::kF32 ? o.im_target_hz_f32 : o.im_target_hz_q31;
-  if (!(std::abs(v.internal_model_error_hz) <= im_target)) {
-    v.failures.push_back(std::string(name) + ": realized internal-model frequency error " +
-                         fmt(v.internal_model_error_hz * 1e3) + " mHz exceeds " +
-                         fmt(im_target * 1e3) + " mHz");
-  }
+  check_internal_model_frequencies(
+      v, in, f == Format::kF32 ? o.im_target_hz_f32 : o.im_target_hz_q31, name);
   // Closed loop: K, internal model, delay, plant; noise injected at every K and IM section.
   std::vector<DeltaElement> chain = realized_elements(out.blocks[0], f);
   const std::size_t k_count = chain.size();
@@ -456,8 +512,8 @@ void response_errors(ControllerRealization& out, const RealizationInput& input,
     for (Format f : {Format::kF32, Format::kQ31}) {
       double worst = 0.0;
       for (double w : analysis_grid(input.sample_rate_hz)) {
-        if (std::abs(frequency_hz_of(w, input.sample_rate_hz) - input.internal_model_frequency_hz) <
-            options.lemma2_band_fraction * input.internal_model_frequency_hz)
+        if (near_internal_model(input, frequency_hz_of(w, input.sample_rate_hz),
+                                options.lemma2_band_fraction))
           continue;
         const Complex designed = evaluate(b.model, w);
         const double e = std::abs(realized_response(b, f, w) / designed - 1.0);

@@ -17,9 +17,10 @@ namespace nanoservo::design::model {
 
 struct ContinuousDesign {
   double omega0_rad_s = 0.0;      // reference frequency
+  std::vector<int> harmonics{1};  // [reference] harmonics: Λ holds k·ω0 for each
   lti::Polynomial plant_a;        // A(s) = s³ + a2 s² + a1 s + a0
   lti::Polynomial plant_b;        // B(s) = b0
-  lti::Polynomial lambda;         // Λ(s) = s² + ω0²   (32)
+  lti::Polynomial lambda;         // Λ(s) = Π_k (s² + (kω0)²)   (32)
   lti::TransferFunction plant;    // G = B/A
   lti::TransferFunction f1;       // F1 = −B/A   (33)
   lti::Polynomial f2_polynomial;  // F2 = (Λ − A)/B: numerator over the constant B   (34)

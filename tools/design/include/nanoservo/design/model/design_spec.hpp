@@ -31,11 +31,13 @@ struct PlantSpec {
   double b0 = 0.0;
 };
 
-// r(t) = offset + amplitude · sin(2π f t + π/2)   (Table I caption); Λ(s) = s² + ω0²   (32).
+// r(t) = offset + amplitude · sin(2π f t + π/2)   (Table I caption); Λ(s) = Π_k (s² + (kω0)²)
+// over the harmonics held (32); the default {1} is the paper's single internal model.
 struct ReferenceSpec {
   double frequency_hz = 0.0;
   double amplitude_m = 0.0;
   double offset_m = 0.0;
+  std::vector<int> harmonics{1};  // ascending, distinct, includes 1
 };
 
 struct SamplingSpec {

@@ -3,6 +3,7 @@
 // u = IMU·K(e), y = G_true,m(u) with the ZOH plant and the computation delay. Closed-loop poles
 // come from a state-space cascade of first/second-order sections (eigenvalues exact per block),
 // frequency responses from the zero-pole-gain models.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ struct LoopFigures {
   double bandwidth_hz = 0.0;       // first frequency where |T| < 1/√2
   double gain_margin_db = 0.0;     // smallest |GM| over phase crossovers (+inf if none)
   double gain_margin_hz = 0.0;
+  // The gain reduction that destabilizes a conditionally stable loop: −20 log10 of the smallest
+  // |L| > 1 at a −180° crossing (dB, negative); −inf when no such crossing exists
+  // (tools/design/README.md, "Lower gain margin").
+  double lower_gain_margin_db = -std::numeric_limits<double>::infinity();
+  double lower_gain_margin_hz = 0.0;
   double phase_margin_deg = 0.0;  // smallest PM over gain crossovers
   double phase_margin_hz = 0.0;
   double s_at_reference = 0.0;  // |S(e^{jω0T})|: 0 with an exact internal model

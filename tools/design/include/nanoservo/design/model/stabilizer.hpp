@@ -5,6 +5,7 @@
 // right-half-plane zero pair mirrored).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nanoservo/design/hinf/stage_designs.hpp"
 
@@ -47,7 +48,19 @@ struct StabilizerResult {
   // τ ≤ 20 ms (hinf::design_stage_stabilizer).
   double rho_used = 0.0;
   int rho_doublings = 0;
+  // [reference] harmonics beyond 1: the harmonics whose resonant factor multiplies the
+  // single-model K, and each factor's decay σ_k (harmonic_modes.hpp). Empty for one mode.
+  std::vector<int> resonant_harmonics;
+  std::vector<double> resonant_decay_rad_s;
 };
+
+// The time constant the resonant factors are sized for: the shipped loop's bound
+// (kMaxSlowestTimeConstantS, pipeline.hpp).
+inline constexpr double kResonantMaxTimeConstantS = 0.020;
+
+// tools/design/README.md, "Multi-mode internal model": K for several modes.
+[[nodiscard]] StabilizerResult multi_mode_stabilizer(const DesignSpec& spec,
+                                                     const DiscreteDesign& discrete);
 
 // The [robustness] set as hinf's uncertainty set, sampled densely (1 g and 0.002 steps) for
 // W_Δ and the analytic bound, independently of the grid's point counts.

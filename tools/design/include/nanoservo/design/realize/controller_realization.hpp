@@ -86,6 +86,9 @@ struct RealizationInput {
   double sigma1_v = 0.0;
   double sigma2_v = 10.0;
   double internal_model_frequency_hz = 50.0;
+  // The multiples of internal_model_frequency_hz the internal model holds ([reference]
+  // harmonics), ascending; {1} is the single model.
+  std::vector<int> internal_model_harmonics{1};
   double reference_frequency_hz = 50.0;
   double reference_amplitude_m = 50e-6;
   double reference_offset_m = 50e-6;
@@ -160,8 +163,11 @@ struct FormatVerification {
   double closed_loop_max_radius = 0.0;
   double slowest_time_constant_s = 0.0;
   double max_section_pole_radius = 0.0;  // over every realized section of every block
-  double internal_model_hz = 0.0;
+  double internal_model_hz = 0.0;        // the fundamental's realized frequency
   double internal_model_error_hz = 0.0;
+  // Every harmonic held, in the order of RealizationInput::internal_model_harmonics.
+  std::vector<double> harmonic_hz;
+  std::vector<double> harmonic_error_hz;
   double lemma2_max_rel_residual = 0.0;       // grid excluding the f0 band
   double lemma2_max_rel_residual_full = 0.0;  // grid including it
   double noise_u_rms_v_per_lsb = 0.0;         // closed loop: RMS of u in volts from the roundoff at
