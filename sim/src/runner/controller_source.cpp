@@ -26,6 +26,14 @@
 #include "nanoservo/generated/paper_50hz_paper_shape.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_50HZ_PAPER_SHAPE 1
 #endif
+#if __has_include("nanoservo/generated/paper_50hz_harmonic.hpp")
+#include "nanoservo/generated/paper_50hz_harmonic.hpp"
+#define NANOSERVO_SIM_HAVE_PAPER_50HZ_HARMONIC 1
+#endif
+#if __has_include("nanoservo/generated/paper_5hz_harmonic.hpp")
+#include "nanoservo/generated/paper_5hz_harmonic.hpp"
+#define NANOSERVO_SIM_HAVE_PAPER_5HZ_HARMONIC 1
+#endif
 
 namespace nanoservo::sim {
 
@@ -61,6 +69,21 @@ ControllerSet builtin_controller(const std::string& name) {
   if (name == "paper_50hz_paper_shape") {
     set.coefficients.f32 = generated::paper_50hz_paper_shape::kControllerF32;
     set.coefficients.q31 = generated::paper_50hz_paper_shape::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_PAPER_50HZ_HARMONIC
+  // The multi-mode internal model (tools/designs/paper-50hz-harmonic.toml, paper-5hz-harmonic).
+  if (name == "paper_50hz_harmonic") {
+    set.coefficients.f32 = generated::paper_50hz_harmonic::kControllerF32;
+    set.coefficients.q31 = generated::paper_50hz_harmonic::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_PAPER_5HZ_HARMONIC
+  if (name == "paper_5hz_harmonic") {
+    set.coefficients.f32 = generated::paper_5hz_harmonic::kControllerF32;
+    set.coefficients.q31 = generated::paper_5hz_harmonic::kControllerQ31;
     return set;
   }
 #endif

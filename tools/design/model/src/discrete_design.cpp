@@ -117,6 +117,37 @@ ComplexVector snap_double_roots(const ComplexVector& roots) {
   return out;
 }
 
+// Λ_d (zeros exactly at e^{±jkω0T}, one pair per harmonic held), IMU = A_d/Λ_d and
+// G_A,d = G_m·IMU with A_d cancelled exactly. In z, IMU = z^{2m−3} A_d(z)/Λ_d(z) for m pairs
+// and the third-order plant: a pole at the origin for one pair, 2m − 3 zeros there for more.
+void set_internal_model_blocks(DiscreteDesign& d, const std::vector<double>& omegas) {
+  const double t = d.sample_time;
+  ComplexVector unit_circle;
+  for (const double w : omegas) {
+    const Complex im = std::polar(1.0, w * t);
+    unit_circle.push_back(im);
+    unit_circle.push_back(std::conj(im));
+  }
+  d.lambda = Zpk{unit_circle, {}, 1.0, t};
+  d.internal_model = Zpk{d.plant.poles, unit_circle, 1.0, t};
+  const int degree_difference =
+      static_cast<int>(d.plant.poles.size()) - static_cast<int>(unit_circle.size());
+  for (int i = 0; i < degree_difference; ++i) d.internal_model.poles.emplace_back(0.0, 0.0);
+  for (int i = 0; i < -degree_difference; ++i) d.internal_model.zeros.emplace_back(0.0, 0.0);
+  d.augmented = d.plant_measured;
+  for (const Complex& p : d.plant.poles) remove_one(d.augmented.poles, p);
+  d.augmented.poles.insert(d.augmented.poles.end(), unit_circle.begin(), unit_circle.end());
+  for (int i = 0; i < degree_difference; ++i) d.augmented.poles.emplace_back(0.0, 0.0);
+  for (int i = 0; i < -degree_difference; ++i) {
+    const auto origin = std::find(d.augmented.poles.begin(), d.augmented.poles.end(), Complex(0.0));
+    if (origin != d.augmented.poles.end()) {
+      d.augmented.poles.erase(origin);
+    } else {
+      d.augmented.zeros.emplace_back(0.0, 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 Zpk continuous_zpk(const StateSpace& system) {
@@ -301,42 +332,8 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   d.plant = zoh_zpk(design.plant, t);
   d.plant_measured = d.computation_delay ? multiply(delay(t), d.plant) : d.plant;
 
-  // Λ_d zeros exactly at e^{±jkω0T}, one pair per harmonic held.
   const std::vector<double> omegas = harmonic_omegas(spec.reference);
-  ComplexVector unit_circle;
-  for (const double w : omegas) {
-    const Complex im = std::polar(1.0, w * t);
-    unit_circle.push_back(im);
-    unit_circle.push_back(std::conj(im));
-  }
-  d.lambda.zeros = unit_circle;
-  d.lambda.gain = 1.0;
-  d.lambda.sample_time = t;
-
-  // IMU = A_d(z^-1)/Λ_d(z^-1) = Π(z − p_i) / (z (z² − 2cz + 1)) for the third-order plant:
-  // the degree difference of A_d and Λ_d in z^-1 is a pole at the origin.
-  d.internal_model.zeros = d.plant.poles;
-  d.internal_model.poles = unit_circle;
-  const int degree_difference =
-      static_cast<int>(d.plant.poles.size()) - static_cast<int>(unit_circle.size());
-  for (int i = 0; i < degree_difference; ++i) d.internal_model.poles.emplace_back(0.0, 0.0);
-  for (int i = 0; i < -degree_difference; ++i) d.internal_model.zeros.emplace_back(0.0, 0.0);
-  d.internal_model.gain = 1.0;
-  d.internal_model.sample_time = t;
-
-  // G_A,d = G_m · IMU with A_d cancelled exactly.
-  d.augmented = d.plant_measured;
-  for (const Complex& p : d.plant.poles) remove_one(d.augmented.poles, p);
-  d.augmented.poles.insert(d.augmented.poles.end(), unit_circle.begin(), unit_circle.end());
-  for (int i = 0; i < degree_difference; ++i) d.augmented.poles.emplace_back(0.0, 0.0);
-  for (int i = 0; i < -degree_difference; ++i) {
-    const auto origin = std::find(d.augmented.poles.begin(), d.augmented.poles.end(), Complex(0.0));
-    if (origin != d.augmented.poles.end()) {
-      d.augmented.poles.erase(origin);
-    } else {
-      d.augmented.zeros.emplace_back(0.0, 0.0);
-    }
-  }
+  set_internal_model_blocks(d, omegas);
 
   // θ̃1_d = ZOH(37); θ1_d = θ̃1_d Λ_d/A_d = θ̃1_d / IMU.
   d.theta1_tilde = zoh_zpk(antiwindup.theta1_tilde, t);

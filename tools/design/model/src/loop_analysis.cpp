@@ -57,6 +57,20 @@ double h2_norm_squared(const StateSpace& s) {
   return (s.C * p * s.C.transpose() + s.D * s.D.transpose())(0, 0);
 }
 
+// |S| at the reference, its multiples and the fixed 100/150 Hz points.
+void record_sensitivity_points(LoopFigures& f, const Zpk& loop, double omega0) {
+  const auto s_of = [&](double w) { return std::abs(1.0 / (1.0 + frequency_response(loop, w))); };
+  f.s_at_reference = s_of(omega0);
+  f.s_at_2f = s_of(2.0 * omega0);
+  f.s_at_3f = s_of(3.0 * omega0);
+  f.s_at_100hz = s_of(2.0 * M_PI * 100.0);
+  f.s_at_150hz = s_of(2.0 * M_PI * 150.0);
+  for (int k = 1; k <= 10; ++k) {
+    const double w = k * omega0;
+    f.s_at_multiples.push_back(w < M_PI / loop.sample_time ? s_of(w) : 0.0);
+  }
+}
+
 }  // namespace
 
 std::vector<double> analysis_grid(double sample_time, int points) {
@@ -92,7 +106,6 @@ LoopFigures analyze_loop(const Zpk& loop, double omega0) {
                                   ? -1.0 / f.slowest_pole_real_rad_s
                                   : std::numeric_limits<double>::infinity();
 
-  const auto s_of = [&](double w) { return 1.0 / (1.0 + frequency_response(loop, w)); };
   const std::vector<double> grid = analysis_grid(t);
   std::vector<Complex> l(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) l[i] = frequency_response(loop, grid[i]);
@@ -152,11 +165,7 @@ LoopFigures analyze_loop(const Zpk& loop, double omega0) {
       }
     }
   }
-  f.s_at_reference = std::abs(s_of(omega0));
-  f.s_at_2f = std::abs(s_of(2.0 * omega0));
-  f.s_at_3f = std::abs(s_of(3.0 * omega0));
-  f.s_at_100hz = std::abs(s_of(2.0 * M_PI * 100.0));
-  f.s_at_150hz = std::abs(s_of(2.0 * M_PI * 150.0));
+  record_sensitivity_points(f, loop, omega0);
   return f;
 }
 

@@ -44,6 +44,50 @@ std::string harmonic_problem(const DesignSpec& spec, const LoopFigures& f) {
   return {};
 }
 
+// realize's input: the discrete blocks and the loop, reference and sensor they are verified in.
+realize::RealizationInput realization_input(const DesignSpec& spec, const DesignResult& r) {
+  realize::RealizationInput in;
+  in.blocks.internal_model = r.discrete.internal_model;
+  in.blocks.theta1 = r.discrete.theta1;
+  in.blocks.theta2 = r.discrete.theta2;
+  in.blocks.theta2_wp = r.discrete.plant_measured;
+  in.plant = cascade_state_space(r.discrete.plant);
+  in.computation_delay_samples = spec.sampling.computation_delay ? 1 : 0;
+  in.sample_rate_hz = spec.sampling.rate_hz;
+  in.sigma1_v = spec.actuator.sigma1_v;
+  in.sigma2_v = spec.actuator.sigma2_v;
+  in.internal_model_frequency_hz = spec.reference.frequency_hz;
+  in.internal_model_harmonics = spec.reference.harmonics;
+  in.reference_frequency_hz = spec.reference.frequency_hz;
+  in.reference_amplitude_m = spec.reference.amplitude_m;
+  in.reference_offset_m = spec.reference.offset_m;
+  in.sensor_resolution_m = spec.sensor.resolution_m;
+  in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
+  in.design_name = r.symbol;
+  in.source_name = spec.source_name;
+  in.source_hash = spec.source_hash;
+  return in;
+}
+
+// A multi-mode design has no paper-shape stand-in (the printed K belongs to the single model):
+// it is refused with the reason instead (tools/design/README.md, "Multi-mode internal model").
+void refuse_paper_shape_with_harmonics(const DesignSpec& spec, const std::string& where) {
+  if (spec.reference.harmonics.size() > 1 &&
+      spec.stabilizer.method == StabilizerMethod::kPaperShape) {
+    throw DesignRefused(where +
+                        "the paper-shape stand-in exists for the single internal model "
+                        "only ([reference] harmonics = [1])");
+  }
+}
+
+void refuse_harmonic_failure(const DesignSpec& spec, const std::string& where,
+                             const StabilizerResult& k, const std::string& problem) {
+  if (spec.reference.harmonics.size() < 2 || problem.empty()) return;
+  throw DesignRefused(
+      where + "harmonic internal model: " +
+      (k.fallback ? problem : "H-infinity K (gamma = " + fixed(k.gamma) + "): " + problem));
+}
+
 }  // namespace
 
 std::string symbol_name(const std::string& name) {
@@ -88,26 +132,7 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
                         " exceeds 1e-9 in double precision");
   }
 
-  realize::RealizationInput in;
-  in.blocks.internal_model = r.discrete.internal_model;
-  in.blocks.theta1 = r.discrete.theta1;
-  in.blocks.theta2 = r.discrete.theta2;
-  in.blocks.theta2_wp = r.discrete.plant_measured;
-  in.plant = cascade_state_space(r.discrete.plant);
-  in.computation_delay_samples = spec.sampling.computation_delay ? 1 : 0;
-  in.sample_rate_hz = spec.sampling.rate_hz;
-  in.sigma1_v = spec.actuator.sigma1_v;
-  in.sigma2_v = spec.actuator.sigma2_v;
-  in.internal_model_frequency_hz = spec.reference.frequency_hz;
-  in.internal_model_harmonics = spec.reference.harmonics;
-  in.reference_frequency_hz = spec.reference.frequency_hz;
-  in.reference_amplitude_m = spec.reference.amplitude_m;
-  in.reference_offset_m = spec.reference.offset_m;
-  in.sensor_resolution_m = spec.sensor.resolution_m;
-  in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
-  in.design_name = r.symbol;
-  in.source_name = spec.source_name;
-  in.source_hash = spec.source_hash;
+  realize::RealizationInput in = realization_input(spec, r);
 
   // One stabilizer through the rest of the chain; returns why it cannot be shipped, or "".
   const auto attempt = [&](const StabilizerResult& k) -> std::string {
@@ -174,21 +199,11 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   say(std::string("stabilizer: ") + (spec.stabilizer.method == StabilizerMethod::kHinf
                                          ? "H-infinity mixed sensitivity (10)"
                                          : "paper-shape (requested)"));
-  const bool several_modes = spec.reference.harmonics.size() > 1;
-  if (several_modes && spec.stabilizer.method == StabilizerMethod::kPaperShape) {
-    throw DesignRefused(where +
-                        "the paper-shape stand-in exists for the single internal model "
-                        "only ([reference] harmonics = [1])");
-  }
+  refuse_paper_shape_with_harmonics(spec, where);
   StabilizerResult first = design_stabilizer(spec, r.continuous, r.discrete);
-  if (several_modes && first.fallback) {
-    throw DesignRefused(where + "harmonic internal model: " + first.fallback_reason);
-  }
+  refuse_harmonic_failure(spec, where, first, first.fallback ? first.fallback_reason : "");
   std::string problem = attempt(first);
-  if (several_modes && !problem.empty()) {
-    throw DesignRefused(where + "harmonic internal model: H-infinity K (gamma = " +
-                        fixed(first.gamma) + "): " + problem);
-  }
+  refuse_harmonic_failure(spec, where, first, problem);
   if (!problem.empty() && !first.fallback) {
     r.rejected_hinf_reason = "H-infinity K (gamma = " + fixed(first.gamma) + "): " + problem;
     say("refusing the H-infinity K: " + problem);

@@ -57,6 +57,29 @@ json loop_json(const LoopFigures& f) {
           {"poles_z", poles}};
 }
 
+// The realized internal model per format: the fundamental (the single model's keys) and every
+// harmonic held.
+json internal_model_json(const DesignResult& r) {
+  const auto& vf = r.realization.verify_f32;
+  const auto& vq = r.realization.verify_q31;
+  const DesignSpec& spec = r.spec;
+  return {
+      {"frequency_hz", json_number(spec.reference.frequency_hz)},
+      {"realized_hz",
+       {{"f32", json_number(vf.internal_model_hz)}, {"q31", json_number(vq.internal_model_hz)}}},
+      {"error_mhz",
+       {{"f32", json_number(1e3 * vf.internal_model_error_hz)},
+        {"q31", json_number(1e3 * vq.internal_model_error_hz)}}},
+      {"harmonics", r.continuous.harmonics},
+      {"harmonic_realized_hz",
+       {{"f32", numbers(vf.harmonic_hz)}, {"q31", numbers(vq.harmonic_hz)}}},
+      {"harmonic_error_mhz",
+       {{"f32", numbers(scaled(vf.harmonic_error_hz, 1e3))},
+        {"q31", numbers(scaled(vq.harmonic_error_hz, 1e3))}}},
+      {"f2_numerator_s", numbers(r.continuous.f2_polynomial.descending())},
+      {"lemma1_residual", json_number(r.lemma1_residual)}};
+}
+
 }  // namespace
 
 json design_json(const DesignResult& r) {
@@ -154,21 +177,7 @@ json design_json(const DesignResult& r) {
   }
   const auto& vf = r.realization.verify_f32;
   const auto& vq = r.realization.verify_q31;
-  j["internal_model"] = {
-      {"frequency_hz", json_number(spec.reference.frequency_hz)},
-      {"realized_hz",
-       {{"f32", json_number(vf.internal_model_hz)}, {"q31", json_number(vq.internal_model_hz)}}},
-      {"error_mhz",
-       {{"f32", json_number(1e3 * vf.internal_model_error_hz)},
-        {"q31", json_number(1e3 * vq.internal_model_error_hz)}}},
-      {"harmonics", r.continuous.harmonics},
-      {"harmonic_realized_hz",
-       {{"f32", numbers(vf.harmonic_hz)}, {"q31", numbers(vq.harmonic_hz)}}},
-      {"harmonic_error_mhz",
-       {{"f32", numbers(scaled(vf.harmonic_error_hz, 1e3))},
-        {"q31", numbers(scaled(vq.harmonic_error_hz, 1e3))}}},
-      {"f2_numerator_s", numbers(r.continuous.f2_polynomial.descending())},
-      {"lemma1_residual", json_number(r.lemma1_residual)}};
+  j["internal_model"] = internal_model_json(r);
   j["lemma2"] = {{"max_rel_residual", json_number(r.discrete.lemma2_max_rel_residual)},
                  {"augmented_max_rel_residual", json_number(r.discrete.augmented_max_rel_residual)},
                  {"f32_max_rel_residual", json_number(vf.lemma2_max_rel_residual)},
@@ -183,6 +192,7 @@ json design_json(const DesignResult& r) {
       {"encoder_lsb_m", json_number(spec.sensor.resolution_m)}};
   j["loop_shape"] = {
       {"s_at_f", json_number(r.loop.s_at_reference)},
+      {"s_at_multiples_of_f", numbers(r.loop.s_at_multiples)},
       {"s_at_2f", json_number(r.loop.s_at_2f)},
       {"s_at_3f", json_number(r.loop.s_at_3f)},
       {"s_at_100hz", json_number(r.loop.s_at_100hz)},

@@ -36,6 +36,9 @@ struct LoopFigures {
   double s_at_3f = 0.0;
   double s_at_100hz = 0.0;
   double s_at_150hz = 0.0;
+  // |S| at k·f for k = 1 … 10: where the hysteresis harmonics the internal model does not hold
+  // meet the loop (tools/design/README.md, "Multi-mode internal model").
+  std::vector<double> s_at_multiples;
 };
 
 // The loop transfer L = K·IMU·G_true,m for a given discrete plant (ZOH of the true stage).
