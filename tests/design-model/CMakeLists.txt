@@ -7,7 +7,7 @@ target_compile_definitions(design_plot_test PRIVATE
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
 add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp
-  design_grid_test.cpp pinned_design_figures_test.cpp)
+  design_grid_test.cpp pinned_design_figures_test.cpp harmonic_design_test.cpp)
 target_link_libraries(design_model_test PRIVATE nanoservo_design nanoservo_stage GTest::gtest_main
                       nanoservo_host_flags)
 # The pinned figures of the shared fixtures (nanoservo/testing/pinned_figures.hpp), without the

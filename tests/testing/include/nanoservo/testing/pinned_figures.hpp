@@ -101,4 +101,33 @@ inline constexpr LoopFigures kPaper50HzRobust = {
 inline constexpr LoopFigures kPaper5HzRobust = {
     "paper-5hz-robust.toml", -158.711, 1.72652, 0.000133784, 0.000794704, 200, 0.8, 1.2};
 
+// The multi-mode internal model {1, 3} (tools/design/README.md, "Multi-mode internal model").
+// |S(3f)| is 0 in exact arithmetic and is held below a bound instead (HarmonicDesign.*), so
+// expect_pinned's |S(3f)| entry is not used for these two.
+inline constexpr LoopFigures kPaper50HzHarmonic = {
+    "paper-50hz-harmonic.toml", -79.4367, 2.23633, 0.108548, 0, 70, 0.94, 1.2};
+inline constexpr LoopFigures kPaper5HzHarmonic = {
+    "paper-5hz-harmonic.toml", -66.6163, 2.29307, 2.49589e-05, 0, 70, 0.94, 1.2};
+
+// Lower gain margin (design.json closed_loop.lower_gain_margin_db, _hz): the gain reduction at
+// which the conditionally stable loop loses stability, dB and Hz.
+struct LowerMargin {
+  const char* design_file;
+  double db;
+  double hz;
+};
+inline constexpr LowerMargin kPaper50HzLowerMargin = {"paper-50hz.toml", -22.7112, 76.7368};
+inline constexpr LowerMargin kPaper50HzHarmonicLowerMargin = {"paper-50hz-harmonic.toml", -11.0177,
+                                                              191.608};
+inline constexpr LowerMargin kPaper5HzHarmonicLowerMargin = {"paper-5hz-harmonic.toml", -12.9484,
+                                                             157.79};
+
+// Table I with the multi-mode internal model, paper stage, robust AW. Acceptance: 5 Hz e_m <=
+// 60 nm, L2 <= 30 nm and no index above table1-5hz's; 50 Hz below table1-50hz on both indices
+// (its 100 / 50 nm target is a known shortfall, sim/README.md) (HarmonicTargets.*).
+inline constexpr BothFormats kTableOneAt50HzHarmonic = {{210.985, 95.9463, 0},
+                                                        {210.742, 95.9459, 0}};
+inline constexpr BothFormats kTableOneAt5HzHarmonic = {{19.1615, 1.94143, 0.00434156},
+                                                       {15.4986, 1.92976, 0.00637699}};
+
 }  // namespace nanoservo::pinned
