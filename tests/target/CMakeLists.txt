@@ -45,7 +45,8 @@ target_link_libraries(target_bench_json_check PRIVATE nlohmann_json::nlohmann_js
 foreach(check structure constant_time_f32_m4f constant_time_q31 robust_f32_m4f_within_400
               robust_f32_m4f_not_above_df2t injected_steps injection_constant_time
               kernels_before_after q31_biquad_within_45 f32_biquad_m4f_within_16
-              robust_f32_m4f_within_280 robust_q31_below_cmsis_style robust_q31_within_800)
+              robust_f32_m4f_within_280 robust_q31_below_cmsis_style robust_q31_within_800
+              harmonic_steps)
   add_test(NAME target.bench.${check}
            COMMAND target_bench_json_check ${CMAKE_CURRENT_BINARY_DIR}/bench-out/bench.json ${check})
   set_tests_properties(target.bench.${check} PROPERTIES FIXTURES_REQUIRED bench_json)

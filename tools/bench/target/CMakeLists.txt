@@ -44,7 +44,7 @@ endforeach()
 
 add_library(nanoservo_bench_target STATIC
   src/trace.cpp src/cycle_model.cpp src/image_run.cpp src/host_step_benchmark.cpp
-  src/bench_command.cpp)
+  src/bench_command.cpp src/harmonic_steps.cpp)
 target_include_directories(nanoservo_bench_target PUBLIC include)
 target_link_libraries(nanoservo_bench_target PUBLIC nanoservo_cli_support nanoservo_firmware
   nlohmann_json::nlohmann_json benchmark::benchmark PRIVATE nanoservo_host_flags)

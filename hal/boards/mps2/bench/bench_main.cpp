@@ -18,6 +18,7 @@
 #include "nanoservo/control/tracking_controller.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
 #include "nanoservo/testing/bench_controllers.hpp"
+#include "nanoservo/testing/bench_harmonic_controllers.hpp"
 #include "reference_cascade.hpp"
 #include "reference_stage.hpp"
 
@@ -362,6 +363,71 @@ __attribute__((noinline)) void run_injection_cases() {
   run_injection_stage<nanoservo::Q31>("injection_pulse_q31");
 }
 
+// The robust step of the multi-mode designs (tools/design/README.md, "Multi-mode internal
+// model"), labelled "robust-m<modes>": each design's controllers, step wrappers and drive in a
+// template of their own, called from run_harmonic_cases() only, so the cases above keep the
+// code GCC generates for them.
+template <const nanoservo::ControllerF32& kF32, const nanoservo::ControllerQ31& kQ31>
+struct HarmonicStep {
+  static inline nanoservo::TrackingController<nanoservo::F32, nanoservo::controller_layout_of(kF32)>
+      f32;
+  static inline nanoservo::TrackingController<nanoservo::Q31, nanoservo::controller_layout_of(kQ31)>
+      q31;
+  __attribute__((noinline)) static float step_f32(float r, float y) { return f32.step(r, y); }
+  __attribute__((noinline)) static std::int32_t step_q31(std::int32_t r, std::int32_t y) {
+    return q31.step(r, y);
+  }
+
+  static void run(const char* label, bool saturate) {
+    static_cast<void>(f32.configure(kF32));
+    f32.reset();
+    f32.set_mode(AntiwindupMode::kRobust);
+    const float margin = 0.05F * (kF32.sigma2_v - kF32.sigma1_v);
+    input_r_f32 = saturate ? 80.0F : 0.3F;
+    input_y_f32 = saturate ? -20.0F : 0.29F;
+    drive_into(f32, &step_f32, input_r_f32, input_y_f32, kF32.sigma1_v + margin,
+               kF32.sigma2_v - (saturate ? -margin : margin), saturate, sink_f32);
+    unsigned id = next_id++;
+    bench_begin(id);
+    sink_f32 = step_f32(input_r_f32, input_y_f32);
+    bench_end(id);
+    print_case(id, "f32", label, saturate ? "sat" : "unsat", bits(f32.signals().u_m),
+               bits(f32.signals().u_tilde));
+    static_cast<void>(q31.configure(kQ31));
+    q31.reset();
+    q31.set_mode(AntiwindupMode::kRobust);
+    input_r_q31 = saturate ? 1342177280 : 5033165;
+    input_y_q31 = saturate ? -335544320 : 4865393;
+    const float vfs = kQ31.scaling.voltage_full_scale_v;
+    const auto to_q31 = [vfs](float v) {
+      return static_cast<std::int32_t>(v / vfs * 2147483648.0F);
+    };
+    drive_into(q31, &step_q31, input_r_q31, input_y_q31, to_q31(kQ31.sigma1_v + margin),
+               to_q31(kQ31.sigma2_v - (saturate ? 0.0F : margin)), saturate, sink_q31);
+    id = next_id++;
+    bench_begin(id);
+    sink_q31 = step_q31(input_r_q31, input_y_q31);
+    bench_end(id);
+    print_case(id, "q31", label, saturate ? "sat" : "unsat",
+               static_cast<std::uint32_t>(q31.signals().u_m),
+               static_cast<std::uint32_t>(q31.signals().u_tilde));
+  }
+};
+
+__attribute__((noinline)) void run_harmonic_cases() {
+  for (const bool saturate : {false, true}) {
+#if NANOSERVO_BENCH_HARMONIC_TABLES
+    namespace g = nanoservo::generated;
+    HarmonicStep<g::paper_50hz_harmonic::kControllerF32,
+                 g::paper_50hz_harmonic::kControllerQ31>::run("robust-m2", saturate);
+    HarmonicStep<g::paper_50hz_harmonic_123::kControllerF32,
+                 g::paper_50hz_harmonic_123::kControllerQ31>::run("robust-m3", saturate);
+#else
+    static_cast<void>(saturate);
+#endif
+  }
+}
+
 constexpr nanoservo::ControllerLayout kLayoutF32 =
     nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerF32);
 
@@ -489,6 +555,7 @@ int main() {
     run_q31(mode, true);
   }
   run_injection_cases();
+  run_harmonic_cases();
   run_cascade(df2t_same_sections, "df2t_f32", 0.001F, 1.0e30F);
   run_cascade(df2t_eight_sections, "df2t_f32", 0.001F, 1.0e30F);
   run_cascade(df1_same_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});

@@ -22,6 +22,7 @@
 
 #include "cli_support.hpp"
 #include "nanoservo/base/control_rate.hpp"
+#include "nanoservo/bench_target/harmonic_steps.hpp"
 #include "nanoservo/bench_target/host_step_benchmark.hpp"
 #include "nanoservo/bench_target/image_run.hpp"
 #include "subcommands.hpp"
@@ -140,6 +141,7 @@ struct BenchReport {
   json stages = json::array();
   json kernels = json::array();
   json steps = json::array();
+  json harmonic = json::array();
   std::ostringstream table;
 };
 
@@ -517,6 +519,7 @@ json report_json(const std::vector<bt::ImageResult>& images, const Options& o,
       {"kernels_before_after", r.kernels},
       {"robust_step_before_after", r.steps},
       {"injected_steps", r.injected},
+      {"harmonic_steps", r.harmonic},
       {"marker_overhead_instructions",
        {{"cortex-m4f", images[0].calibration_instructions},
         {"cortex-m3", images[1].calibration_instructions}}}};
@@ -548,6 +551,7 @@ void run(const Options& o) {
   write_table_header(images, o, r.table);
   add_budget_rows(images, o, r);
   add_injected_steps(images, r);
+  r.harmonic = bt::harmonic_steps(images, o.loop_rate_hz, kBudgetClockHz, r.table);
   r.table << "\ncomparison: " << kComparisonDefinition << "\n";
   add_stages(images, r);
   add_kernel_comparison(images, r);
