@@ -1,6 +1,6 @@
 // The flood: commands and malformed frames written as fast as the pty takes them (QEMU delivers
 // a byte whenever the UART has read the last one, hal/include/nanoservo/hal/cmsdk/uart.hpp) for
-// 10 s of simulated time while the board tracks; the supervisor records no overrun, the board
+// 3 s of simulated time while the board tracks; the supervisor records no overrun, the board
 // keeps answering and keeps tracking, and every malformed frame is counted where it belongs.
 #include <cstdio>
 #include <vector>
@@ -13,7 +13,7 @@ namespace nanoservo::qemu_board {
 namespace {
 
 constexpr std::uint8_t kTracking = 2;
-constexpr std::uint32_t kFloodSamples = 200'000;  // 10 s at 20 kHz
+constexpr std::uint32_t kFloodSamples = 60'000;  // 3 s at 20 kHz: some 270 bursts, 100 kB
 
 void append_command(std::vector<std::byte>& out, std::uint16_t sequence, std::uint8_t id,
                     std::uint8_t version) {

@@ -1,17 +1,25 @@
 #include "trace_counter.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <chrono>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <thread>
+#include <vector>
 
 #include "nanoservo/bench_target/image_run.hpp"
 #include "nanoservo/bench_target/trace.hpp"
 
 namespace nanoservo::qemu_board {
 namespace {
+
+constexpr std::size_t kPipeBytes = 1U << 20;  // Linux's default pipe-max-size
 
 void add(RegionFigures& f, std::uint64_t n) {
   f.min = f.count == 0 ? n : std::min(f.min, n);
@@ -60,15 +68,37 @@ void TraceCounter::finish() {
   if (reader_.joinable()) reader_.join();  // ends when QEMU closes the FIFO
 }
 
+// QEMU flushes its log after every line, so each trace line is one write() into the FIFO. A
+// reader blocked in read() is woken by every one of them, and the context switch per line, not
+// QEMU, then sets the pace (about 75 000 lines/s on two cores). So the reader drains the pipe in
+// large reads and, when it found little, sleeps long enough for QEMU to fill a good part of an
+// enlarged pipe without waking anyone.
 void TraceCounter::run() {
-  std::ifstream trace(fifo_);
+  const int fd = ::open(fifo_.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  static_cast<void>(::fcntl(fd, F_SETPIPE_SZ, kPipeBytes));  // best effort: the default works
+  std::vector<char> chunk(kPipeBytes);
   std::string line;
-  while (std::getline(trace, line)) {
-    const auto pc = bench_target::trace_line_pc(line);
-    if (!pc) continue;
-    ++lines_;
-    take(*pc);
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    for (const char c : std::string_view(chunk.data(), static_cast<std::size_t>(n))) {
+      if (c != '\n') {
+        line.push_back(c);
+        continue;
+      }
+      if (const auto pc = bench_target::trace_line_pc(line)) {
+        ++lines_;
+        take(*pc);
+      }
+      line.clear();
+    }
+    if (static_cast<std::size_t>(n) < kPipeBytes / 4) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
   }
+  ::close(fd);
 }
 
 void TraceCounter::take(std::uint32_t pc) {
