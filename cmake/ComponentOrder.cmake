@@ -52,6 +52,8 @@ nanoservo_component(design TARGET PATHS tools/design/model tools/design/include/
                     DEPENDS hinf realize config plot)
 nanoservo_component(design_cli TARGET PATHS tools/design/model/src/design_command.cpp
                     DEPENDS design cli_support)
+# Plant identification on the host: frf.csv, the model fit, fit.json and identified.toml.
+nanoservo_component(identify_fit TARGET PATHS tools/identify/fit DEPENDS design)
 nanoservo_component(sim_runner TARGET PATHS sim/src/runner
                     DEPENDS sim_setup closed_loop firmware config)
 nanoservo_component(sim_report TARGET PATHS sim/src/report DEPENDS sim_runner design plot)
@@ -77,6 +79,6 @@ nanoservo_component(benchmarks PATHS tools/bench/firmware tools/bench/sim tools/
                     DEPENDS testing sim_runner design)
 nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target
                     virtual_board_command board_command)
-nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report)
+nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report identify_fit)
 
 nanoservo_write_components()
