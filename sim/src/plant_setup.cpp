@@ -239,6 +239,20 @@ stage::StagePhysics calibrated_physics(const stage::StagePhysics& physics,
   return p;
 }
 
+stage::StagePhysics varied_physics(const StageVariation& v, const HysteresisCalibration& c) {
+  stage::StagePhysics physics =
+      stage::with_variation(stage::kIdentifiedPhysics, v.resonance_scale, v.damping_scale);
+  physics = stage::with_load(physics, v.load_g * 1e-3);
+  return calibrated_physics(physics, c);
+}
+
+stage::StageCoefficients simulated_stage_coefficients(const std::string& preset,
+                                                      const StageVariation& variation) {
+  const HysteresisCalibration c =
+      calibrate_hysteresis(hysteresis_preset(preset), stage::kIdentifiedPhysics);
+  return stage::coefficients(varied_physics(variation, c));
+}
+
 PlantSetup homed_identified_stage(const BoucWenParameters& hysteresis, double sample_time_s,
                                   int sub_steps) {
   const HysteresisCalibration cal = calibrate_hysteresis(hysteresis, stage::kIdentifiedPhysics);

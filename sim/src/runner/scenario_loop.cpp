@@ -139,10 +139,8 @@ void build_stage(const Scenario& scenario, const CaseSpec& spec, const std::stri
   }
   loop.stage_preset = preset;
   loop.calibration = calibrate_hysteresis(hysteresis, stage::kIdentifiedPhysics);
-  stage::StagePhysics physics =
-      stage::with_variation(stage::kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
-  physics = stage::with_load(physics, spec.load_g * 1e-3);
-  loop.physics = calibrated_physics(physics, loop.calibration);
+  loop.physics =
+      varied_physics({spec.load_g, spec.resonance_scale, spec.damping_factor}, loop.calibration);
   closed_loop::LoopStage& stage = loop.input.stage;
   stage.matrices =
       discretize(loop.physics, 1.0 / scenario.sample_rate_hz, scenario.stage.sub_steps);

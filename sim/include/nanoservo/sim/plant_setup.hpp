@@ -49,6 +49,28 @@ StageState rest_state(const HysteresisCalibration& c);
 stage::StagePhysics calibrated_physics(const stage::StagePhysics& physics,
                                        const HysteresisCalibration& c);
 
+// The stage options of a scenario case or a virtual board (`--load-g`, `--resonance-scale`,
+// `--damping-scale`): a load on the platform, and the resonance and damping-ratio factors of
+// stage::with_variation.
+struct StageVariation {
+  double load_g = 0.0;
+  double resonance_scale = 1.0;
+  double damping_scale = 1.0;
+};
+
+// The physics of the simulated stage's linear part: the identified stage varied, then loaded,
+// then calibrated (the calibration belongs to the stage as identified). The one mapping the
+// scenario runner and the virtual board build their stage from.
+stage::StagePhysics varied_physics(const StageVariation& variation,
+                                   const HysteresisCalibration& calibration);
+
+// The true b0/(s³ + a2 s² + a1 s + a0) of that linear part for a stage preset (`linear`,
+// `paper`, `stress`; the hysteretic presets' gain compensation included): what an
+// identification on the simulated stage is measured against (tests identify.*). Throws
+// std::invalid_argument for an unknown preset.
+stage::StageCoefficients simulated_stage_coefficients(const std::string& preset,
+                                                      const StageVariation& variation);
+
 // The identified stage with `hysteresis`, calibrated and homed (at rest at 0 V on the periodic
 // loop, reading count 0), discretized at sample_time_s with sub_steps: the set-up every
 // scenario starts from before its variations, actuator and sensor settings.
