@@ -54,6 +54,7 @@ nanoservo_component(design_cli TARGET PATHS tools/design/model/src/design_comman
                     DEPENDS design cli_support)
 # Plant identification on the host: frf.csv, the model fit, fit.json and identified.toml.
 nanoservo_component(identify_fit TARGET PATHS tools/identify/fit DEPENDS design)
+nanoservo_component(identify_command TARGET PATHS tools/identify/cli DEPENDS identify_fit cli_support)
 nanoservo_component(sim_runner TARGET PATHS sim/src/runner
                     DEPENDS sim_setup closed_loop firmware config)
 nanoservo_component(sim_report TARGET PATHS sim/src/report DEPENDS sim_runner design plot)
@@ -76,9 +77,9 @@ nanoservo_component(testing TARGET PATHS tests/testing DEPENDS firmware sim_runn
 nanoservo_component(boards PATHS hal/boards DEPENDS hal closed_loop testing)
 nanoservo_component(bench_target TARGET PATHS tools/bench/target DEPENDS cli_support testing)
 nanoservo_component(benchmarks PATHS tools/bench/firmware tools/bench/sim tools/bench/design
-                    DEPENDS testing sim_runner design)
+                    DEPENDS testing sim_runner design identify_fit)
 nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target
-                    virtual_board_command board_command)
-nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report identify_fit)
+                    virtual_board_command board_command identify_command)
+nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report)
 
 nanoservo_write_components()

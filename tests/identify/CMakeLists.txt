@@ -4,3 +4,8 @@ add_executable(identify_fit_test frf_csv_test.cpp fit_accuracy_test.cpp lm_refin
 target_link_libraries(identify_fit_test PRIVATE nanoservo_identify_fit nanoservo_sim_setup
                       nanoservo_sim_core GTest::gtest_main nanoservo_host_flags)
 gtest_discover_tests(identify_fit_test TEST_PREFIX "identify.")
+
+# frf.csv from the simulated board's measurement, for the command-line tests.
+add_executable(identify_synthetic_frf synthetic_frf_main.cpp synthetic_frf.cpp)
+target_link_libraries(identify_synthetic_frf PRIVATE nanoservo_identify_fit nanoservo_sim_setup
+                      nanoservo_sim_core nanoservo_host_flags)

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
 #ifdef NANOSERVO_HAVE_BOARD
   nanoservo::cli::add_board_command(app);
 #endif
+#ifdef NANOSERVO_HAVE_IDENTIFY
+  nanoservo::cli::add_identify_command(app);
+#endif
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

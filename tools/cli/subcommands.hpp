@@ -9,4 +9,5 @@ void add_sim_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_virtual_board_command(CLI::App& app);
 void add_board_command(CLI::App& app);
+void add_identify_command(CLI::App& app);
 }  // namespace nanoservo::cli

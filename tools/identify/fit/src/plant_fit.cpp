@@ -27,10 +27,10 @@ std::vector<CoefficientEstimate> estimates(const PlantFit& fit, const OutputErro
     out.push_back({name, value, 1.96 * sd});
   };
   for (int i = st.order - 1; i >= 0; --i)
-    add(std::string(1, 'a').append(std::to_string(i)), i,
+    add(coefficient_name('a', static_cast<std::size_t>(i)), i,
         fit.fitted.a[static_cast<std::size_t>(i)]);
   for (int j = st.numerator_degree(); j >= 0; --j) {
-    add(std::string(1, 'b').append(std::to_string(j)), st.order + j,
+    add(coefficient_name('b', static_cast<std::size_t>(j)), st.order + j,
         fit.fitted.b[static_cast<std::size_t>(j)]);
   }
   return out;
@@ -72,6 +72,13 @@ void fill_points(const FrfData& data, const MeasuredResponse& m, const Eigen::Ve
 }
 
 }  // namespace
+
+std::string coefficient_name(char letter, std::size_t power) {
+  // Appended, not "a" + to_string(): GCC 12 warns (-Wrestrict) on the latter, wrongly.
+  std::string name(1, letter);
+  name.append(std::to_string(power));
+  return name;
+}
 
 void check_structure(const ModelStructure& s) {
   if (s.order < 1 || s.order > 8) {

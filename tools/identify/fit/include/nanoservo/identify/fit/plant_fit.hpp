@@ -70,6 +70,9 @@ struct PlantFit {
   AdditiveWeight weight;
 };
 
+// "a2", "b0": the coefficient of s^power in A (letter 'a') or B ('b').
+[[nodiscard]] std::string coefficient_name(char letter, std::size_t power);
+
 // Throws FitRefused (see above) and FrfError for fewer points than parameters.
 [[nodiscard]] PlantFit fit_plant(const FrfData& data, const FitOptions& options);
 
