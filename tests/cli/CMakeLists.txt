@@ -130,6 +130,37 @@ if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
                        cli.bad_input.virtual_board_link_file_nowhere PROPERTIES TIMEOUT 20)
 endif()
 
+if(TARGET nanoservo_identify_command)
+  # frf.csv files the reader refuses (the row's file line and column are named), and fits that
+  # are refused: the sign-reversed stage fits with b0 < 0 (tools/design/README.md, "Plant
+  # identification").
+  set(frf ${fixtures}/identify-paper-12.csv)
+  nanoservo_bad_input(identify_nan "identify-nan.csv:9: g_re: nan is not finite"
+    identify --frf ${fixtures}/identify-nan.csv --out OUT)
+  nanoservo_bad_input(identify_non_monotonic
+    "identify-non-monotonic.csv:12: frequency_hz 406.50406504065046 is not above the previous row's 671.27344521224097"
+    identify --frf ${fixtures}/identify-non-monotonic.csv --out OUT)
+  nanoservo_bad_input(identify_duplicate
+    "identify-duplicate.csv:13: frequency_hz 671.27344521224097 is not above the previous row's 671.27344521224097 (duplicate"
+    identify --frf ${fixtures}/identify-duplicate.csv --out OUT)
+  nanoservo_bad_input(identify_fewer_points_than_parameters
+    "identify-three-points.csv: 3 frequency points, fewer than the model's 4 parameters"
+    identify --frf ${fixtures}/identify-three-points.csv --out OUT)
+  nanoservo_bad_input(identify_negative_gain "the fitted b0 = -512999 is not positive"
+    identify --frf ${fixtures}/identify-negative-gain.csv --no-plots --out OUT)
+  nanoservo_bad_input(identify_missing_frf "--frf FILE is required" identify --out OUT)
+  nanoservo_bad_input(identify_missing_file "no-such.csv: cannot open"
+    identify --frf ${fixtures}/no-such.csv --out OUT)
+  nanoservo_bad_input(identify_excess_above_order "--excess 4: must be 1 to the order (3)"
+    identify --frf ${frf} --excess 4 --out OUT)
+  nanoservo_bad_input(identify_bad_template "--template: ${fixtures}/malformed.toml"
+    identify --frf ${frf} --template ${fixtures}/malformed.toml --out OUT)
+  add_test(NAME cli.bad_input.identify_out_not_writable
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_out_not_writable.sh $<TARGET_FILE:nanoservo>
+            ${out}/identify_out_not_writable -- identify --frf ${frf} --no-plots)
+  set_tests_properties(cli.bad_input.identify_out_not_writable PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 if(TARGET nanoservo_bench_target)
   nanoservo_bad_input(bench_unknown_flag "--frobnicate" bench --frobnicate --out OUT)
   nanoservo_bad_input(bench_missing_image "no-such-image.elf"
@@ -173,7 +204,7 @@ endif()
 
 # main() exits 2 on any bad input "as the subcommands' --help says": every subcommand's help
 # says so (sim's and bench's did not), and bench's budget is the loop period, not a fixed 50 us.
-foreach(subcommand design sim bench)
+foreach(subcommand design sim bench identify)
   if(subcommand STREQUAL "bench")
     set(fail_regex "share of the 50 us budget")
   else()

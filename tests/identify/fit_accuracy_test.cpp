@@ -26,8 +26,8 @@ void expect_within(const PlantCoefficients& c, const stage::StageCoefficients& t
                    const std::string& what) {
   const double e[4] = {relative_error(c.a[2], t.a2), relative_error(c.a[1], t.a1),
                        relative_error(c.a[0], t.a0), relative_error(c.b[0], t.b0)};
-  std::printf("%s: a2 %+.4f %%, a1 %+.4f %%, a0 %+.4f %%, b0 %+.4f %%\n", what.c_str(), 100 * e[0],
-              100 * e[1], 100 * e[2], 100 * e[3]);
+  std::printf("%s: a2 %+.2e, a1 %+.2e, a0 %+.2e, b0 %+.2e (relative)\n", what.c_str(), e[0], e[1],
+              e[2], e[3]);
   for (const double x : e) EXPECT_LT(std::abs(x), bound) << what;
 }
 

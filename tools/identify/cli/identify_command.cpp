@@ -122,14 +122,17 @@ void add_identify_command(CLI::App& app) {
       "On bad input (a malformed csv, NaN, non-monotonic or duplicate frequencies, fewer points\n"
       "than parameters) or a fit that is refused (not converged, an unstable pole, b0 <= 0)\n"
       "nothing is written and the exit code is 2.");
-  cmd->add_option("--frf", o->frf, "the measured frequency response (frf.csv format)");
-  cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--frf", o->frf, "the measured frequency response (frf.csv format)")
+      ->type_name("FILE");
+  cmd->add_option("--out", o->out, "output directory")->type_name("DIR")->required();
   cmd->add_option("--template", o->template_file,
                   "design file whose weights, bounds and sampling the identified design keeps "
-                  "(default: the shipped paper-50hz.toml, built in)");
-  cmd->add_option("--order", o->order, "poles of G (1-8; default 3)");
+                  "(default: the shipped paper-50hz.toml, built in)")
+      ->type_name("FILE");
+  cmd->add_option("--order", o->order, "poles of G (1-8; default 3)")->type_name("N");
   cmd->add_option("--excess", o->excess,
-                  "pole-zero excess of G (1 to the order; default: the order, no zeros)");
+                  "pole-zero excess of G (1 to the order; default: the order, no zeros)")
+      ->type_name("N");
   cmd->add_flag("--no-plots", o->no_plots, "skip bode.png (gnuplot)");
   cmd->callback([o] { run(*o); });
 }
