@@ -4,6 +4,7 @@
 // (sim::simulated_stage_coefficients), on the paper stage and on two others.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -55,6 +56,31 @@ INSTANTIATE_TEST_SUITE_P(Stages, FitAccuracy,
                                            Truth{"resonance_0_85_damping_0_6", {0.0, 0.85, 0.6}},
                                            Truth{"load_150g", {150.0, 1.0, 1.0}}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
+
+}  // namespace
+}  // namespace nanoservo::identify
+
+namespace nanoservo::identify {
+namespace {
+
+// The virtual board's latency is what the model says: the same measurement fitted as if the
+// code acted in the tick it was computed (no computation delay) misses by far more than 0.5 %
+// (24 %, with a residual variance ~1e8 times the delayed model's).
+TEST(SamplingModel, WithoutTheComputationDelayTheFitMisses) {
+  const FrfData data = testing::synthetic_frf({});
+  FitOptions options;
+  options.sampling.delay_samples = 0;
+  const stage::StageCoefficients t = sim::simulated_stage_coefficients("linear", {});
+  const PlantFit fit = fit_plant(data, options);
+  const double worst = std::max({std::abs(relative_error(fit.fitted.a[2], t.a2)),
+                                 std::abs(relative_error(fit.fitted.a[1], t.a1)),
+                                 std::abs(relative_error(fit.fitted.a[0], t.a0)),
+                                 std::abs(relative_error(fit.fitted.b[0], t.b0))});
+  std::printf("without the delay: worst coefficient error %.3g, s2 %.3g\n", worst,
+              fit.residual_variance);
+  EXPECT_GT(worst, 0.005);
+  EXPECT_GT(fit.residual_variance, 1e4);
+}
 
 }  // namespace
 }  // namespace nanoservo::identify

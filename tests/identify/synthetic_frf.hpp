@@ -14,7 +14,7 @@ namespace nanoservo::identify::testing {
 
 struct SyntheticExcitation {
   double first_hz = 20.0;
-  double last_hz = 5000.0;
+  double last_hz = 4900.0;  // not f_s/4 (tools/design/README.md, "Plant identification")
   int points = 40;
   double bias_v = 3.4;       // about mid-stroke
   double amplitude_v = 0.5;  // 36 um peak-to-peak at low frequency

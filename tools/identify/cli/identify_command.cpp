@@ -96,6 +96,8 @@ void run(const IdentifyOptions& o) {
   } catch (const identify::FitRefused& e) {
     throw UserError(e.what());
   }
+  // The measurement: from --frf here; a run on a board produces the same FrfData and hands it
+  // to fit_and_write as well.
   identify::FrfData data;
   try {
     data = identify::read_frf_csv(o.frf, static_cast<std::size_t>(structure.parameters()));

@@ -40,12 +40,16 @@ nlohmann::json points_json(const FrfData& data, const PlantFit& fit) {
 nlohmann::json excitation_json(const FrfData& data) {
   double low = data.points.front().amplitude_v, high = low;
   long periods = 0;
-  bool two_amplitudes = false;
+  int two_amplitudes = 0;
+  double worst_linearity = 0.0;  // the largest |G(a2)|/|G(a1)| − 1 in magnitude
   for (const FrfPoint& p : data.points) {
     low = std::min(low, p.amplitude_v);
     high = std::max(high, p.amplitude_v);
     periods += p.periods;
-    two_amplitudes = two_amplitudes || p.linearity.has_value();
+    if (p.linearity) {
+      ++two_amplitudes;
+      if (std::abs(*p.linearity) > std::abs(worst_linearity)) worst_linearity = *p.linearity;
+    }
   }
   return {{"comments", data.comments},
           {"points", data.points.size()},
@@ -53,7 +57,9 @@ nlohmann::json excitation_json(const FrfData& data) {
           {"last_hz", data.points.back().frequency_hz},
           {"amplitude_v", {{"min", low}, {"max", high}}},
           {"periods_total", periods},
-          {"two_amplitudes", two_amplitudes}};
+          {"points_at_two_amplitudes", two_amplitudes},
+          {"largest_linearity",
+           two_amplitudes > 0 ? nlohmann::json(worst_linearity) : nlohmann::json()}};
 }
 
 }  // namespace
