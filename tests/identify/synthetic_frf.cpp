@@ -14,11 +14,16 @@ namespace {
 
 constexpr double kSampleTime = 5.0e-5;
 
-sim::PlantSetup linear_stage(const sim::StageVariation& v, const SyntheticExcitation& e) {
-  const sim::HysteresisCalibration none{};
+// As the scenario runner builds it (sim/src/runner/scenario_loop.cpp): calibrated for the
+// preset, varied, homed at rest at 0 V.
+sim::PlantSetup stage_setup(const sim::StageVariation& v, const SyntheticExcitation& e) {
   sim::PlantSetup setup;
-  setup.matrices = sim::discretize(sim::varied_physics(v, none), kSampleTime, 4);
-  setup.hysteresis = sim::hysteresis_preset("linear");
+  setup.hysteresis = sim::hysteresis_preset(e.preset);
+  const sim::HysteresisCalibration c =
+      sim::calibrate_hysteresis(setup.hysteresis, stage::kIdentifiedPhysics);
+  setup.matrices = sim::discretize(sim::varied_physics(v, c), kSampleTime, 4);
+  setup.initial = sim::rest_state(c);
+  setup.encoder.zero_offset_m = c.zero_offset_m;
   setup.encoder.noise_rms_m = e.encoder_noise_rms_m;
   setup.encoder.noise_seed = e.seed;
   return setup;
@@ -91,14 +96,14 @@ FrfPoint measure_point(DelayedLoop& loop, double target_hz, const SyntheticExcit
 
 FrfData synthetic_frf(const sim::StageVariation& v, const SyntheticExcitation& e) {
   FrfData data;
-  data.comments = {"synthetic: the simulator's linear stage, load " + std::to_string(v.load_g) +
-                       " g, resonance x" + std::to_string(v.resonance_scale) + ", damping x" +
-                       std::to_string(v.damping_scale),
-                   "excitation: " + std::to_string(e.points) + " points " +
-                       std::to_string(e.first_hz) + ".." + std::to_string(e.last_hz) +
-                       " Hz, bias " + std::to_string(e.bias_v) + " V, amplitude " +
-                       std::to_string(e.amplitude_v) + " V"};
-  DelayedLoop loop(linear_stage(v, e), e.bias_v);
+  data.comments = {
+      "synthetic: the simulator's " + e.preset + " stage, load " + std::to_string(v.load_g) +
+          " g, resonance x" + std::to_string(v.resonance_scale) + ", damping x" +
+          std::to_string(v.damping_scale),
+      "excitation: " + std::to_string(e.points) + " points " + std::to_string(e.first_hz) + ".." +
+          std::to_string(e.last_hz) + " Hz, bias " + std::to_string(e.bias_v) + " V, amplitude " +
+          std::to_string(e.amplitude_v) + " V"};
+  DelayedLoop loop(stage_setup(v, e), e.bias_v);
   for (int k = 0; k < e.points; ++k) {
     const double f =
         e.first_hz * std::pow(e.last_hz / e.first_hz, k / static_cast<double>(e.points - 1));

@@ -1,11 +1,12 @@
 #pragma once
 // Frequency-response data measured as the board measures it, on the host: the simulator's
-// linear stage (SimulatedPlant: exact ZOH matrices, the 20-bit DAC, the 1.2 nm encoder with its
-// 0.3 nm noise) driven in the virtual board's tick order (the code computed at tick k drives
-// the period [(k+1)T, (k+2)T); y[k] is the reading at kT), a stepped sine about a bias, and
+// stage (linear by default) (SimulatedPlant: exact ZOH matrices, the 20-bit DAC, the 1.2 nm encoder
+// with its 0.3 nm noise) driven in the virtual board's tick order (the code computed at tick k
+// drives the period [(k+1)T, (k+2)T); y[k] is the reading at kT), a stepped sine about a bias, and
 // the single-bin lock-in of u and y over whole periods in sub-blocks (frf_csv.hpp's
 // conventions).
 #include <cstdint>
+#include <string>
 
 #include "nanoservo/identify/fit/frf_csv.hpp"
 #include "nanoservo/sim/plant_setup.hpp"
@@ -23,6 +24,7 @@ struct SyntheticExcitation {
   int blocks = 8;
   std::uint64_t seed = 0x5EED5EEDULL;
   double encoder_noise_rms_m = 0.3e-9;
+  std::string preset = "linear";  // the stage preset: linear, paper (hysteresis), stress
 };
 
 [[nodiscard]] FrfData synthetic_frf(const sim::StageVariation& variation,
