@@ -29,7 +29,7 @@ TEST(HysteresisBias, SmallSignalFitSeesTheElectricalPoleRaisedByTheLocalSlope) {
       "paper preset, 0.5 V: a2 %+.3f, a1 %+.3f, a0 %+.3f, b0 %+.3f (relative to the "
       "linear part); slope g %.3f; a2 from g %.1f, fitted %.1f; residual variance %.3g\n",
       fit.fitted.a[2] / t.a2 - 1.0, fit.fitted.a[1] / t.a1 - 1.0, g, fit.fitted.b[0] / t.b0 - 1.0,
-      g, a2_predicted, fit.fitted.a[2]);
+      g, a2_predicted, fit.fitted.a[2], fit.residual_variance);
   EXPECT_GT(g, 0.05);
   EXPECT_LE(g, sim::hysteresis_preset("paper").a);
   EXPECT_NEAR(fit.fitted.a[2], a2_predicted, 0.01 * t.a2);
