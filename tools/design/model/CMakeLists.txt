@@ -2,7 +2,9 @@
 # and the `nanoservo design` subcommand.
 add_library(nanoservo_design STATIC
   src/antiwindup.cpp
+  src/antiwindup_search.cpp
   src/continuous_design.cpp
+  src/dead_zone_cost.cpp
   src/design_spec.cpp
   src/discrete_design.cpp
   src/loop_analysis.cpp

@@ -204,6 +204,15 @@ void read_antiwindup_table(TableReader& top, DesignSpec& spec) {
   spec.antiwindup.beta_min_s = t.positive("beta_min_s");
   spec.antiwindup.beta_max_s = t.positive("beta_max_s");
   spec.antiwindup.fig10_betas_s = t.numbers("fig10_betas_s");
+  const std::string method = t.string_or("method", "prop1");
+  if (method == "prop1") {
+    spec.antiwindup.method = AntiwindupMethod::kProp1;
+  } else if (method == "optimized") {
+    spec.antiwindup.method = AntiwindupMethod::kOptimized;
+  } else {
+    t.fail("method", "'" + method + "' is not one of: prop1, optimized");
+  }
+  spec.antiwindup.dead_zone_ratio_max = t.positive_or("dead_zone_ratio_max", 0.9);
   t.reject_unknown_keys();
   const auto& a = spec.antiwindup;
   // (38): Popov holds for the form (37) iff γ > −1/k, k = 1.

@@ -60,11 +60,18 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
 
   say("antiwindup: minimizing f(gamma, beta) (39)");
   r.antiwindup = design_antiwindup(spec, r.continuous);
+  if (spec.antiwindup.method == AntiwindupMethod::kOptimized) {
+    say("antiwindup: minimizing the dead-zone cost over the Popov-certified set");
+    r.prop1_antiwindup = r.antiwindup;
+    r.optimized_antiwindup =
+        optimize_antiwindup(spec, r.continuous, *r.prop1_antiwindup, &r.antiwindup);
+  }
   if (!r.antiwindup.popov.satisfied_numerically || !r.antiwindup.popov.satisfied_analytically) {
     throw DesignRefused(where +
                         "the Popov condition (25) fails for gamma = " + fixed(r.antiwindup.gamma));
   }
-  r.printed_theta = compare_printed_theta(spec, r.antiwindup);
+  r.printed_theta =
+      compare_printed_theta(spec, r.prop1_antiwindup ? *r.prop1_antiwindup : r.antiwindup);
   r.fig10 = fig10_curves(spec);
 
   say("discretizing at " + fixed(spec.sampling.rate_hz) + " Hz (ZOH plant, exact internal model)");

@@ -32,6 +32,50 @@ json zpk_json(const Zpk& h) {
           {"sample_time_s", json_number(h.sample_time)}};
 }
 
+json event_json(const EventResponse& e) {
+  return {{"error_peak_m_per_v", json_number(e.error_peak)},
+          {"error_rms_m_per_v", json_number(e.error_rms)},
+          {"dead_zone_peak", json_number(e.dead_zone_peak)}};
+}
+
+// [antiwindup] method = "optimized": the θ̃1 found, its certificate and the cost J of it, of
+// Prop. 1's θ̃1 and of W-P (J = 1), per saturation event (tools/design/README.md, "Optimized
+// antiwindup").
+json optimized_json(const OptimizedAntiwindup& o, const AntiwindupDesign& aw) {
+  json events = json::array();
+  for (std::size_t i = 0; i < o.events.size(); ++i) {
+    events.push_back({{"event", o.events[i].label},
+                      {"optimized", event_json(o.cost.events[i])},
+                      {"prop1", event_json(o.prop1_cost.events[i])},
+                      {"wp", event_json(o.wp[i])}});
+  }
+  const Theta1Parameters& p = o.parameters;
+  return {{"form", "(gamma0 + g s/omega)/(1 + 2 zeta s/omega + s^2/omega^2)"},
+          {"gamma0", json_number(p.gamma0)},
+          {"mid_gain", json_number(p.mid_gain)},
+          {"omega_rad_s", json_number(p.omega_rad_s)},
+          {"zeta", json_number(p.zeta)},
+          {"theta1_tilde_s",
+           {{"numerator", numbers(aw.theta1_tilde.numerator().descending())},
+            {"denominator", numbers(aw.theta1_tilde.denominator().descending())}}},
+          {"cost", json_number(o.cost.total)},
+          {"prop1_cost", json_number(o.prop1_cost.total)},
+          {"wp_cost", 1.0},
+          {"f", json_number(o.f)},
+          {"prop1_f", json_number(o.prop1_f)},
+          {"certificate",
+           {{"popov_multiplier_s", json_number(aw.popov.multiplier_s)},
+            {"popov_min_margin", json_number(aw.popov.min_margin)},
+            {"margin_floor", json_number(kPopovMarginFloor)},
+            {"discrete_circle_margin", json_number(o.discrete_circle_margin)}}},
+          {"search",
+           {{"method", "Nelder-Mead from fixed start points"},
+            {"starts", o.starts},
+            {"iterations_per_start", o.iterations_per_start},
+            {"evaluations", o.evaluations}}},
+          {"events", events}};
+}
+
 json loop_json(const LoopFigures& f) {
   json poles = json::array();
   for (const auto& z : f.poles_z) poles.push_back({json_number(z.real()), json_number(z.imag())});
@@ -139,6 +183,14 @@ json design_json(const DesignResult& r) {
                      {"theta2_s",
                       {{"numerator", numbers(aw.theta2.numerator().descending())},
                        {"denominator", numbers(aw.theta2.denominator().descending())}}}};
+  if (r.optimized_antiwindup) {
+    j["antiwindup"]["method"] = "optimized";
+    j["antiwindup"]["optimized"] = optimized_json(*r.optimized_antiwindup, r.antiwindup);
+    j["antiwindup"]["prop1"] = {{"gamma", json_number(r.prop1_antiwindup->gamma)},
+                                {"beta", json_number(r.prop1_antiwindup->beta_s)},
+                                {"f_min", json_number(r.prop1_antiwindup->f_min)},
+                                {"popov_min_margin", json_number(r.prop1_antiwindup->popov.min_margin)}};
+  }
   if (r.printed_theta.present) {
     j["antiwindup"]["printed_theta_max_rel_difference"] =
         json_number(r.printed_theta.max_relative_difference);
@@ -314,8 +366,8 @@ std::vector<std::string> write_plots(const DesignResult& r, const std::filesyste
       std::snprintf(label, sizeof label, "β = 1/(%.0fπ) s", 1.0 / (M_PI * r.fig10.betas_s[b]));
       f.series.push_back(series(label, r.fig10.gammas, r.fig10.f[b]));
     }
-    f.series.push_back(
-        series("minimum", {r.antiwindup.gamma}, {r.antiwindup.f_min}, Style::kPoints, "black"));
+    const AntiwindupDesign& prop1 = r.prop1_antiwindup ? *r.prop1_antiwindup : r.antiwindup;
+    f.series.push_back(series("minimum", {prop1.gamma}, {prop1.f_min}, Style::kPoints, "black"));
     write_png(f, dir / "fig10_f_gamma.png");
     files.push_back("fig10_f_gamma.png");
   }

@@ -63,14 +63,24 @@ struct AdditiveUncertaintySpec {
   double alpha0 = 0.0;
 };
 
+// How θ̃1 is chosen (tools/design/README.md, "Antiwindup" and "Optimized antiwindup").
+enum class AntiwindupMethod {
+  kProp1,      // "prop1": the form (37), γ and β minimizing f (39) as in Fig. 10
+  kOptimized,  // "optimized": one order richer, minimizing the dead-zone cost, Popov-certified
+};
+
 // θ̃1 = γ / ((1 + α s)(1 + β s))   (37); γ and β minimize f (39) inside the given boxes.
 struct AntiwindupSpec {
+  AntiwindupMethod method = AntiwindupMethod::kProp1;
   double alpha_s = 0.0;
   double gamma_min = 0.0;
   double gamma_max = 0.0;
   double beta_min_s = 0.0;
   double beta_max_s = 0.0;
   std::vector<double> fig10_betas_s;  // β values drawn as curves f(γ) (Fig. 10)
+  // method = "optimized" only: the dead-zone output ũ may peak at most this fraction of W-P's
+  // on every sinusoidal saturation event (dead_zone_cost.hpp).
+  double dead_zone_ratio_max = 0.9;
 };
 
 enum class StabilizerMethod {

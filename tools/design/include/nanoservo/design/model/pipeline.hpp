@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nanoservo/design/model/antiwindup.hpp"
+#include "nanoservo/design/model/antiwindup_search.hpp"
 #include "nanoservo/design/model/continuous_design.hpp"
 #include "nanoservo/design/model/design_spec.hpp"
 #include "nanoservo/design/model/discrete_design.hpp"
@@ -33,7 +34,10 @@ struct DesignResult {
   ContinuousDesign continuous;
   double lemma1_residual = 0.0;
   PrintedKCheck printed_k;
-  AntiwindupDesign antiwindup;
+  AntiwindupDesign antiwindup;  // the shipped θ̃1, θ1, θ2 (Prop. 1's unless method = "optimized")
+  // [antiwindup] method = "optimized": the search and its cost; Prop. 1's design beside it.
+  std::optional<OptimizedAntiwindup> optimized_antiwindup;
+  std::optional<AntiwindupDesign> prop1_antiwindup;
   PrintedThetaComparison printed_theta;
   Fig10Curves fig10;
   DiscreteDesign discrete;
