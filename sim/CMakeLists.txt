@@ -59,6 +59,7 @@ add_library(nanoservo_sim_report STATIC
   src/report/report_sweeps.cpp
   src/report/report_loop_shape.cpp
   src/report/report_depth_sweep.cpp
+  src/report/report_optimized_aw.cpp
   src/report/report_format_rule.cpp
   src/report/report_paper_tables.cpp)
 target_include_directories(nanoservo_sim_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/report)

@@ -14,6 +14,7 @@
 #include "report_depth_sweep.hpp"
 #include "report_format_rule.hpp"
 #include "report_loop_shape.hpp"
+#include "report_optimized_aw.hpp"
 #include "report_paper_tables.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
@@ -216,7 +217,8 @@ void write_stage_model(ReportState& state) {
   md << "## Stage model\n\n";
   const stage::StagePhysics& p = stage::kIdentifiedPhysics;
   md << "G(s) = b0/(s³ + a2 s² + a1 s + a0), identified a2 = 5810, a1 = 1.09e7, a0 = 3.52e10, "
-        "b0 = 5.13e5, split physically (sim/stage/include/nanoservo/stage/stage_physics.hpp): electrical "
+        "b0 = 5.13e5, split physically (sim/stage/include/nanoservo/stage/stage_physics.hpp): "
+        "electrical "
         "pole "
      << fixed(p.electrical_pole_rad_s, 1)
      << " rad/s, platform stiffness 80 N/µm / 4.8² = " << fixed(p.stiffness_n_per_m * 1e-6, 3)
@@ -371,6 +373,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   write_stage_model(state);
   state.md << report::fig12_markdown(state.runs) << report::table1_markdown(state.runs)
            << report::table2_markdown(state.runs);
+  state.md << report::aw_comparison_section(dir, options);
   write_comparisons(state, have_paper_loop_shape);
   write_sweeps(state);
   write_load_sweep_figure(state);

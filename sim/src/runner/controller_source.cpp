@@ -26,6 +26,10 @@
 #include "nanoservo/generated/paper_50hz_paper_shape.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_50HZ_PAPER_SHAPE 1
 #endif
+#if __has_include("nanoservo/generated/paper_50hz_optimized.hpp")
+#include "nanoservo/generated/paper_50hz_optimized.hpp"
+#define NANOSERVO_SIM_HAVE_PAPER_50HZ_OPTIMIZED 1
+#endif
 
 namespace nanoservo::sim {
 
@@ -61,6 +65,14 @@ ControllerSet builtin_controller(const std::string& name) {
   if (name == "paper_50hz_paper_shape") {
     set.coefficients.f32 = generated::paper_50hz_paper_shape::kControllerF32;
     set.coefficients.q31 = generated::paper_50hz_paper_shape::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_PAPER_50HZ_OPTIMIZED
+  // paper_50hz's K with the optimized θ̃1 (tools/designs/paper-50hz-optimized.toml).
+  if (name == "paper_50hz_optimized") {
+    set.coefficients.f32 = generated::paper_50hz_optimized::kControllerF32;
+    set.coefficients.q31 = generated::paper_50hz_optimized::kControllerQ31;
     return set;
   }
 #endif

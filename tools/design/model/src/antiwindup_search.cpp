@@ -140,7 +140,8 @@ double robustness_of(const AdditiveUncertaintySpec& w, const TransferFunction& t
   for (int i = 0; i <= 2400; ++i) {
     const double omega = std::pow(10.0, -1.0 + 8.0 * i / 2400.0);
     const Complex s(0.0, omega);
-    const Complex wv = w.k0 * (1.0 + w.alpha_s * s) / (((s + w.alpha2) * s + w.alpha1) * s + w.alpha0);
+    const Complex wv =
+        w.k0 * (1.0 + w.alpha_s * s) / (((s + w.alpha2) * s + w.alpha1) * s + w.alpha0);
     peak = std::max(peak, std::abs(wv * (1.0 + t.frequency_response(omega))));
   }
   return peak;
@@ -252,8 +253,8 @@ OptimizedAntiwindup optimize_antiwindup(const DesignSpec& spec, const Continuous
   o.events = saturation_events();
   o.wp = wp_responses(model, o.events);
   const AntiwindupSpec& a = spec.antiwindup;
-  Objective f{&model, &o.events, &o.wp, a.dead_zone_ratio_max, 1.0 / a.beta_max_s,
-              1.0 / a.beta_min_s};
+  Objective f{
+      &model, &o.events, &o.wp, a.dead_zone_ratio_max, 1.0 / a.beta_max_s, 1.0 / a.beta_min_s};
   // γ0 down to −1 (the DC Popov limit (38)), g on both sides; ω over the bandwidths the β box
   // allows; ζ from 0.2 (lightly damped) to 5.
   Box box;

@@ -153,8 +153,7 @@ std::vector<EventResponse> wp_responses(const SaturationLoopModel& model,
   return out;
 }
 
-SaturationCost saturation_cost(const SaturationLoopModel& model,
-                               const lti::TransferFunction& theta,
+SaturationCost saturation_cost(const SaturationLoopModel& model, const lti::TransferFunction& theta,
                                const std::vector<SaturationEvent>& events,
                                const std::vector<EventResponse>& wp) {
   SaturationCost c;

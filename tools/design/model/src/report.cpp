@@ -186,10 +186,11 @@ json design_json(const DesignResult& r) {
   if (r.optimized_antiwindup) {
     j["antiwindup"]["method"] = "optimized";
     j["antiwindup"]["optimized"] = optimized_json(*r.optimized_antiwindup, r.antiwindup);
-    j["antiwindup"]["prop1"] = {{"gamma", json_number(r.prop1_antiwindup->gamma)},
-                                {"beta", json_number(r.prop1_antiwindup->beta_s)},
-                                {"f_min", json_number(r.prop1_antiwindup->f_min)},
-                                {"popov_min_margin", json_number(r.prop1_antiwindup->popov.min_margin)}};
+    j["antiwindup"]["prop1"] = {
+        {"gamma", json_number(r.prop1_antiwindup->gamma)},
+        {"beta", json_number(r.prop1_antiwindup->beta_s)},
+        {"f_min", json_number(r.prop1_antiwindup->f_min)},
+        {"popov_min_margin", json_number(r.prop1_antiwindup->popov.min_margin)}};
   }
   if (r.printed_theta.present) {
     j["antiwindup"]["printed_theta_max_rel_difference"] =
