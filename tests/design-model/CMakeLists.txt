@@ -6,7 +6,8 @@ target_compile_definitions(design_plot_test PRIVATE
   NANOSERVO_PLOT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/plot-scratch")
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
-add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp
+add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp antiwindup_search_test.cpp
+  pipeline_test.cpp
   design_grid_test.cpp pinned_design_figures_test.cpp)
 target_link_libraries(design_model_test PRIVATE nanoservo_design nanoservo_stage GTest::gtest_main
                       nanoservo_host_flags)

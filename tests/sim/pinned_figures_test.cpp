@@ -1,7 +1,7 @@
 // Pinned.*: the simulator's figures that README.md and sim/README.md quote, held to the values
-// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them). The acceptance bounds of
-// the same runs are in tracking_targets_test.cpp; a 10 % regression passes those and fails
-// these. Each test prints its measured figures as a line to copy into the header.
+// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them).
+// The acceptance bounds of the same runs are in tracking_targets_test.cpp; a 10 % regression passes
+// those and fails these. Each test prints its measured figures as a line to copy into the header.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,6 +75,11 @@ TEST(Pinned, TableTwoRobust) {
 TEST(Pinned, TableTwoWestonPostlethwaite) {
   RUN_OR_SKIP(o, "table2-saturation", "wp");
   EXPECT_PINNED(o, kTableTwoWestonPostlethwaite);
+}
+
+TEST(Pinned, TableTwoOptimized) {
+  RUN_OR_SKIP(o, "table2-saturation-optimized", "robust");
+  EXPECT_PINNED(o, kTableTwoOptimized);
 }
 
 }  // namespace

@@ -212,7 +212,8 @@ TEST(TrackingTargets, TableOneAt5HzQ31MatchesF32OverNoiseSeeds) {
 // Fig. 17 (sim/README.md, "Fig. 17"): the paper's loop without antiwindup diverges at σ2 =
 // 6.75 V. Here it does not: float32 settles into a bounded windup orbit, and Q31 is stopped by
 // the supervisor when K's range check trips on the windup at the first clipped crest. These
-// two tests assert what happens, with the figures pinned in tests/testing/include/nanoservo/testing/pinned_figures.hpp.
+// two tests assert what happens, with the figures pinned in
+// tests/testing/include/nanoservo/testing/pinned_figures.hpp.
 
 // Bounded: no divergence, no fault, e_m below the runner's 20 um limit, and an envelope that
 // does not grow from the window's first half to its second by more than 1 % (measured +0.27 %;
@@ -278,6 +279,29 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
     EXPECT_LE(m.sat_u_m_v, 1.1 * w.sat_u_m_v + 1e-4) << numeric;  // 0.1 mV: ~10 DAC LSB
   }
   expect_q31_close(robust);
+}
+
+// The optimized θ̃1 (tools/design/README.md, "Optimized antiwindup") in the same loop: the
+// scenario's bounds, better than Prop. 1 on every tracking index and than W-P on L2[e] and
+// sat[u]_m. Its design model predicts the L2 gain (the error deviation's RMS 0.94× W-P's at a
+// 2 % overdrive; 3 % of headroom for the hysteresis the model leaves out) and that e_m cannot
+// move: the deviation peaks while u is clipped, so e_m stays within 1 % of W-P's, and the
+// issue's 0.9× W-P on e_m is missed.
+TEST(TrackingTargets, TableTwoOptimizedBeatsWpOnL2AndSatButNotOnEm) {
+  RUN_OR_SKIP(optimized, "table2-saturation-optimized", "robust");
+  RUN_OR_SKIP(prop1, "table2-saturation", "robust");
+  RUN_OR_SKIP(wp, "table2-saturation", "wp");
+  for (const auto& [m, p, w, numeric] : {std::tuple{optimized.f32, prop1.f32, wp.f32, "f32"},
+                                         std::tuple{optimized.q31, prop1.q31, wp.q31, "q31"}}) {
+    expect_tracks(m, 1600.0, 400.0, numeric);
+    EXPECT_LE(m.sat_u_m_v, 0.08) << numeric;
+    EXPECT_LT(m.sat_u_m_v, w.sat_u_m_v) << numeric;
+    EXPECT_LE(m.l2_nm, 0.97 * w.l2_nm) << numeric;
+    EXPECT_LT(m.l2_nm, p.l2_nm) << numeric;
+    EXPECT_LT(m.e_m_nm, p.e_m_nm) << numeric;
+    EXPECT_NEAR(m.e_m_nm, w.e_m_nm, 0.01 * w.e_m_nm) << numeric;
+  }
+  expect_q31_close(optimized);
 }
 
 // Fig. 19 with the robust-mode stabilizer (paper_50hz_robust, certified stable over 0-200 g):

@@ -1,7 +1,9 @@
 #include "nanoservo/design/model/dead_zone_cost.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "nanoservo/design/model/discrete_design.hpp"
 
@@ -14,10 +16,13 @@ namespace {
 // beta_max_s of the shipped files) plus the plant's.
 constexpr double kSettleS = 0.060;
 
-// x' = A x + B u, y = C x + D u on plain arrays: the optimizer runs millions of these steps.
+// x' = A x + B u, y = C x + D u on fixed arrays: the optimizer runs some 1e7 of these steps.
+// θ̃1 has two states and the ZOH plant three.
+constexpr int kMaxStates = 4;
 struct SmallLti {
   int n = 0;
-  std::vector<double> a, b, c, x, next;
+  std::array<double, kMaxStates * kMaxStates> a{};
+  std::array<double, kMaxStates> b{}, c{}, x{};
   double d = 0.0;
   double output(double u) const {
     double y = d * u;
@@ -25,26 +30,26 @@ struct SmallLti {
     return y;
   }
   void update(double u) {
+    std::array<double, kMaxStates> next{};
     for (int i = 0; i < n; ++i) {
       double s = b[i] * u;
       for (int j = 0; j < n; ++j) s += a[i * n + j] * x[j];
       next[i] = s;
     }
-    x.swap(next);
+    x = next;
   }
 };
 
 SmallLti small_lti(const StateSpace& s) {
   SmallLti out;
   out.n = static_cast<int>(s.states());
+  if (out.n > kMaxStates) throw std::invalid_argument("dead-zone cost: more than 4 states");
   for (int i = 0; i < out.n; ++i) {
-    for (int j = 0; j < out.n; ++j) out.a.push_back(s.A(i, j));
-    out.b.push_back(s.B(i, 0));
-    out.c.push_back(s.C(0, i));
+    for (int j = 0; j < out.n; ++j) out.a[i * out.n + j] = s.A(i, j);
+    out.b[i] = s.B(i, 0);
+    out.c[i] = s.C(0, i);
   }
   out.d = s.D(0, 0);
-  out.x.assign(out.n, 0.0);
-  out.next.assign(out.n, 0.0);
   return out;
 }
 
@@ -100,28 +105,31 @@ SaturationLoopModel saturation_loop_model(const DesignSpec& spec, const Continuo
   m.omega0_rad_s = design.omega0_rad_s;
   m.plant_delay_samples = spec.sampling.computation_delay ? 1 : 0;
   const SmallLti g = small_lti(cascade_state_space(zoh_zpk(design.plant, m.sample_time)));
-  m.plant_a = g.a;
-  m.plant_b = g.b;
-  m.plant_c = g.c;
+  m.plant_a.assign(g.a.begin(), g.a.begin() + g.n * g.n);
+  m.plant_b.assign(g.b.begin(), g.b.begin() + g.n);
+  m.plant_c.assign(g.c.begin(), g.c.begin() + g.n);
   m.plant_d = g.d;
   return m;
 }
 
-EventResponse simulate_event(const SaturationLoopModel& m, const lti::TransferFunction& theta,
-                             const SaturationEvent& event) {
-  const bool wp = theta.numerator().is_zero();
-  SmallLti th;
-  if (!wp) th = small_lti(cascade_state_space(zoh_zpk(theta, m.sample_time)));
+namespace {
+
+// θ̃1's ZOH image as the loop runs it; empty (n = 0, zero output) for W-P.
+SmallLti theta_lti(const SaturationLoopModel& m, const lti::TransferFunction& theta) {
+  if (theta.numerator().is_zero()) return {};
+  return small_lti(cascade_state_space(zoh_zpk(theta, m.sample_time)));
+}
+
+EventResponse run_event(const SaturationLoopModel& m, SmallLti th, const SaturationEvent& event) {
+  const bool wp = th.n == 0;
   SmallLti g;
   g.n = static_cast<int>(m.plant_b.size());
-  g.a = m.plant_a;
-  g.b = m.plant_b;
-  g.c = m.plant_c;
+  std::copy(m.plant_a.begin(), m.plant_a.end(), g.a.begin());
+  std::copy(m.plant_b.begin(), m.plant_b.end(), g.b.begin());
+  std::copy(m.plant_c.begin(), m.plant_c.end(), g.c.begin());
   g.d = m.plant_d;
-  g.x.assign(g.n, 0.0);
-  g.next.assign(g.n, 0.0);
   const EventInput in = event_input(m, event);
-  std::vector<double> pending(static_cast<std::size_t>(m.plant_delay_samples), 0.0);
+  double held = 0.0;  // the deficit of the previous sample, with the computation delay
   EventResponse r;
   double sum_sq = 0.0;
   for (std::size_t n = 0; n < in.samples; ++n) {
@@ -130,11 +138,7 @@ EventResponse simulate_event(const SaturationLoopModel& m, const lti::TransferFu
     const double dead = std::max(0.0, u - in.bound);
     if (!wp) th.update(dead);
     double deficit = dead + v;  // u_L − u_m = (1 + θ̃1) ũ
-    if (!pending.empty()) {
-      pending.push_back(deficit);
-      deficit = pending.front();
-      pending.erase(pending.begin());
-    }
+    if (m.plant_delay_samples > 0) std::swap(deficit, held);
     const double error = g.output(deficit);
     g.update(deficit);
     if (n < in.window_start) continue;
@@ -144,6 +148,13 @@ EventResponse simulate_event(const SaturationLoopModel& m, const lti::TransferFu
   }
   r.error_rms = std::sqrt(sum_sq / static_cast<double>(in.samples - in.window_start));
   return r;
+}
+
+}  // namespace
+
+EventResponse simulate_event(const SaturationLoopModel& m, const lti::TransferFunction& theta,
+                             const SaturationEvent& event) {
+  return run_event(m, theta_lti(m, theta), event);
 }
 
 std::vector<EventResponse> wp_responses(const SaturationLoopModel& model,
@@ -157,8 +168,9 @@ SaturationCost saturation_cost(const SaturationLoopModel& model, const lti::Tran
                                const std::vector<SaturationEvent>& events,
                                const std::vector<EventResponse>& wp) {
   SaturationCost c;
+  const SmallLti th = theta_lti(model, theta);
   for (std::size_t i = 0; i < events.size(); ++i) {
-    const EventResponse r = simulate_event(model, theta, events[i]);
+    const EventResponse r = run_event(model, th, events[i]);
     c.total += (r.error_peak / wp[i].error_peak + r.error_rms / wp[i].error_rms) / 2.0;
     if (events[i].kind == SaturationEventKind::kSinusoid) {
       c.dead_zone_ratio = std::max(c.dead_zone_ratio, r.dead_zone_peak / wp[i].dead_zone_peak);

@@ -55,6 +55,12 @@ inline constexpr BothFormats kTableTwoRobust = {{1488.04, 372.47, 0.0720763},
                                                 {1488.06, 372.422, 0.0705848}};
 inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 0.0835314},
                                                              {1465.06, 366.679, 0.0826563}};
+// table2-saturation-optimized: the same loop with paper_50hz_optimized's θ̃1
+// (tools/design/README.md, "Optimized antiwindup"). Acceptance: the scenario's bounds as above;
+// against W-P the 0.9× is missed on e_m for the reason that section measures
+// (TrackingTargets.TableTwoOptimizedBeatsWpOnL2AndSatButNotOnEm).
+inline constexpr BothFormats kTableTwoOptimized = {{1467.05, 344.465, 0.0722618},
+                                                   {1466.18, 344.458, 0.0735967}};
 
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
