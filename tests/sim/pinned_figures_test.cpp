@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "nanoservo/testing/pinned_figures.hpp"
+#include "report_optimized_aw.hpp"
 #include "run.hpp"
 #include "scenario_runs.hpp"
 
@@ -80,6 +82,46 @@ TEST(Pinned, TableTwoWestonPostlethwaite) {
 TEST(Pinned, TableTwoOptimized) {
   RUN_OR_SKIP(o, "table2-saturation-optimized", "robust");
   EXPECT_PINNED(o, kTableTwoOptimized);
+}
+
+// The report section's own runs (report_optimized_aw.hpp), each condition against its pins.
+TEST(Pinned, OptimizedAntiwindupCarryOver) {
+  try {
+    (void)builtin_controller(report::kOptimizedController);
+  } catch (const ScenarioError&) {
+    GTEST_SKIP() << "no generated paper_50hz_optimized";
+  }
+  const std::vector<report::AwComparisonRun> runs = report::run_aw_comparison({}, {});
+  const auto metrics = [&](const std::string& condition, const std::string& scheme,
+                           const std::string& numeric) {
+    for (const report::AwComparisonRun& r : runs) {
+      if (r.condition == condition && r.scheme == scheme && r.numeric == numeric) return r.metrics;
+    }
+    ADD_FAILURE() << condition << " " << scheme << " " << numeric << " did not run";
+    return Metrics{};
+  };
+  const auto check = [&](const std::string& condition, const pinned::AwComparison& expected,
+                         const char* name) {
+    const std::pair<const char*, const pinned::BothFormats*> schemes[] = {
+        {"optimized", &expected.optimized}, {"prop1", &expected.prop1}, {"wp", &expected.wp}};
+    std::ostringstream line;
+    line << "pinned " << name << " = {";
+    for (const auto& [scheme, figures] : schemes) {
+      line << "{" << braced(metrics(condition, scheme, "f32")) << ", "
+           << braced(metrics(condition, scheme, "q31")) << "}"
+           << (figures == &expected.wp ? "};" : ", ");
+    }
+    std::printf("%s\n", line.str().c_str());
+    for (const auto& [scheme, figures] : schemes) {
+      expect_indices(metrics(condition, scheme, "f32"), figures->f32,
+                     condition + " " + scheme + " f32");
+      expect_indices(metrics(condition, scheme, "q31"), figures->q31,
+                     condition + " " + scheme + " q31");
+    }
+  };
+  check("interference", pinned::kAwInterference, "kAwInterference");
+  check("sigma2-6.60", pinned::kAwSigma2At6p6, "kAwSigma2At6p6");
+  check("stress", pinned::kAwStress, "kAwStress");
 }
 
 }  // namespace

@@ -62,6 +62,27 @@ inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 
 inline constexpr BothFormats kTableTwoOptimized = {{1467.05, 344.465, 0.0722618},
                                                    {1466.18, 344.458, 0.0735967}};
 
+// The optimized antiwindup's carry-over (README.md, "Design files"; report.md, "Optimized
+// antiwindup beside Prop. 1 and W-P"): the three schemes at conditions the cost was not built
+// from. Figures only, no acceptance bound (tools/design/README.md, "Optimized antiwindup").
+struct AwComparison {
+  BothFormats optimized;
+  BothFormats prop1;
+  BothFormats wp;
+};
+inline constexpr AwComparison kAwInterference = {
+    {{3875.81, 494.72, 0.0735917}, {3875.32, 494.722, 0.0723783}},
+    {{4049.34, 506.955, 0.0711274}, {4052.7, 506.989, 0.0713093}},
+    {{3928.35, 515.395, 0.083837}, {3927.78, 515.379, 0.0836212}}};
+inline constexpr AwComparison kAwSigma2At6p6 = {
+    {{4939.7, 1168.37, 0.199286}, {4939.81, 1168.45, 0.200459}},
+    {{4937.72, 1341.55, 0.174796}, {4938.51, 1341.59, 0.170977}},
+    {{4939.38, 1207.5, 0.254722}, {4939.92, 1207.57, 0.255185}}};
+inline constexpr AwComparison kAwStress = {
+    {{1765.33, 452.713, 0.0751481}, {1766.64, 452.742, 0.0797169}},
+    {{1771.83, 470.484, 0.0730481}, {1772.37, 470.581, 0.072012}},
+    {{1765.24, 475.337, 0.0892572}, {1767.64, 475.299, 0.088543}}};
+
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
 // e_m below the runner's 20 um limit), and Q31 stops on the supervisor's range check at the
