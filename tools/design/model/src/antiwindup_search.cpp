@@ -19,7 +19,7 @@ constexpr double kGolden = 0.6180339887498949;
 constexpr int kDimensions = 4;
 using Point = std::array<double, kDimensions>;  // γ0, g, log10 ω, log10 ζ
 
-// Fixed search effort: the result is the same on every run and machine.
+// Fixed search effort: the result depends on the design file only (no tolerance-based stop).
 constexpr int kIterationsPerStart = 160;
 // The multiplier range of the certificate, in units of the slowest θ̃1 time constant.
 constexpr double kMultiplierRangeTimeConstants = 20.0;
@@ -39,7 +39,7 @@ Theta1Parameters parameters_of(const Point& x) {
 
 // θ̃1's poles must decay no slower than 1/beta_max_s and be no faster than 1/beta_min_s, the
 // range (37)'s β box gives: a slower tail would outlast the cost's settling window
-// (dead_zone_cost.cpp), a faster pole the loop rate. Returns by how much (in decades) p leaves it.
+// (dead_zone_cost.cpp), a faster pole the loop rate.
 struct PoleRange {
   double slowest_rad_s = 0.0;
   double fastest_rad_s = 0.0;
@@ -58,6 +58,7 @@ struct Objective {
   double slowest_rad_s = 0.0;
   double fastest_rad_s = 0.0;
   int evaluations = 0;
+  // How far (in decades) p's poles leave that range; 0 inside.
   double pole_range_excess(const Theta1Parameters& p) const {
     const PoleRange r = pole_range(p);
     return std::max(0.0, std::log10(slowest_rad_s / r.slowest_rad_s)) +
@@ -147,8 +148,9 @@ double robustness_of(const AdditiveUncertaintySpec& w, const TransferFunction& t
   return peak;
 }
 
-// Prop. 1's θ̃1, W-P (θ̃1 = 0 in the middle of the box), and four shapes around the plant's
-// resonance ω_p: critically damped and damped zero-pair placements, with and without DC gain.
+// Prop. 1's θ̃1, W-P (θ̃1 = 0), and four shapes at or below the plant's resonance ω_p: with g < 0
+// and ζ ≤ 1, 1 + θ̃1 has a zero pair near ω_p (G·M damped, Theta1Parameters), with and without
+// DC gain.
 std::vector<Point> start_points(const AntiwindupDesign& prop1, double resonance_rad_s) {
   const double a = prop1.alpha_s;
   const double b = prop1.beta_s;
@@ -186,8 +188,6 @@ TransferFunction theta1_tilde_of(const Theta1Parameters& p) {
 
 PopovCheck popov_certificate(const TransferFunction& t) {
   PopovCheck check;
-  std::vector<double> re;
-  std::vector<double> omega_im;
   for (int i = 0; i <= 800; ++i) {
     const double omega = std::pow(10.0, -2.0 + 10.0 * i / 800.0);
     const Complex h = t.frequency_response(omega);

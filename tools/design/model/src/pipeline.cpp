@@ -30,6 +30,18 @@ std::string loop_problem(const LoopFigures& f) {
   return {};
 }
 
+// Step 3: Prop. 1's θ̃1 ((37) by f (39)); with method = "optimized" the search replaces it and
+// Prop. 1's is kept beside it (tools/design/README.md, "Optimized antiwindup").
+void choose_antiwindup(const DesignSpec& spec, DesignResult& r,
+                       const std::function<void(const std::string&)>& say) {
+  r.antiwindup = design_antiwindup(spec, r.continuous);
+  if (spec.antiwindup.method != AntiwindupMethod::kOptimized) return;
+  say("antiwindup: minimizing the dead-zone cost over the Popov-certified set");
+  r.prop1_antiwindup = r.antiwindup;
+  r.optimized_antiwindup =
+      optimize_antiwindup(spec, r.continuous, *r.prop1_antiwindup, &r.antiwindup);
+}
+
 }  // namespace
 
 std::string symbol_name(const std::string& name) {
@@ -59,19 +71,12 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   }
 
   say("antiwindup: minimizing f(gamma, beta) (39)");
-  r.antiwindup = design_antiwindup(spec, r.continuous);
-  if (spec.antiwindup.method == AntiwindupMethod::kOptimized) {
-    say("antiwindup: minimizing the dead-zone cost over the Popov-certified set");
-    r.prop1_antiwindup = r.antiwindup;
-    r.optimized_antiwindup =
-        optimize_antiwindup(spec, r.continuous, *r.prop1_antiwindup, &r.antiwindup);
-  }
+  choose_antiwindup(spec, r, say);
   if (!r.antiwindup.popov.satisfied_numerically || !r.antiwindup.popov.satisfied_analytically) {
     throw DesignRefused(where +
                         "the Popov condition (25) fails for gamma = " + fixed(r.antiwindup.gamma));
   }
-  r.printed_theta =
-      compare_printed_theta(spec, r.prop1_antiwindup ? *r.prop1_antiwindup : r.antiwindup);
+  r.printed_theta = compare_printed_theta(spec, r.prop1_antiwindup.value_or(r.antiwindup));
   r.fig10 = fig10_curves(spec);
 
   say("discretizing at " + fixed(spec.sampling.rate_hz) + " Hz (ZOH plant, exact internal model)");

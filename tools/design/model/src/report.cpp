@@ -76,6 +76,23 @@ json optimized_json(const OptimizedAntiwindup& o, const AntiwindupDesign& aw) {
           {"events", events}};
 }
 
+// What design_json's antiwindup is compared with: the paper's printed θ, and with
+// method = "optimized" the search's figures and Prop. 1's θ̃1 beside them (the keys gamma, beta,
+// f_min stay Prop. 1's; theta1_s and theta2_s are the shipped filters).
+void add_antiwindup_comparisons(const DesignResult& r, json& aw) {
+  if (r.printed_theta.present) {
+    aw["printed_theta_max_rel_difference"] = json_number(r.printed_theta.max_relative_difference);
+  }
+  if (!r.optimized_antiwindup) return;
+  const AntiwindupDesign& p = *r.prop1_antiwindup;
+  aw["method"] = "optimized";
+  aw["optimized"] = optimized_json(*r.optimized_antiwindup, r.antiwindup);
+  aw["prop1"] = {{"gamma", json_number(p.gamma)},
+                 {"beta", json_number(p.beta_s)},
+                 {"f_min", json_number(p.f_min)},
+                 {"popov_min_margin", json_number(p.popov.min_margin)}};
+}
+
 json loop_json(const LoopFigures& f) {
   json poles = json::array();
   for (const auto& z : f.poles_z) poles.push_back({json_number(z.real()), json_number(z.imag())});
@@ -183,19 +200,7 @@ json design_json(const DesignResult& r) {
                      {"theta2_s",
                       {{"numerator", numbers(aw.theta2.numerator().descending())},
                        {"denominator", numbers(aw.theta2.denominator().descending())}}}};
-  if (r.optimized_antiwindup) {
-    j["antiwindup"]["method"] = "optimized";
-    j["antiwindup"]["optimized"] = optimized_json(*r.optimized_antiwindup, r.antiwindup);
-    j["antiwindup"]["prop1"] = {
-        {"gamma", json_number(r.prop1_antiwindup->gamma)},
-        {"beta", json_number(r.prop1_antiwindup->beta_s)},
-        {"f_min", json_number(r.prop1_antiwindup->f_min)},
-        {"popov_min_margin", json_number(r.prop1_antiwindup->popov.min_margin)}};
-  }
-  if (r.printed_theta.present) {
-    j["antiwindup"]["printed_theta_max_rel_difference"] =
-        json_number(r.printed_theta.max_relative_difference);
-  }
+  add_antiwindup_comparisons(r, j["antiwindup"]);
   const auto& vf = r.realization.verify_f32;
   const auto& vq = r.realization.verify_q31;
   j["internal_model"] = {
