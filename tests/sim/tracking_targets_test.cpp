@@ -286,7 +286,7 @@ TEST(TrackingTargets, TableTwoRobustMeetsBoundsAndIsNotWorseThanWp) {
 // sat[u]_m. Its design model predicts the L2 gain (the error deviation's RMS 0.94× W-P's at a
 // 2 % overdrive; 3 % of headroom for the hysteresis the model leaves out) and that e_m cannot
 // move: the deviation peaks while u is clipped, so e_m stays within 1 % of W-P's, and the
-// issue's 0.9× W-P on e_m is missed.
+// target of 0.9× W-P's e_m is missed.
 TEST(TrackingTargets, TableTwoOptimizedBeatsWpOnL2AndSatButNotOnEm) {
   RUN_OR_SKIP(optimized, "table2-saturation-optimized", "robust");
   RUN_OR_SKIP(prop1, "table2-saturation", "robust");

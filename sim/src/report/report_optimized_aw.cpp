@@ -114,11 +114,12 @@ std::string aw_comparison_markdown(const std::vector<AwComparisonRun>& runs) {
          << " |\n";
     }
   }
-  md << "\nThe issue's bound for the optimized scheme, e_m and L2[e] at most 0.9× W-P's with "
-        "sat[u]_m ≤ 0.08 V, is not reached on e_m: in the design model the error deviation "
-        "peaks while u is still clipped, before any θ̃1 can act, so every certified θ̃1 leaves "
-        "e_m within about 1 % of W-P's, and L2[e] ≤ 0.9× W-P's costs a dead-zone output above "
-        "W-P's (tools/design/README.md, \"Optimized antiwindup\", the measured trade-off).\n";
+  md << "\nThe target for the optimized scheme, e_m and L2[e] at most 0.9× W-P's with "
+        "sat[u]_m ≤ 0.08 V, is not reached: in the design model the error deviation peaks while "
+        "u is still clipped, before θ̃1 can act, so e_m stays within about 1 % of W-P's (0.987× "
+        "with the interference), and L2[e] at 0.9× W-P's needs a dead-zone output above W-P's, "
+        "sat[u]_m 0.088 V or more (tools/design/README.md, \"Optimized antiwindup\", the "
+        "measured trade-off).\n";
   return md.str();
 }
 

@@ -57,7 +57,7 @@ inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 
                                                              {1465.06, 366.679, 0.0826563}};
 // table2-saturation-optimized: the same loop with paper_50hz_optimized's θ̃1
 // (tools/design/README.md, "Optimized antiwindup"). Acceptance: the scenario's bounds as above;
-// against W-P the 0.9× is missed on e_m for the reason that section measures
+// against W-P the target of 0.9× is missed on e_m for the reason that section measures
 // (TrackingTargets.TableTwoOptimizedBeatsWpOnL2AndSatButNotOnEm).
 inline constexpr BothFormats kTableTwoOptimized = {{1467.05, 344.465, 0.0722618},
                                                    {1466.18, 344.458, 0.0735967}};
