@@ -40,6 +40,11 @@ void choose_antiwindup(const DesignSpec& spec, DesignResult& r,
   r.prop1_antiwindup = r.antiwindup;
   r.optimized_antiwindup =
       optimize_antiwindup(spec, r.continuous, *r.prop1_antiwindup, &r.antiwindup);
+  const OptimizedAntiwindup& o = *r.optimized_antiwindup;
+  say("antiwindup: dead-zone cost " + fixed(o.cost.total) + " (Prop. 1 " +
+      fixed(o.prop1_cost.total) + ", W-P 1), Popov margin " + fixed(r.antiwindup.popov.min_margin) +
+      " at q = " + fixed(r.antiwindup.popov.multiplier_s) + " s, " + std::to_string(o.evaluations) +
+      " evaluations");
 }
 
 }  // namespace
