@@ -6,7 +6,8 @@ target_compile_definitions(design_plot_test PRIVATE
   NANOSERVO_PLOT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/plot-scratch")
 gtest_discover_tests(design_plot_test TEST_PREFIX "design.")
 
-add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp pipeline_test.cpp
+add_executable(design_model_test design_spec_test.cpp antiwindup_test.cpp antiwindup_search_test.cpp
+  pipeline_test.cpp
   design_grid_test.cpp pinned_design_figures_test.cpp harmonic_design_test.cpp)
 target_link_libraries(design_model_test PRIVATE nanoservo_design nanoservo_stage GTest::gtest_main
                       nanoservo_host_flags)
@@ -21,7 +22,8 @@ gtest_discover_tests(design_model_test TEST_PREFIX "design.")
 # The checked-in generated headers must be exactly what the tool writes today.
 # Design file tools/designs/<name>.toml -> header <name with '-' as '_'>.hpp.
 foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust paper-50hz-paper-shape
-               paper-50hz-harmonic paper-5hz-harmonic paper-50hz-harmonic-123)
+               paper-50hz-optimized paper-50hz-harmonic paper-5hz-harmonic
+               paper-50hz-harmonic-123)
   string(REPLACE "-" "_" symbol ${design})
   add_test(NAME design.generated.${symbol}_header_is_current
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
