@@ -200,12 +200,13 @@ void check_q31_below_cmsis_style(const json& report) {
 }
 
 // The multi-mode designs' robust step (tools/design/README.md, "Multi-mode internal model"):
-// one to three internal-model pairs on each core, constant time where the single-model step is
-// (M4F f32, Q31 on both cores), each saturated case saturated, and on the M4F float32 step the
-// three-pair design within 10 % of the 50 µs period at 170 MHz.
+// one to three internal-model pairs (float32 on the M4F, Q31 on both cores), constant time, each
+// saturated case saturated, and on the M4F float32 step the three-pair design within 10 % of the
+// 50 µs period at 170 MHz.
 void check_harmonic_steps(const json& report) {
   for (const std::string target : {"cortex-m4f", "cortex-m3"}) {
     for (const std::string numeric : {"f32", "q31"}) {
+      if (target == "cortex-m3" && numeric == "f32") continue;
       int pairs = 0;
       for (const json& r : report["harmonic_steps"]) {
         if (r["target"] != target || r["numeric"] != numeric) continue;
@@ -215,9 +216,7 @@ void check_harmonic_steps(const json& report) {
         expect(r["internal_model_pairs"].get<int>() == pairs, what + ": rows in order 1, 2, 3");
         expect(r["saturated_case_saturated"].get<bool>(), what + ": saturated case saturated");
         expect(r["unsaturated_case_unsaturated"].get<bool>(), what + ": unsaturated case inside");
-        if (numeric == "q31" || target == "cortex-m4f") {
-          expect(r["constant_instruction_count"].get<bool>(), what + ": constant time");
-        }
+        expect(r["constant_instruction_count"].get<bool>(), what + ": constant time");
         if (target == "cortex-m4f" && numeric == "f32" && pairs == 3) {
           expect(r["budget_pct_at_170mhz"].get<double>() <= 10.0,
                  what + ": within 10 % of the 50 us period at 170 MHz");

@@ -379,20 +379,25 @@ struct HarmonicStep {
   }
 
   static void run(const char* label, bool saturate) {
+    const float margin = 0.05F * (kF32.sigma2_v - kF32.sigma1_v);
+    unsigned id = 0;
+#if defined(__ARM_FP)
+    // float32 on the FPU core only: the Cortex-M3's soft-float step is not a configuration the
+    // budget counts, and its drive loop under instruction tracing would double the run.
     static_cast<void>(f32.configure(kF32));
     f32.reset();
     f32.set_mode(AntiwindupMode::kRobust);
-    const float margin = 0.05F * (kF32.sigma2_v - kF32.sigma1_v);
     input_r_f32 = saturate ? 80.0F : 0.3F;
     input_y_f32 = saturate ? -20.0F : 0.29F;
     drive_into(f32, &step_f32, input_r_f32, input_y_f32, kF32.sigma1_v + margin,
                kF32.sigma2_v - (saturate ? -margin : margin), saturate, sink_f32);
-    unsigned id = next_id++;
+    id = next_id++;
     bench_begin(id);
     sink_f32 = step_f32(input_r_f32, input_y_f32);
     bench_end(id);
     print_case(id, "f32", label, saturate ? "sat" : "unsat", bits(f32.signals().u_m),
                bits(f32.signals().u_tilde));
+#endif
     static_cast<void>(q31.configure(kQ31));
     q31.reset();
     q31.set_mode(AntiwindupMode::kRobust);

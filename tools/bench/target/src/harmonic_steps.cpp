@@ -23,6 +23,8 @@ nlohmann::json harmonic_steps(const std::vector<ImageResult>& images, double loo
   const double budget_cycles = budget_clock_hz / loop_rate_hz;
   for (const auto& image : images) {
     for (const std::string numeric : {"f32", "q31"}) {
+      // The image runs the multi-mode designs in float32 on the FPU core only.
+      if (step_case(image, numeric, "robust-m2", false) == nullptr) continue;
       std::uint64_t previous = 0;
       for (const int modes : {1, 2, 3}) {
         const std::string aw = modes == 1 ? "robust" : "robust-m" + std::to_string(modes);

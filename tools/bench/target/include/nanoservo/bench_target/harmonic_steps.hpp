@@ -11,8 +11,8 @@
 
 namespace nanoservo::bench_target {
 
-// Rows for bench.json ("harmonic_steps"), and their table lines on `table`. Images without the
-// multi-mode cases give no rows.
+// Rows for bench.json ("harmonic_steps"), and their table lines on `table`. A target and format
+// without the multi-mode cases (float32 on the Cortex-M3) give no rows.
 [[nodiscard]] nlohmann::json harmonic_steps(const std::vector<ImageResult>& images,
                                             double loop_rate_hz, double budget_clock_hz,
                                             std::ostream& table);
