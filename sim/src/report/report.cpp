@@ -13,6 +13,7 @@
 #include "outputs.hpp"
 #include "report_depth_sweep.hpp"
 #include "report_format_rule.hpp"
+#include "report_harmonic.hpp"
 #include "report_loop_shape.hpp"
 #include "report_optimized_aw.hpp"
 #include "report_paper_tables.hpp"
@@ -372,7 +373,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   write_header(state);
   write_stage_model(state);
   state.md << report::fig12_markdown(state.runs) << report::table1_markdown(state.runs)
-           << report::table2_markdown(state.runs);
+           << report::harmonic_markdown(state.runs) << report::table2_markdown(state.runs);
   state.md << report::aw_comparison_section(dir, options);
   write_comparisons(state, have_paper_loop_shape);
   write_sweeps(state);

@@ -7,6 +7,7 @@ add_library(nanoservo_design STATIC
   src/dead_zone_cost.cpp
   src/design_spec.cpp
   src/discrete_design.cpp
+  src/harmonic_modes.cpp
   src/loop_analysis.cpp
   src/stabilizer.cpp
   src/pipeline.cpp

@@ -30,6 +30,64 @@ std::string loop_problem(const LoopFigures& f) {
   return {};
 }
 
+// tools/design/README.md, "Multi-mode internal model": every harmonic held must lie below half
+// the loop's bandwidth, where the loop still has the gain and phase to keep its internal-model
+// pair; the design is refused otherwise (never silently thinned).
+std::string harmonic_problem(const DesignSpec& spec, const LoopFigures& f) {
+  for (const int k : spec.reference.harmonics) {
+    const double fk = k * spec.reference.frequency_hz;
+    if (k > 1 && !(fk < 0.5 * f.bandwidth_hz)) {
+      return "harmonic " + std::to_string(k) + " (" + fixed(fk) +
+             " Hz) is not below half the loop bandwidth (" + fixed(f.bandwidth_hz) + " Hz)";
+    }
+  }
+  return {};
+}
+
+// realize's input: the discrete blocks and the loop, reference and sensor they are verified in.
+realize::RealizationInput realization_input(const DesignSpec& spec, const DesignResult& r) {
+  realize::RealizationInput in;
+  in.blocks.internal_model = r.discrete.internal_model;
+  in.blocks.theta1 = r.discrete.theta1;
+  in.blocks.theta2 = r.discrete.theta2;
+  in.blocks.theta2_wp = r.discrete.plant_measured;
+  in.plant = cascade_state_space(r.discrete.plant);
+  in.computation_delay_samples = spec.sampling.computation_delay ? 1 : 0;
+  in.sample_rate_hz = spec.sampling.rate_hz;
+  in.sigma1_v = spec.actuator.sigma1_v;
+  in.sigma2_v = spec.actuator.sigma2_v;
+  in.internal_model_frequency_hz = spec.reference.frequency_hz;
+  in.internal_model_harmonics = spec.reference.harmonics;
+  in.reference_frequency_hz = spec.reference.frequency_hz;
+  in.reference_amplitude_m = spec.reference.amplitude_m;
+  in.reference_offset_m = spec.reference.offset_m;
+  in.sensor_resolution_m = spec.sensor.resolution_m;
+  in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
+  in.design_name = r.symbol;
+  in.source_name = spec.source_name;
+  in.source_hash = spec.source_hash;
+  return in;
+}
+
+// A multi-mode design has no paper-shape stand-in (the printed K belongs to the single model):
+// it is refused with the reason instead (tools/design/README.md, "Multi-mode internal model").
+void refuse_paper_shape_with_harmonics(const DesignSpec& spec, const std::string& where) {
+  if (spec.reference.harmonics.size() > 1 &&
+      spec.stabilizer.method == StabilizerMethod::kPaperShape) {
+    throw DesignRefused(where +
+                        "the paper-shape stand-in exists for the single internal model "
+                        "only ([reference] harmonics = [1])");
+  }
+}
+
+void refuse_harmonic_failure(const DesignSpec& spec, const std::string& where,
+                             const StabilizerResult& k, const std::string& problem) {
+  if (spec.reference.harmonics.size() < 2 || problem.empty()) return;
+  throw DesignRefused(
+      where + "harmonic internal model: " +
+      (k.fallback ? problem : "H-infinity K (gamma = " + fixed(k.gamma) + "): " + problem));
+}
+
 // Step 3: Prop. 1's θ̃1 ((37) by f (39)); with method = "optimized" the search replaces it and
 // Prop. 1's is kept beside it (tools/design/README.md, "Optimized antiwindup").
 void choose_antiwindup(const DesignSpec& spec, DesignResult& r,
@@ -91,32 +149,15 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
                         " exceeds 1e-9 in double precision");
   }
 
-  realize::RealizationInput in;
-  in.blocks.internal_model = r.discrete.internal_model;
-  in.blocks.theta1 = r.discrete.theta1;
-  in.blocks.theta2 = r.discrete.theta2;
-  in.blocks.theta2_wp = r.discrete.plant_measured;
-  in.plant = cascade_state_space(r.discrete.plant);
-  in.computation_delay_samples = spec.sampling.computation_delay ? 1 : 0;
-  in.sample_rate_hz = spec.sampling.rate_hz;
-  in.sigma1_v = spec.actuator.sigma1_v;
-  in.sigma2_v = spec.actuator.sigma2_v;
-  in.internal_model_frequency_hz = spec.reference.frequency_hz;
-  in.reference_frequency_hz = spec.reference.frequency_hz;
-  in.reference_amplitude_m = spec.reference.amplitude_m;
-  in.reference_offset_m = spec.reference.offset_m;
-  in.sensor_resolution_m = spec.sensor.resolution_m;
-  in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
-  in.design_name = r.symbol;
-  in.source_name = spec.source_name;
-  in.source_hash = spec.source_hash;
+  realize::RealizationInput in = realization_input(spec, r);
 
   // One stabilizer through the rest of the chain; returns why it cannot be shipped, or "".
   const auto attempt = [&](const StabilizerResult& k) -> std::string {
     r.stabilizer = k;
     r.loop = analyze_loop(loop_transfer(k.discrete, r.discrete, r.discrete.plant),
                           r.continuous.omega0_rad_s);
-    const std::string problem = loop_problem(r.loop);
+    std::string problem = loop_problem(r.loop);
+    if (problem.empty()) problem = harmonic_problem(spec, r.loop);
     if (!problem.empty()) return problem;
     say("discrete loop (" + k.method + "): slowest mode " + fixed(r.loop.slowest_pole_real_rad_s) +
         " rad/s, |S|max " + fixed(r.loop.max_sensitivity) + ", bandwidth " +
@@ -175,8 +216,11 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
   say(std::string("stabilizer: ") + (spec.stabilizer.method == StabilizerMethod::kHinf
                                          ? "H-infinity mixed sensitivity (10)"
                                          : "paper-shape (requested)"));
+  refuse_paper_shape_with_harmonics(spec, where);
   StabilizerResult first = design_stabilizer(spec, r.continuous, r.discrete);
+  refuse_harmonic_failure(spec, where, first, first.fallback ? first.fallback_reason : "");
   std::string problem = attempt(first);
+  refuse_harmonic_failure(spec, where, first, problem);
   if (!problem.empty() && !first.fallback) {
     r.rejected_hinf_reason = "H-infinity K (gamma = " + fixed(first.gamma) + "): " + problem;
     say("refusing the H-infinity K: " + problem);

@@ -25,6 +25,11 @@ json numbers(const std::vector<double>& values) {
   return out;
 }
 
+std::vector<double> scaled(std::vector<double> values, double factor) {
+  for (double& v : values) v *= factor;
+  return values;
+}
+
 json zpk_json(const Zpk& h) {
   return {{"gain", json_number(h.gain)},
           {"zeros", complex_list(h.zeros)},
@@ -105,10 +110,35 @@ json loop_json(const LoopFigures& f) {
           {"bandwidth_hz", json_number(f.bandwidth_hz)},
           {"gain_margin_db", json_number(f.gain_margin_db)},
           {"gain_margin_hz", json_number(f.gain_margin_hz)},
+          {"lower_gain_margin_db", json_number(f.lower_gain_margin_db)},
+          {"lower_gain_margin_hz", json_number(f.lower_gain_margin_hz)},
           {"phase_margin_deg", json_number(f.phase_margin_deg)},
           {"phase_margin_hz", json_number(f.phase_margin_hz)},
           {"max_pole_radius", json_number(f.max_pole_radius)},
           {"poles_z", poles}};
+}
+
+// The realized internal model per format: the fundamental (the single model's keys) and every
+// harmonic held.
+json internal_model_json(const DesignResult& r) {
+  const auto& vf = r.realization.verify_f32;
+  const auto& vq = r.realization.verify_q31;
+  const DesignSpec& spec = r.spec;
+  return {
+      {"frequency_hz", json_number(spec.reference.frequency_hz)},
+      {"realized_hz",
+       {{"f32", json_number(vf.internal_model_hz)}, {"q31", json_number(vq.internal_model_hz)}}},
+      {"error_mhz",
+       {{"f32", json_number(1e3 * vf.internal_model_error_hz)},
+        {"q31", json_number(1e3 * vq.internal_model_error_hz)}}},
+      {"harmonics", r.continuous.harmonics},
+      {"harmonic_realized_hz",
+       {{"f32", numbers(vf.harmonic_hz)}, {"q31", numbers(vq.harmonic_hz)}}},
+      {"harmonic_error_mhz",
+       {{"f32", numbers(scaled(vf.harmonic_error_hz, 1e3))},
+        {"q31", numbers(scaled(vq.harmonic_error_hz, 1e3))}}},
+      {"f2_numerator_s", numbers(r.continuous.f2_polynomial.descending())},
+      {"lemma1_residual", json_number(r.lemma1_residual)}};
 }
 
 }  // namespace
@@ -133,7 +163,9 @@ json design_json(const DesignResult& r) {
                      {"continuous_order", r.stabilizer.continuous_order},
                      {"w2", r.stabilizer.w2_used},
                      {"continuous", zpk_json(r.stabilizer.continuous)},
-                     {"discrete", zpk_json(r.stabilizer.discrete)}};
+                     {"discrete", zpk_json(r.stabilizer.discrete)},
+                     {"resonant_harmonics", r.stabilizer.resonant_harmonics},
+                     {"resonant_decay_rad_s", numbers(r.stabilizer.resonant_decay_rad_s)}};
   j["hinf"] = {{"gamma", json_number(r.stabilizer.gamma)},
                {"gamma_opt", json_number(r.stabilizer.gamma_opt)},
                {"gamma_opt_lower", json_number(r.stabilizer.gamma_opt_lower)},
@@ -203,15 +235,7 @@ json design_json(const DesignResult& r) {
   add_antiwindup_comparisons(r, j["antiwindup"]);
   const auto& vf = r.realization.verify_f32;
   const auto& vq = r.realization.verify_q31;
-  j["internal_model"] = {
-      {"frequency_hz", json_number(spec.reference.frequency_hz)},
-      {"realized_hz",
-       {{"f32", json_number(vf.internal_model_hz)}, {"q31", json_number(vq.internal_model_hz)}}},
-      {"error_mhz",
-       {{"f32", json_number(1e3 * vf.internal_model_error_hz)},
-        {"q31", json_number(1e3 * vq.internal_model_error_hz)}}},
-      {"f2_numerator_s", numbers(r.continuous.f2_polynomial.descending())},
-      {"lemma1_residual", json_number(r.lemma1_residual)}};
+  j["internal_model"] = internal_model_json(r);
   j["lemma2"] = {{"max_rel_residual", json_number(r.discrete.lemma2_max_rel_residual)},
                  {"augmented_max_rel_residual", json_number(r.discrete.augmented_max_rel_residual)},
                  {"f32_max_rel_residual", json_number(vf.lemma2_max_rel_residual)},
@@ -226,6 +250,7 @@ json design_json(const DesignResult& r) {
       {"encoder_lsb_m", json_number(spec.sensor.resolution_m)}};
   j["loop_shape"] = {
       {"s_at_f", json_number(r.loop.s_at_reference)},
+      {"s_at_multiples_of_f", numbers(r.loop.s_at_multiples)},
       {"s_at_2f", json_number(r.loop.s_at_2f)},
       {"s_at_3f", json_number(r.loop.s_at_3f)},
       {"s_at_100hz", json_number(r.loop.s_at_100hz)},
