@@ -46,6 +46,7 @@ add_library(nanoservo_sim_runner STATIC
   src/runner/run.cpp
   src/runner/scenario_loop.cpp
   src/runner/controller_source.cpp
+  src/runner/triangle_drive.cpp
   ${builtin_scenarios_cpp})
 target_include_directories(nanoservo_sim_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/runner)
 target_link_libraries(nanoservo_sim_runner PRIVATE nanoservo_host_flags)

@@ -68,6 +68,10 @@ std::vector<TargetCheck> check_targets(const Scenario& scenario, const RunResult
   if (!applies(t.aw, result.aw)) return checks;
   if (t.e_m_nm) checks.push_back({"e_m", m.e_m_nm, *t.e_m_nm, !failed && m.e_m_nm <= *t.e_m_nm});
   if (t.l2_nm) checks.push_back({"L2[e]", m.l2_nm, *t.l2_nm, !failed && m.l2_nm <= *t.l2_nm});
+  if (t.scan_e_m_nm && m.scan) {
+    checks.push_back(
+        {"scan e_m", m.scan_e_m_nm, *t.scan_e_m_nm, !failed && m.scan_e_m_nm <= *t.scan_e_m_nm});
+  }
   if (t.sat_u_m_v) {
     checks.push_back(
         {"sat[u]_m", m.sat_u_m_v, *t.sat_u_m_v, !failed && m.sat_u_m_v <= *t.sat_u_m_v});
@@ -108,6 +112,12 @@ nlohmann::json metrics_json(const Scenario& scenario, const RunResult& r) {
   j["e_m_t_s"] = m.e_m_t_s;
   j["e_m_r_um"] = m.e_m_r_um;
   j["e_m_signed_nm"] = m.e_m_signed_nm;
+  if (m.scan) {
+    j["scan_fraction"] = m.scan_fraction;
+    j["scan_e_m_nm"] = m.scan_e_m_nm;
+    j["scan_l2_nm"] = m.scan_l2_nm;
+    j["scan_samples"] = m.scan_samples;
+  }
   j["q31_saturation_count"] = m.q31_saturations;
   j["nonfinite"] = m.nonfinite;
   j["supervisor_fault"] = m.fault;
@@ -294,6 +304,11 @@ std::string summary_text(const Scenario& scenario, const RunResult& r) {
   if (!m.fault.empty()) s << "  FAULT     supervisor latched " << m.fault << "\n";
   s << "  e_m       " << nanometres(m.e_m_nm) << verdict("e_m") << "\n";
   s << "  L2[e]     " << nanometres(m.l2_nm) << verdict("L2[e]") << "\n";
+  if (m.scan) {
+    s << "  scan e_m  " << nanometres(m.scan_e_m_nm) << verdict("scan e_m") << "  (central "
+      << fixed(100.0 * m.scan_fraction, 0) << " % of each scan line)\n";
+    s << "  scan L2   " << nanometres(m.scan_l2_nm) << "\n";
+  }
   s << "  sat[u]_m  " << fixed(m.sat_u_m_v, 4) << " V" << verdict("sat[u]_m") << "\n";
   for (const TargetCheck& c : check_targets(scenario, r)) {
     if (c.index == "diverges") {

@@ -26,6 +26,14 @@
 #include "nanoservo/generated/paper_50hz_paper_shape.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_50HZ_PAPER_SHAPE 1
 #endif
+#if __has_include("nanoservo/generated/raster_10hz.hpp")
+#include "nanoservo/generated/raster_10hz.hpp"
+#define NANOSERVO_SIM_HAVE_RASTER_10HZ 1
+#endif
+#if __has_include("nanoservo/generated/raster_25hz.hpp")
+#include "nanoservo/generated/raster_25hz.hpp"
+#define NANOSERVO_SIM_HAVE_RASTER_25HZ 1
+#endif
 
 namespace nanoservo::sim {
 
@@ -61,6 +69,20 @@ ControllerSet builtin_controller(const std::string& name) {
   if (name == "paper_50hz_paper_shape") {
     set.coefficients.f32 = generated::paper_50hz_paper_shape::kControllerF32;
     set.coefficients.q31 = generated::paper_50hz_paper_shape::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_RASTER_10HZ
+  if (name == "raster_10hz") {  // the 10 Hz triangle's design (tools/designs/raster-10hz.toml)
+    set.coefficients.f32 = generated::raster_10hz::kControllerF32;
+    set.coefficients.q31 = generated::raster_10hz::kControllerQ31;
+    return set;
+  }
+#endif
+#ifdef NANOSERVO_SIM_HAVE_RASTER_25HZ
+  if (name == "raster_25hz") {  // the 25 Hz triangle's design (tools/designs/raster-25hz.toml)
+    set.coefficients.f32 = generated::raster_25hz::kControllerF32;
+    set.coefficients.q31 = generated::raster_25hz::kControllerQ31;
     return set;
   }
 #endif

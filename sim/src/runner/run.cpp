@@ -16,6 +16,7 @@
 #include "nanoservo/config/toml_table_reader.hpp"
 #include "nanoservo/sim/sim_board.hpp"
 #include "nanoservo/supervisor/fault_codes.hpp"
+#include "scan_metrics.hpp"
 #include "scenario_loop.hpp"
 
 namespace nanoservo::sim {
@@ -148,7 +149,7 @@ template <NumericFormat Format, class App>
 class RunObserver {
  public:
   RunObserver(const RunRequest& request, const closed_loop::LoopInput& input, const SimBoard& board,
-              const App& servo, RunResult& result)
+              const App& servo, double scan_fraction, RunResult& result)
       : request_(request),
         fs_(input.run.sample_rate_hz),
         first_(input.run.window_first),
@@ -159,6 +160,8 @@ class RunObserver {
                                   ? static_cast<double>(scaling_.voltage_full_scale_v) /
                                         2147483648.0
                                   : 1.0),
+        scan_(input.reference.waveform == reference::Waveform::kTriangle),
+        scan_window_(input.run.window_first, input.run.window_last, scan_fraction),
         result_(result) {
     if (request.keep_trace) {
       result.trace.reserve(static_cast<std::size_t>(input.run.total_samples));
@@ -168,6 +171,12 @@ class RunObserver {
   // False ends the run after this sample.
   bool operator()(const closed_loop::LoopSample& s) {
     if (request_.keep_trace) record(s);
+    if (scan_) {
+      // The phase r was produced at: next() has advanced the generator by one increment since.
+      const reference::PhaseAccumulator& phase = servo_.reference().phase();
+      const auto phase32 = static_cast<std::uint32_t>((phase.phase() - phase.increment()) >> 32U);
+      scan_window_.add(s.n, phase32, s.e_um);
+    }
     // Outside [min, max], infinite or NaN (every comparison with NaN is false): one test.
     const bool out_of_travel = !(s.y_true_um >= kTravelMinUm && s.y_true_um <= kTravelMaxUm);
     const bool error_too_large = s.n >= first_ && std::abs(s.e_um) > kDivergenceErrorUm;
@@ -190,6 +199,9 @@ class RunObserver {
     return !stop;
   }
 
+  [[nodiscard]] bool scan() const { return scan_; }
+  [[nodiscard]] ScanIndices scan_indices() const { return scan_window_.indices(); }
+
  private:
   [[nodiscard]] double time_s(std::int64_t n) const { return static_cast<double>(n) / fs_; }
 
@@ -209,6 +221,8 @@ class RunObserver {
   const App& servo_;
   ControllerScaling scaling_;
   double injection_v_per_unit_;
+  bool scan_;
+  ScanAccumulator scan_window_;
   RunResult& result_;
 };
 
@@ -221,7 +235,8 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   auto application = std::make_unique<App>(board);
   App& servo = *application;
   start_servo<Format>(servo, input, scenario, set);
-  RunObserver<Format, App> observer(request, input, board, servo, result);
+  RunObserver<Format, App> observer(request, input, board, servo, scenario.reference.scan_fraction,
+                                    result);
 
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = thread_cpu_seconds();
@@ -239,6 +254,14 @@ void run_loop(const Scenario& scenario, const RunRequest& request, const Control
   write_window_metrics(outcome.window, fs, m);
   m.q31_saturations = servo.controller().saturation_count();
   m.nonfinite = servo.controller().nonfinite();
+  if (observer.scan()) {
+    const ScanIndices scan = observer.scan_indices();
+    m.scan = true;
+    m.scan_fraction = scenario.reference.scan_fraction;
+    m.scan_e_m_nm = scan.e_m_nm;
+    m.scan_l2_nm = scan.l2_nm;
+    m.scan_samples = scan.samples;
+  }
 }
 
 // The app built for the generated design's layout when the controller has exactly that shape

@@ -65,6 +65,13 @@ struct Metrics {
   std::uint32_t q31_saturations = 0;
   bool nonfinite = false;
   std::string fault;  // the supervisor's latched fault and when, empty if none
+  // A triangle reference's scan indices (scan_metrics.hpp): e_m and L2[e] over the window's
+  // samples in the central scan_fraction of each scan line.
+  bool scan = false;
+  double scan_fraction = 0.0;
+  double scan_e_m_nm = 0.0;
+  double scan_l2_nm = 0.0;
+  std::int64_t scan_samples = 0;
 };
 
 struct TraceRow {

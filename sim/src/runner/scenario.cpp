@@ -10,6 +10,7 @@
 
 #include "builtin_scenarios.hpp"
 #include "nanoservo/config/toml_table_reader.hpp"
+#include "triangle_drive.hpp"
 
 namespace nanoservo::sim {
 namespace {
@@ -31,8 +32,9 @@ constexpr const char* kLabelCharacters =
 
 const std::set<std::string> kAwModes = {"none", "wp", "robust"};
 const std::set<std::string> kStagePresets = {"paper", "stress", "linear"};
-const std::set<std::string> kControllers = {"paper_50hz", "paper_5hz", "paper_50hz_robust",
-                                            "paper_50hz_paper_shape"};
+const std::set<std::string> kControllers = {"paper_50hz",        "paper_5hz",
+                                            "paper_50hz_robust", "paper_50hz_paper_shape",
+                                            "raster_10hz",       "raster_25hz"};
 
 void read_stage(Reader& r, StageSpec& s) {
   s.preset = r.one_of("preset", s.preset, kStagePresets);
@@ -78,6 +80,28 @@ void read_reference(Reader& ref, ReferenceSpec& r) {
   r.frequency_hz = ref.positive_or("frequency_hz", r.frequency_hz);
   r.phase_rad = ref.number_or("phase_rad", r.phase_rad);
   r.ramp_s = ref.non_negative_or("ramp_s", r.ramp_s);
+  r.waveform = ref.one_of("waveform", r.waveform, {"sine", "triangle"});
+  const bool triangle = r.waveform == "triangle";
+  if (ref.has("turnaround_fraction")) {
+    if (!triangle) ref.fail("turnaround_fraction", "applies to waveform = \"triangle\" only");
+    r.turnaround_fraction = ref.non_negative_or("turnaround_fraction", r.turnaround_fraction);
+    if (r.turnaround_fraction > 1.0) {
+      ref.fail("turnaround_fraction",
+               "must lie in [0, 1] (the share of each scan line spent "
+               "turning), got " +
+                   format_number(r.turnaround_fraction));
+    }
+  }
+  if (ref.has("scan_fraction")) {
+    if (!triangle) ref.fail("scan_fraction", "applies to waveform = \"triangle\" only");
+    r.scan_fraction = ref.number_or("scan_fraction", r.scan_fraction);
+    if (!(r.scan_fraction > 0.0 && r.scan_fraction <= 1.0)) {
+      ref.fail("scan_fraction",
+               "must lie in (0, 1] (the central share of each scan line the "
+               "scan indices measure), got " +
+                   format_number(r.scan_fraction));
+    }
+  }
   if (r.offset_um - r.amplitude_um < kStrokeMinUm - 1e-9 ||
       r.offset_um + r.amplitude_um > kStrokeMaxUm + 1e-9) {
     ref.fail("", "reference " + format_number(r.offset_um) + " +- " +
@@ -110,6 +134,28 @@ void check_reference_and_length(const Scenario& s, const std::string& source) {
                 format_number(s.duration_s * s.sample_rate_hz) + " samples, more than the " +
                 format_number(kMaxRunSamples) + " a run may have");
   }
+}
+
+// A triangle the actuator cannot drive (triangle_drive.hpp: the identified stage's exact
+// drive against [sigma1, sigma2]).
+void check_triangle_slew(const Scenario& s, const std::string& source) {
+  const ReferenceSpec& r = s.reference;
+  if (r.waveform != "triangle") return;
+  const TriangleDrive d =
+      triangle_drive(r.amplitude_um, r.offset_um, r.frequency_hz, r.turnaround_fraction);
+  const double sigma1 = s.actuator.sigma1_v;
+  const double sigma2 = s.actuator.sigma2_v;
+  if (d.u_min_v >= sigma1 && d.u_max_v <= sigma2) return;
+  fail_in(source, "reference", "frequency_hz",
+          "the triangle " + format_number(r.offset_um) + " +- " + format_number(r.amplitude_um) +
+              " um at " + format_number(r.frequency_hz) + " Hz (turnaround_fraction " +
+              format_number(r.turnaround_fraction) + ") runs its lines at " +
+              format_number(d.line_velocity_um_s) + " um/s; to follow it the stage needs a " +
+              "drive (a0 r + a1 dr/dt + a2 d2r/dt2 + d3r/dt3)/b0 of " + format_number(d.u_min_v) +
+              " to " + format_number(d.u_max_v) + " V, outside the actuator's [" +
+              format_number(sigma1) + ", " + format_number(sigma2) +
+              "] V (slew model: sim/README.md, \"Triangle and raster "
+              "references\")");
 }
 
 void read_actuator(Reader& act, ActuatorSpec& a) {
@@ -209,6 +255,7 @@ void read_targets(Reader& t, TargetSpec& g) {
   if (t.has("e_m_nm")) g.e_m_nm = t.positive_or("e_m_nm", 0.0);
   if (t.has("l2_nm")) g.l2_nm = t.positive_or("l2_nm", 0.0);
   if (t.has("sat_u_m_v")) g.sat_u_m_v = t.non_negative_or("sat_u_m_v", 0.0);
+  if (t.has("scan_e_m_nm")) g.scan_e_m_nm = t.positive_or("scan_e_m_nm", 0.0);
   g.aw = t.strings_or("aw", g.aw, kAwModes);
   g.diverge_aw = t.strings_or("diverge_aw", g.diverge_aw, kAwModes);
   t.reject_unknown_keys();
@@ -249,6 +296,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   check_reference_and_length(s, source);
   if (auto stage = top.optional_table("stage")) read_stage(*stage, s.stage);
   if (auto act = top.optional_table("actuator")) read_actuator(*act, s.actuator);
+  check_triangle_slew(s, source);
   if (auto sensor = top.optional_table("sensor")) read_sensor(*sensor, s.sensor, s.duration_s);
   if (auto d = top.optional_table("interference")) read_interference(*d, s.interference);
   if (auto d = top.optional_table("output_disturbance")) {

@@ -24,6 +24,12 @@ struct ReferenceSpec {
   double frequency_hz = 50.0;
   double phase_rad = 1.5707963267948966;  // r = 50 sin(2 pi f t + pi/2) + 50 (Tables I, II)
   double ramp_s = 0.25;                   // linear start of amplitude and offset (firmware)
+  // sine | triangle (peak to peak 2·amplitude_um; sim/README.md, "Triangle and raster
+  // references"), with the share of each scan line spent rounding its turn-arounds and the
+  // central share of each line the scan indices measure (scan_metrics.hpp).
+  std::string waveform = "sine";
+  double turnaround_fraction = 0.0;
+  double scan_fraction = 0.8;
 };
 
 struct StageSpec {
@@ -86,6 +92,7 @@ struct TargetSpec {
   std::optional<double> e_m_nm;
   std::optional<double> l2_nm;
   std::optional<double> sat_u_m_v;
+  std::optional<double> scan_e_m_nm;  // a triangle's scan e_m (scan_metrics.hpp)
   std::vector<std::string> aw = {"none", "wp", "robust"};  // modes the targets apply to
   std::vector<std::string> diverge_aw;                     // modes expected to diverge
 };

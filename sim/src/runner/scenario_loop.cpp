@@ -118,6 +118,9 @@ closed_loop::LoopRun loop_run(const Scenario& scenario, const RunRequest& reques
 
 closed_loop::LoopReference loop_reference(const Scenario& scenario) {
   closed_loop::LoopReference ref;
+  const bool triangle = scenario.reference.waveform == "triangle";
+  ref.waveform = triangle ? reference::Waveform::kTriangle : reference::Waveform::kSine;
+  ref.turnaround_fraction = triangle ? scenario.reference.turnaround_fraction : 0.0;
   ref.amplitude_um = scenario.reference.amplitude_um;
   ref.offset_um = scenario.reference.offset_um;
   ref.frequency_hz = scenario.reference.frequency_hz;

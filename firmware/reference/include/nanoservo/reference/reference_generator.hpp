@@ -44,6 +44,7 @@ enum class ReferenceStatus : std::uint8_t {
   kBadTable,        // kTable with fewer than 2 or more than kMaxTablePoints points
   kOutOfFullScale,  // Q31: |offset| + |A| or |rest| not below the position full scale
   kBadFullScale,    // Q31: position full scale not > 0
+  kBadTurnaround,   // kTriangle: turnaround_fraction outside [0, 1]
 };
 
 enum class EnvelopeState : std::uint8_t { kStopped = 0, kRampingUp, kRunning, kRampingDown };
@@ -60,6 +61,9 @@ struct ReferenceConfig {
   float sample_rate_hz = static_cast<float>(kControlRateHz);
   std::uint32_t ramp_samples = 2000;      // 0: start and stop are steps
   float position_full_scale_um = 128.0F;  // Q31 only (ControllerScaling)
+  // kTriangle: the share ρ of each scan line spent rounding its two turn-arounds
+  // (unit_rounded_triangle_q31); 0 is the sharp triangle.
+  float turnaround_fraction = 0.0F;
 };
 
 template <NumericFormat Format>
@@ -83,6 +87,7 @@ class ReferenceGenerator {
     constexpr double kTwoPi = 6.283185307179586476925;
     start_phase_ = PhaseAccumulator::phase_for(static_cast<double>(config.phase_rad) / kTwoPi);
     phase_.set(start_phase_, PhaseAccumulator::increment_for(ratio));
+    triangle_ = triangle_shape(static_cast<double>(config.turnaround_fraction));
     if constexpr (std::is_same_v<Format, Q31>) {
       const double fs = static_cast<double>(config.position_full_scale_um);
       amplitude_ = to_q31(static_cast<double>(config.amplitude_um) / fs);
@@ -205,9 +210,9 @@ class ReferenceGenerator {
   // The checks configure() applies, without changing anything.
   static constexpr ReferenceStatus check(const ReferenceConfig& c,
                                          std::span<const std::int32_t> table = {}) {
-    const float values[] = {c.amplitude_um,          c.offset_um, c.rest_um,
-                            c.frequency_hz,          c.phase_rad, c.sample_rate_hz,
-                            c.position_full_scale_um};
+    const float values[] = {c.amplitude_um,           c.offset_um,          c.rest_um,
+                            c.frequency_hz,           c.phase_rad,          c.sample_rate_hz,
+                            c.position_full_scale_um, c.turnaround_fraction};
     for (const float v : values) {
       if (!is_finite(v)) return ReferenceStatus::kNonFinite;
     }
@@ -217,6 +222,9 @@ class ReferenceGenerator {
     }
     if (c.waveform == Waveform::kTable && (table.size() < 2 || table.size() > kMaxTablePoints)) {
       return ReferenceStatus::kBadTable;
+    }
+    if (!(c.turnaround_fraction >= 0.0F) || c.turnaround_fraction > 1.0F) {
+      return ReferenceStatus::kBadTurnaround;
     }
     if constexpr (std::is_same_v<Format, Q31>) {
       if (!(c.position_full_scale_um > 0.0F)) return ReferenceStatus::kBadFullScale;
@@ -259,6 +267,8 @@ class ReferenceGenerator {
   constexpr std::int32_t unit_value(std::uint32_t phase) const {
     switch (config_.waveform) {
       case Waveform::kTriangle:
+        // Fixed by the configuration, so the sample's cost is too.
+        if (triangle_.half_blend != 0U) return unit_rounded_triangle_q31(phase, triangle_);
         return unit_triangle_q31(phase);
       case Waveform::kTable:
         return unit_table_q31(table_.data(), table_size_, phase);
@@ -286,6 +296,7 @@ class ReferenceGenerator {
   ReferenceConfig config_{};
   PhaseAccumulator phase_{};
   std::uint64_t start_phase_ = 0;
+  TriangleShape triangle_{};
   std::array<std::int32_t, kMaxTablePoints> table_{};
   std::uint32_t table_size_ = 0;
   Stored amplitude_{};

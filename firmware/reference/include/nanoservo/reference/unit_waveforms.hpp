@@ -109,6 +109,70 @@ constexpr std::int32_t unit_triangle_q31(std::uint32_t phase) {
   return static_cast<std::int32_t>(value > kQ31Max ? kQ31Max : value);
 }
 
+// The rounded triangle (Waveform::kTriangle with a turnaround share ρ > 0): the triangle's
+// turn-arounds replaced by a cosine blend of the velocity, so r is twice continuously
+// differentiable and the command the stage needs stays bounded at the reversal (the
+// turn-around acceleration is finite: sim/README.md, "Triangle and raster references").
+// With Q = 2^30 (a quarter period) and δ = ρ·Q, q = the phase's distance from the nearest
+// peak or trough (0 .. Q), the upper half period is
+//   g(q) = K·(Q − q)                                   for q ≥ δ (the line),
+//   g(q) = 1 − A_b·(1 − cos(π q / (2δ)))               for q < δ (the blend),
+//   K = 1 / (Q − δ·(1 − 2/π)),  A_b = 2Kδ/π,
+// in units of the peak (so the peak stays exactly ±1: the peak-to-peak range is what was asked),
+// and the lower half is −g. Velocity and value are continuous where blend and line meet: the
+// blend's velocity −K·sin(π q/(2δ)) is −K at q = δ. ρ = 0 is the sharp triangle (K = 2 in Q31
+// per phase unit); ρ = 1 is the sine's shape (g = cos(π q/(2Q))). ρ is the share
+// of each scan line (half period) spent in the two half-blends at its ends, so the central
+// 1 − ρ of every line is exactly linear. (The generator keeps unit_triangle_q31 for ρ = 0.)
+struct TriangleShape {
+  std::uint32_t half_blend = 0;        // δ in phase units (2^32 per period), 0 .. 2^30
+  std::int64_t slope_q30 = 1LL << 31;  // K in Q31 per phase unit, times 2^30
+  std::int64_t blend_depth = 0;        // A_b in Q31 (≤ 2^31)
+  std::uint64_t blend_scale = 0;       // round(2^62 / δ): q·2^30/δ = (q·blend_scale) >> 32
+};
+
+// The shape for a turnaround share ρ in [0, 1]; configure time only (double arithmetic).
+constexpr TriangleShape triangle_shape(double rho) {
+  TriangleShape shape;
+  constexpr double kQuarter = 1073741824.0;  // 2^30
+  const double delta = rho * kQuarter;
+  shape.half_blend = static_cast<std::uint32_t>(delta + 0.5);
+  if (shape.half_blend == 0U) return shape;
+  const double d = static_cast<double>(shape.half_blend);
+  const double slope = 2147483648.0 / (kQuarter - d * (1.0 - 2.0 / detail::kPi));  // Q31/unit
+  shape.slope_q30 = static_cast<std::int64_t>(slope * kQuarter + 0.5);
+  const double depth = 2.0 * slope * d / detail::kPi;
+  shape.blend_depth = static_cast<std::int64_t>(depth + 0.5);
+  shape.blend_scale = static_cast<std::uint64_t>(4611686018427387904.0 / d + 0.5);
+  return shape;
+}
+
+// The rounded triangle of `shape` at `phase` (in phase with the sine, like unit_triangle_q31).
+// Both the line and the blend are computed and one is selected by a mask: the same instructions
+// in every sample. Error against the exact g: the line rounds once (½ LSB, plus K's rounding to
+// 2^-30, at most 2^-30·2^30 = 1 LSB over a quarter period), the blend adds A_b times the unit
+// sine's 2.95e-7 (unit_waveforms.hpp, above) and its 1-phase-unit argument rounding: ≤ 3.0e-7
+// of the peak (test UnitWaveforms.RoundedTriangleMatchesItsFormula).
+constexpr std::int32_t unit_rounded_triangle_q31(std::uint32_t phase, const TriangleShape& shape) {
+  constexpr std::int64_t kQuarter = 1LL << 30;
+  const std::uint32_t half = phase & 0x7FFFFFFFU;  // position within the half period
+  const std::int64_t from_peak = static_cast<std::int64_t>(half) - kQuarter;
+  const std::int64_t q = from_peak < 0 ? -from_peak : from_peak;  // 0 .. 2^30
+  const std::int64_t line = (shape.slope_q30 * (kQuarter - q) + (1LL << 29)) >> 30;
+  const std::int64_t in_blend = -static_cast<std::int64_t>(q < shape.half_blend);  // 0 or −1
+  // In the blend q < δ ≤ 2^30, so q·blend_scale < 2^62; outside it the product is discarded.
+  const std::uint64_t scaled = static_cast<std::uint64_t>(q & in_blend) * shape.blend_scale;
+  const auto argument = static_cast<std::uint32_t>(scaled >> 32U);    // q/(4δ) of a period
+  const std::int64_t cosine = unit_sine_q31(argument + 0x40000000U);  // (0, 2^31 − 1]
+  const std::int64_t lowered =
+      (shape.blend_depth * ((1LL << 31) - cosine) + (1LL << 30)) >> 31;  // A_b·(1 − cos)
+  const std::int64_t blend = (1LL << 31) - lowered;
+  std::int64_t value = (blend & in_blend) | (line & ~in_blend);
+  value = value > kQ31Max ? kQ31Max : value;
+  const std::int64_t negative = -static_cast<std::int64_t>(phase >> 31U);  // lower half: −g
+  return static_cast<std::int32_t>((value ^ negative) - negative);
+}
+
 // Periodic table of n points spread evenly over one period, linear interpolation between them
 // (wrapping from the last point to the first). n in [2, 2^16].
 constexpr std::int32_t unit_table_q31(const std::int32_t* points, std::uint32_t n,

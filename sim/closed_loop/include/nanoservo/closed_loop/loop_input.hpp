@@ -14,6 +14,7 @@
 #include "nanoservo/blob/coefficient_blob.hpp"
 #include "nanoservo/control/signals.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
+#include "nanoservo/reference/reference_generator.hpp"
 #include "nanoservo/sim/simulated_plant.hpp"
 #include "nanoservo/supervisor/supervisor.hpp"
 
@@ -49,8 +50,10 @@ struct LoopSensor {
   double um_per_count = 0.0012;  // the firmware's count conversion (ServoConfig::um_per_count)
 };
 
-// The firmware's sine reference (reference::ReferenceConfig), in double until configure.
+// The firmware's reference (reference::ReferenceConfig), in double until configure.
 struct LoopReference {
+  reference::Waveform waveform = reference::Waveform::kSine;  // kSine or kTriangle
+  double turnaround_fraction = 0.0;                           // kTriangle: rounded turn-arounds
   double amplitude_um = 50.0;
   double offset_um = 50.0;
   double frequency_hz = 50.0;

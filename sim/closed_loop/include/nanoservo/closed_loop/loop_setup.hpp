@@ -44,7 +44,8 @@ inline app::ServoConfig servo_config(const LoopInput& in) {
   config.mode = in.run.mode;
   config.rest_at_measured_position = true;
   reference::ReferenceConfig& ref = config.reference;
-  ref.waveform = reference::Waveform::kSine;
+  ref.waveform = in.reference.waveform;
+  ref.turnaround_fraction = static_cast<float>(in.reference.turnaround_fraction);
   ref.amplitude_um = static_cast<float>(in.reference.amplitude_um);
   ref.offset_um = static_cast<float>(in.reference.offset_um);
   ref.frequency_hz = static_cast<float>(in.reference.frequency_hz);

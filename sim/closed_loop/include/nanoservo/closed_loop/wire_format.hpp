@@ -16,7 +16,7 @@ namespace nanoservo::closed_loop {
 inline constexpr std::uint32_t kMagic = 0x4C50534EU;  // "NSPL"
 // 2: test-signal injection, 3: the (31) stage, 4: the whole LoopInput (supervisor limits,
 // encoder faults, the DAC latching as `nanoservo sim` runs it)
-inline constexpr std::uint32_t kVersion = 4;
+inline constexpr std::uint32_t kVersion = 5;
 // The largest encoding: the blob and room for the fields (under 1 KB).
 inline constexpr std::size_t kMaxEncodedBytes = blob::kMaxBlobBytes + 4096;
 
@@ -171,6 +171,8 @@ void transfer_firmware_config(F& d, LoopInput& in) {
   d(ref.frequency_hz);
   d(ref.phase_rad);
   d(ref.ramp_samples);
+  d(ref.waveform);
+  d(ref.turnaround_fraction);
   LoopInjection& inj = in.injection;
   d(inj.shape);
   d(inj.amplitude_v);
