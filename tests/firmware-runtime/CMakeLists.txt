@@ -5,6 +5,7 @@ add_executable(firmware_runtime_tests
   coefficient_blob_fuzz_test.cpp
   reference_generator_test.cpp
   injection_generator_test.cpp
+  rounded_triangle_test.cpp
   telemetry_test.cpp
   servo_app_fault_test.cpp
   servo_app_test.cpp
