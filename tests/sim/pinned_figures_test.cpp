@@ -1,7 +1,7 @@
 // Pinned.*: the simulator's figures that README.md and sim/README.md quote, held to the values
-// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them). The acceptance bounds of
-// the same runs are in tracking_targets_test.cpp; a 10 % regression passes those and fails
-// these. Each test prints its measured figures as a line to copy into the header.
+// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them).
+// The acceptance bounds of the same runs are in tracking_targets_test.cpp; a 10 % regression passes
+// those and fails these. Each test prints its measured figures as a line to copy into the header.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,6 +47,21 @@ void expect_pinned(const Outcome& o, const pinned::BothFormats& expected, const 
 
 #define EXPECT_PINNED(outcome, figure) expect_pinned(outcome, pinned::figure, #figure)
 
+// A triangle's scan indices in the Indices slots of e_m and L2.
+Metrics scan_indices(Metrics m) {
+  EXPECT_TRUE(m.scan);
+  m.e_m_nm = m.scan_e_m_nm;
+  m.l2_nm = m.scan_l2_nm;
+  return m;
+}
+
+void expect_pinned_scan(const Outcome& o, const pinned::BothFormats& expected, const char* name) {
+  Outcome scan = o;
+  scan.f32 = scan_indices(o.f32);
+  scan.q31 = scan_indices(o.q31);
+  expect_pinned(scan, expected, name);
+}
+
 TEST(Pinned, Fig12At50Hz) {
   RUN_OR_SKIP(o, "fig12-50hz", "robust");
   EXPECT_PINNED(o, kFig12At50Hz);
@@ -70,6 +85,21 @@ TEST(Pinned, TableOneAt5Hz) {
 TEST(Pinned, TableTwoRobust) {
   RUN_OR_SKIP(o, "table2-saturation", "robust");
   EXPECT_PINNED(o, kTableTwoRobust);
+}
+
+TEST(Pinned, RasterScanAt10Hz) {
+  RUN_OR_SKIP(o, "raster-10hz", "robust");
+  expect_pinned_scan(o, pinned::kRaster10HzScan, "kRaster10HzScan");
+}
+
+TEST(Pinned, RasterScanAt25Hz) {
+  RUN_OR_SKIP(o, "raster-25hz", "robust");
+  expect_pinned_scan(o, pinned::kRaster25HzScan, "kRaster25HzScan");
+}
+
+TEST(Pinned, RasterScanAt50Hz) {
+  RUN_OR_SKIP(o, "raster-50hz", "robust");
+  expect_pinned_scan(o, pinned::kRaster50HzScan, "kRaster50HzScan");
 }
 
 TEST(Pinned, TableTwoWestonPostlethwaite) {

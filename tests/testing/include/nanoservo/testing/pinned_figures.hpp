@@ -56,6 +56,14 @@ inline constexpr BothFormats kTableTwoRobust = {{1488.04, 372.47, 0.0720763},
 inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 0.0835314},
                                                              {1465.06, 366.679, 0.0826563}};
 
+// The raster scenarios' scan indices, paper stage (sim/README.md, "Triangle and raster
+// references"): {scan e_m, scan L2[e], sat[u]_m} over the central 80 % of each scan line, with
+// the single internal model at the scan frequency. raster-10hz's must-show is scan e_m <= 40 nm
+// (its [targets]); the single model reaches what is pinned here.
+inline constexpr BothFormats kRaster10HzScan = {{153.65, 55.1536, 0}, {152.674, 55.1655, 0}};
+inline constexpr BothFormats kRaster25HzScan = {{298.253, 169.257, 0}, {298.073, 169.267, 0}};
+inline constexpr BothFormats kRaster50HzScan = {{1869.69, 509.544, 0}, {1870.36, 509.514, 0}};
+
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
 // e_m below the runner's 20 um limit), and Q31 stops on the supervisor's range check at the
