@@ -30,11 +30,14 @@ target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include
 gtest_discover_tests(sim_tests TEST_PREFIX "sim.")
 
 # Bad scenario files through the program: one clear message, exit 2, nothing written.
-foreach(case unknown_key negative_duration window_beyond_run reference_beyond_stroke)
+foreach(case unknown_key negative_duration window_beyond_run reference_beyond_stroke
+             triangle_too_fast scan_fraction_outside)
   set(expect_unknown_key "[stage] stiffness: unknown key")
   set(expect_negative_duration "[run] duration_s: must be positive, got -1")
   set(expect_window_beyond_run "t0_s + tf_s = 2.5 s lies beyond the run")
   set(expect_reference_beyond_stroke "reference 50 +- 55 um leaves the stroke [0, 100] um")
+  set(expect_triangle_too_fast "[reference] frequency_hz: the triangle 50 +- 40 um at 250 Hz")
+  set(expect_scan_fraction_outside "[reference] scan_fraction: must lie in (0, 1]")
   add_test(NAME sim.cli.bad_scenario.${case}
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
             -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/bad_scenarios/${case}.toml
