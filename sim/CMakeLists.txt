@@ -61,7 +61,8 @@ add_library(nanoservo_sim_report STATIC
   src/report/report_loop_shape.cpp
   src/report/report_depth_sweep.cpp
   src/report/report_format_rule.cpp
-  src/report/report_paper_tables.cpp)
+  src/report/report_paper_tables.cpp
+  src/report/report_raster.cpp)
 target_include_directories(nanoservo_sim_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/report)
 target_link_libraries(nanoservo_sim_report PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE nanoservo_host_flags)

@@ -23,7 +23,9 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  # The saturation-depth sweep (report_depth_sweep.cpp) and its verdict at 6.75 V.
                  "## Fig. 17: saturation-depth sweep" "**Fig. 17 at the scenario's σ2 = 6.75 V.**"
                  "| table2-saturation none | e_m |" "| table1-50hz robust | L2[e] |"
-                 "V (f32).** The report's controller ")
+                 "V (f32).** The report's controller "
+                 # The raster scans' scan indices (report_raster.cpp), single internal model.
+                 "## Raster scans: triangle references" "| raster-10hz | raster_10hz | paper | ")
   string(FIND "${report}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "report.md lacks '${expected}'")

@@ -15,6 +15,7 @@
 #include "report_format_rule.hpp"
 #include "report_loop_shape.hpp"
 #include "report_paper_tables.hpp"
+#include "report_raster.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
 #include "run.hpp"
@@ -370,7 +371,7 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   write_header(state);
   write_stage_model(state);
   state.md << report::fig12_markdown(state.runs) << report::table1_markdown(state.runs)
-           << report::table2_markdown(state.runs);
+           << report::table2_markdown(state.runs) << report::raster_markdown(state.runs);
   write_comparisons(state, have_paper_loop_shape);
   write_sweeps(state);
   write_load_sweep_figure(state);
