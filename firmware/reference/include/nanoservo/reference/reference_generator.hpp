@@ -2,6 +2,12 @@
 // Reference r(t) for tracking: A·w(2πft + φ) + offset, w a unit sine, triangle or periodic
 // table (AFM-style scans), with linear start and stop ramps.
 //
+// The triangle is the fast axis of a raster scan: one scan line per half period, peak to peak
+// 2A, its turn-arounds optionally rounded (turnaround_fraction, unit_rounded_triangle_q31) so
+// the drive the stage needs stays bounded. The slow axis of a raster (one line pitch per line)
+// belongs to a second axis, which this single-axis stage does not have (sim/README.md,
+// "Triangle and raster references").
+//
 //   r[n] = rest + env[n]·((offset − rest) + A·w(phase[n]))
 //
 // phase[n] comes from a 64-bit PhaseAccumulator (phase_accumulator.hpp: no drift over hours),
