@@ -25,7 +25,8 @@ foreach(expected "## Table I" "## Table II" "231.8 nm" "## Fig. 19" "## Fig. 14"
                  "| table2-saturation none | e_m |" "| table1-50hz robust | L2[e] |"
                  "V (f32).** The report's controller "
                  # The raster scans' scan indices (report_raster.cpp), single internal model.
-                 "## Raster scans: triangle references" "| raster-10hz | raster_10hz | paper | ")
+                 "## Raster scans: triangle references" "| raster-10hz | raster_10hz | paper | "
+                 "| raster-10hz-harmonic | raster_10hz_harmonic | paper | ")
   string(FIND "${report}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "report.md lacks '${expected}'")

@@ -21,7 +21,8 @@ gtest_discover_tests(design_model_test TEST_PREFIX "design.")
 # The checked-in generated headers must be exactly what the tool writes today.
 # Design file tools/designs/<name>.toml -> header <name with '-' as '_'>.hpp.
 foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust paper-50hz-paper-shape
-               paper-50hz-harmonic paper-5hz-harmonic raster-10hz raster-25hz)
+               paper-50hz-harmonic paper-5hz-harmonic raster-10hz raster-25hz
+               raster-10hz-harmonic raster-25hz-harmonic)
   string(REPLACE "-" "_" symbol ${design})
   add_test(NAME design.generated.${symbol}_header_is_current
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>

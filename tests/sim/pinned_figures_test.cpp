@@ -102,6 +102,21 @@ TEST(Pinned, RasterScanAt50Hz) {
   expect_pinned_scan(o, pinned::kRaster50HzScan, "kRaster50HzScan");
 }
 
+TEST(Pinned, RasterScanAt10HzHarmonic) {
+  RUN_OR_SKIP(o, "raster-10hz-harmonic", "robust");
+  expect_pinned_scan(o, pinned::kRaster10HzHarmonicScan, "kRaster10HzHarmonicScan");
+}
+
+TEST(Pinned, RasterScanAt25HzHarmonic) {
+  RUN_OR_SKIP(o, "raster-25hz-harmonic", "robust");
+  expect_pinned_scan(o, pinned::kRaster25HzHarmonicScan, "kRaster25HzHarmonicScan");
+}
+
+TEST(Pinned, RasterScanAt50HzHarmonic) {
+  RUN_OR_SKIP(o, "raster-50hz-harmonic", "robust");
+  expect_pinned_scan(o, pinned::kRaster50HzHarmonicScan, "kRaster50HzHarmonicScan");
+}
+
 TEST(Pinned, TableTwoWestonPostlethwaite) {
   RUN_OR_SKIP(o, "table2-saturation", "wp");
   EXPECT_PINNED(o, kTableTwoWestonPostlethwaite);

@@ -1,7 +1,7 @@
-// What sets raster-10hz's scan e_m with the single internal model (sim/README.md, "Triangle and
-// raster references"): the triangle's odd harmonics 3f, 5f, ... that the loop only attenuates
-// by |S(kf)|, not the hysteresis. The window holds ten whole periods, so the DFT of e at kf over
-// it separates the harmonics exactly (Parseval).
+// What sets raster-10hz's scan e_m (sim/README.md, "Triangle and raster references"): the
+// triangle's odd harmonics that the internal model does not hold and the loop only attenuates by
+// |S(kf)|, not the hysteresis. The window holds ten whole periods, so the DFT of e at kf over it
+// separates the harmonics exactly (Parseval).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,14 +46,31 @@ TEST(RasterFloor, TenHertzScanErrorIsTheOddHarmonicsTheLoopDoesNotHold) {
     const double e = harmonic_nm(trace, t0, t1, k * f);
     odd_nm2 += 0.5 * e * e;
   }
-  // The internal model holds f (below 0.1 nm of 33.6 um); 3f ... 59f carry the error's power:
-  // 99.9 % measured.
+  // The internal model holds f (below 0.1 nm of 34.6 um); 3f ... 59f carry the error's power:
+  // 99.8 % measured.
   EXPECT_LT(harmonic_nm(trace, t0, t1, f), 0.1);
   EXPECT_GT(odd_nm2 / mean_square_nm2, 0.99);
-  // The hysteresis adds little: the linear stage's scan e_m is within 5 % (149.6 nm against
-  // 153.6 nm).
+  // The hysteresis adds little: the linear stage's scan e_m is within 5 % (129.6 nm against
+  // 132.6 nm).
   RUN_OR_SKIP(linear, s, "robust", "linear");
   EXPECT_NEAR(linear.f32.scan_e_m_nm, o->f32.scan_e_m_nm, 0.05 * o->f32.scan_e_m_nm);
+}
+
+// With the internal model at f and 3f (the most the loop holds: tools/designs/
+// raster-10hz-harmonic.toml) both are gone, and what is left is 5f ... 13f: their amplitudes add
+// up to 95.7 % of the scan e_m (36.0, 32.0, 19.9, 9.8 and 3.8 nm against 106.1 nm), so holding
+// 5f and 7f as well is what 40 nm would take.
+TEST(RasterFloor, TenHertzHarmonicModelLeavesFiveToThirteenF) {
+  const Scenario s = load_scenario("raster-10hz-harmonic");
+  const std::optional<testing::Outcome> o = testing::run_both(s, "robust", "", "", true);
+  if (!o) NANOSERVO_SKIP_OR_FAIL() << "no generated raster_10hz_harmonic in this build";
+  const double t0 = s.t0_s, t1 = s.t0_s + s.tf_s, f = s.reference.frequency_hz;
+  EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, f), 0.1);
+  EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, 3.0 * f), 0.1);
+  double left_nm = 0.0;
+  for (int k = 5; k <= 13; k += 2) left_nm += harmonic_nm(o->f32_trace, t0, t1, k * f);
+  EXPECT_GT(left_nm, 0.9 * o->f32.scan_e_m_nm);
+  EXPECT_GT(o->f32.scan_e_m_nm, 40.0);
 }
 
 }  // namespace

@@ -34,16 +34,47 @@
 #include "nanoservo/generated/paper_5hz_harmonic.hpp"
 #define NANOSERVO_SIM_HAVE_PAPER_5HZ_HARMONIC 1
 #endif
+// The raster scans' designs (tools/designs/raster-*.toml), checked in together.
 #if __has_include("nanoservo/generated/raster_10hz.hpp")
 #include "nanoservo/generated/raster_10hz.hpp"
-#define NANOSERVO_SIM_HAVE_RASTER_10HZ 1
-#endif
-#if __has_include("nanoservo/generated/raster_25hz.hpp")
+#include "nanoservo/generated/raster_10hz_harmonic.hpp"
 #include "nanoservo/generated/raster_25hz.hpp"
-#define NANOSERVO_SIM_HAVE_RASTER_25HZ 1
+#include "nanoservo/generated/raster_25hz_harmonic.hpp"
+#define NANOSERVO_SIM_HAVE_RASTER 1
 #endif
 
 namespace nanoservo::sim {
+namespace {
+
+// The raster scans' single- and harmonic-model designs at 10 and 25 Hz (raster-50hz runs
+// paper_50hz and paper_50hz_harmonic); false for another name.
+bool raster_controller([[maybe_unused]] const std::string& name,
+                       [[maybe_unused]] ControllerSet& set) {
+#ifdef NANOSERVO_SIM_HAVE_RASTER
+  const auto take = [&](const ControllerF32& f32, const ControllerQ31& q31) {
+    set.coefficients.f32 = f32;
+    set.coefficients.q31 = q31;
+    return true;
+  };
+  if (name == "raster_10hz") {
+    return take(generated::raster_10hz::kControllerF32, generated::raster_10hz::kControllerQ31);
+  }
+  if (name == "raster_25hz") {
+    return take(generated::raster_25hz::kControllerF32, generated::raster_25hz::kControllerQ31);
+  }
+  if (name == "raster_10hz_harmonic") {
+    return take(generated::raster_10hz_harmonic::kControllerF32,
+                generated::raster_10hz_harmonic::kControllerQ31);
+  }
+  if (name == "raster_25hz_harmonic") {
+    return take(generated::raster_25hz_harmonic::kControllerF32,
+                generated::raster_25hz_harmonic::kControllerQ31);
+  }
+#endif
+  return false;
+}
+
+}  // namespace
 
 ControllerSet builtin_controller(const std::string& name) {
   ControllerSet set;
@@ -95,20 +126,7 @@ ControllerSet builtin_controller(const std::string& name) {
     return set;
   }
 #endif
-#ifdef NANOSERVO_SIM_HAVE_RASTER_10HZ
-  if (name == "raster_10hz") {  // the 10 Hz triangle's design (tools/designs/raster-10hz.toml)
-    set.coefficients.f32 = generated::raster_10hz::kControllerF32;
-    set.coefficients.q31 = generated::raster_10hz::kControllerQ31;
-    return set;
-  }
-#endif
-#ifdef NANOSERVO_SIM_HAVE_RASTER_25HZ
-  if (name == "raster_25hz") {  // the 25 Hz triangle's design (tools/designs/raster-25hz.toml)
-    set.coefficients.f32 = generated::raster_25hz::kControllerF32;
-    set.coefficients.q31 = generated::raster_25hz::kControllerQ31;
-    return set;
-  }
-#endif
+  if (raster_controller(name, set)) return set;
   throw ScenarioError("controller '" + name +
                       "' is not in this build: firmware/generated/nanoservo/generated/" + name +
                       ".hpp has not been generated yet; pass --controller DIR with a "

@@ -33,8 +33,9 @@ constexpr const char* kLabelCharacters =
 const std::set<std::string> kAwModes = {"none", "wp", "robust"};
 const std::set<std::string> kStagePresets = {"paper", "stress", "linear"};
 const std::set<std::string> kControllers = {
-    "paper_50hz",          "paper_5hz",          "paper_50hz_robust", "paper_50hz_paper_shape",
-    "paper_50hz_harmonic", "paper_5hz_harmonic", "raster_10hz",       "raster_25hz"};
+    "paper_50hz",           "paper_5hz",           "paper_50hz_robust", "paper_50hz_paper_shape",
+    "paper_50hz_harmonic",  "paper_5hz_harmonic",  "raster_10hz",       "raster_25hz",
+    "raster_10hz_harmonic", "raster_25hz_harmonic"};
 
 void read_stage(Reader& r, StageSpec& s) {
   s.preset = r.one_of("preset", s.preset, kStagePresets);

@@ -58,11 +58,18 @@ inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 
 
 // The raster scenarios' scan indices, paper stage (sim/README.md, "Triangle and raster
 // references"): {scan e_m, scan L2[e], sat[u]_m} over the central 80 % of each scan line, with
-// the single internal model at the scan frequency. raster-10hz's must-show is scan e_m <= 40 nm
-// (its [targets]); the single model reaches what is pinned here.
-inline constexpr BothFormats kRaster10HzScan = {{153.65, 55.1536, 0}, {152.674, 55.1655, 0}};
-inline constexpr BothFormats kRaster25HzScan = {{298.253, 169.257, 0}, {298.073, 169.267, 0}};
-inline constexpr BothFormats kRaster50HzScan = {{1869.69, 509.544, 0}, {1870.36, 509.514, 0}};
+// the single internal model at the scan frequency, and (Harmonic) the same controllers with the
+// internal model at f and 3f. raster-10hz's must-show is scan e_m <= 40 nm (its [targets]); the
+// loops reach what is pinned here (sim/README.md, "Known shortfalls").
+inline constexpr BothFormats kRaster10HzScan = {{132.637, 48.8106, 0}, {138.283, 48.8804, 0}};
+inline constexpr BothFormats kRaster25HzScan = {{454.773, 171.371, 0}, {454.241, 171.417, 0}};
+inline constexpr BothFormats kRaster10HzHarmonicScan = {{106.061, 33.1716, 0},
+                                                        {107.759, 33.2726, 0}};
+inline constexpr BothFormats kRaster25HzHarmonicScan = {{430.303, 151.499, 0},
+                                                        {384.787, 148.779, 0}};
+inline constexpr BothFormats kRaster50HzHarmonicScan = {{1315.39, 557.071, 0},
+                                                        {1314.67, 557.095, 0}};
+inline constexpr BothFormats kRaster50HzScan = {{1664.72, 525.827, 0}, {1664.72, 525.81, 0}};
 
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
