@@ -27,10 +27,12 @@ std::string raster_markdown(const RunTable& runs) {
   std::ostringstream md;
   md << "## Raster scans: triangle references\n\n"
         "The fast axis of a raster scan on the single-axis stage: a triangle over 80 µm peak to "
-        "peak, 10 % of each line rounding its turn-arounds. Scan e_m and scan L2 are e_m and "
-        "L2[e] over the central 80 % of each scan line, the part a microscope images "
-        "(sim/README.md, \"Triangle and raster references\"); the window as for the other "
-        "scenarios. Published repetitive control reaches about 2 % of the range at 25 Hz.\n\n"
+        "peak with rounded turn-arounds (each scenario's turnaround_fraction). Scan e_m and scan "
+        "L2 are e_m and L2[e] over the central scan_fraction of each scan line, the part a "
+        "microscope images (sim/README.md, \"Triangle and raster references\"); the window as "
+        "for the other scenarios. raster-NNhz runs the single internal model at the scan "
+        "frequency, raster-NNhz-harmonic the same controller with the internal model at f and "
+        "3f. Published repetitive control reaches about 2 % of the range at 25 Hz.\n\n"
         "| scenario | controller | stage | f32 scan e_m | f32 scan L2 | f32 e_m / range | "
         "Q31 scan e_m | Q31 scan L2 | Q31 e_m / range | target |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
