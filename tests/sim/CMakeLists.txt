@@ -20,6 +20,7 @@ add_executable(sim_tests
   outputs_test.cpp
   loop_core_test.cpp
   pinned_figures_test.cpp
+  harmonic_targets_test.cpp
   triangle_reference_test.cpp
   raster_floor_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_sim_report nanoservo_testing
