@@ -17,6 +17,7 @@
 #include "report_loop_shape.hpp"
 #include "report_optimized_aw.hpp"
 #include "report_paper_tables.hpp"
+#include "report_raster.hpp"
 #include "report_runs.hpp"
 #include "report_sweeps.hpp"
 #include "run.hpp"
@@ -373,7 +374,8 @@ std::string run_all(const std::filesystem::path& dir, const AllOptions& options)
   write_header(state);
   write_stage_model(state);
   state.md << report::fig12_markdown(state.runs) << report::table1_markdown(state.runs)
-           << report::harmonic_markdown(state.runs) << report::table2_markdown(state.runs);
+           << report::harmonic_markdown(state.runs) << report::table2_markdown(state.runs)
+           << report::raster_markdown(state.runs);
   state.md << report::aw_comparison_section(dir, options);
   write_comparisons(state, have_paper_loop_shape);
   write_sweeps(state);

@@ -83,6 +83,21 @@ inline constexpr AwComparison kAwStress = {
     {{1771.83, 470.484, 0.0730481}, {1772.37, 470.581, 0.072012}},
     {{1765.24, 475.337, 0.0892572}, {1767.64, 475.299, 0.088543}}};
 
+// The raster scenarios' scan indices, paper stage (sim/README.md, "Triangle and raster
+// references"): {scan e_m, scan L2[e], sat[u]_m} over the central 80 % of each scan line, with
+// the single internal model at the scan frequency, and (Harmonic) the same controllers with the
+// internal model at f and 3f. raster-10hz's must-show is scan e_m <= 40 nm (its [targets]); the
+// loops reach what is pinned here (sim/README.md, "Known shortfalls").
+inline constexpr BothFormats kRaster10HzScan = {{132.637, 48.8106, 0}, {138.283, 48.8804, 0}};
+inline constexpr BothFormats kRaster25HzScan = {{454.773, 171.371, 0}, {454.241, 171.417, 0}};
+inline constexpr BothFormats kRaster10HzHarmonicScan = {{106.061, 33.1716, 0},
+                                                        {107.759, 33.2726, 0}};
+inline constexpr BothFormats kRaster25HzHarmonicScan = {{430.303, 151.499, 0},
+                                                        {384.787, 148.779, 0}};
+inline constexpr BothFormats kRaster50HzHarmonicScan = {{1315.39, 557.071, 0},
+                                                        {1314.67, 557.095, 0}};
+inline constexpr BothFormats kRaster50HzScan = {{1664.72, 525.827, 0}, {1664.72, 525.81, 0}};
+
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
 // e_m below the runner's 20 um limit), and Q31 stops on the supervisor's range check at the
