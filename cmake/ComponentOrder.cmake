@@ -13,10 +13,13 @@ nanoservo_component(reference TARGET PATHS firmware/reference DEPENDS control)
 nanoservo_component(supervisor TARGET PATHS firmware/supervisor DEPENDS control)
 nanoservo_component(telemetry TARGET PATHS firmware/telemetry DEPENDS control)
 nanoservo_component(blob TARGET PATHS firmware/blob DEPENDS control)
+# identify: the stepped-sine excitation and its lock-in (firmware/identify/README.md).
+nanoservo_component(identify TARGET PATHS firmware/identify DEPENDS reference)
 # The persistent record store (two flash slots); the record it keeps is opaque to it.
 nanoservo_component(store TARGET PATHS firmware/store DEPENDS base)
 # app owns the board interface it needs (app/board.hpp); hal and sim implement it.
-nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob)
+nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob
+                    identify)
 # link: the framed command protocol by which a host operates a board (firmware/link/README.md).
 nanoservo_component(link TARGET PATHS firmware/link DEPENDS app store)
 nanoservo_component(generated TARGET PATHS firmware/generated DEPENDS control)

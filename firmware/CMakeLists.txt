@@ -2,7 +2,8 @@
 # exceptions, no RTTI; static storage only. Header-only components, each with its own include
 # root, so a component sees only the headers of the components it links (the order is declared
 # in cmake/ComponentOrder.cmake and drawn in README.md, "Components").
-foreach(component base numeric control reference supervisor telemetry blob app store link)
+foreach(component base numeric control reference supervisor telemetry blob identify app store
+                  link)
   add_library(nanoservo_${component} INTERFACE)
   target_include_directories(nanoservo_${component} INTERFACE
                              ${CMAKE_CURRENT_SOURCE_DIR}/${component}/include)

@@ -9,6 +9,8 @@ add_executable(firmware_runtime_tests
   servo_app_fault_test.cpp
   servo_app_test.cpp
   supervisor_test.cpp
+  identify_lock_in_test.cpp
+  identify_mode_test.cpp
 )
 target_link_libraries(firmware_runtime_tests PRIVATE nanoservo_testing nanoservo_hal GTest::gtest_main)
 # The kernels' consistent closed-loop test design (support/test_loop.hpp), reused, not copied.

@@ -22,6 +22,14 @@
 //      counted); tick.end_step().
 // A fault detected in stage 2 or 4 never lets that sample's controller code reach the DAC.
 //
+// Identify mode (firmware/identify/README.md): arm_identification() arms the supervisor as arm()
+// does (its limits and checks all apply), and while it tracks stage 4 is the stepped-sine
+// excitation instead of the tracking step: open loop the excitation's code (bias + sine, no
+// controller), closed loop the controller's step(r_hold, y, d) with the excitation as d and
+// r_hold the position at the first tracking sample; either way the lock-in gets the tick's
+// code and position. The run's main-loop half (identify_run.hpp) sequences it; leaving
+// tracking (fault, disarm) ends the mode, the supervisor ramping the DAC as always.
+//
 // Between samples (main loop, never concurrently with on_tick): configure(), load_coefficients()
 // (a bad blob latches kBadCoefficientBlob and keeps the previous coefficients), arm(), stop(),
 // disarm(), clear_fault(), set_mode(); service_telemetry() is the ring's consumer and may run
@@ -43,6 +51,7 @@
 #include "nanoservo/blob/coefficient_blob.hpp"
 #include "nanoservo/control/signals.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/identify/excitation.hpp"
 #include "nanoservo/numeric/formats.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
 #include "nanoservo/reference/reference_generator.hpp"
@@ -210,6 +219,20 @@ class ServoApp {
 
   // Between samples. idle → arming; false if not idle or no coefficients are loaded.
   bool arm() { return supervisor_.arm(have_coefficients_); }
+  // Between samples. idle → arming in identify mode; closed loop needs the coefficients (and a
+  // controller that takes a test signal), open loop none. false if refused.
+  bool arm_identification(bool closed_loop) {
+    if (closed_loop && !(have_coefficients_ && kControllerTakesInjection)) return false;
+    if (!supervisor_.arm(true)) return false;
+    identify_ = true;
+    identify_closed_ = closed_loop;
+    return true;
+  }
+  bool identifying() const { return identify_; }
+  bool tracking() const { return supervisor_.state() == supervisor::State::kTracking; }
+  identify::Excitation<Format>& excitation() { return excitation_; }
+  // The position of the last tick, in encoder counts from the zero position.
+  std::int32_t last_position_counts() const { return last_counts_; }
   // Between samples: ramps the reference back to rest, then disarms (DAC to safe). While
   // arming there is nothing to ramp: disarms at once.
   void stop() {
@@ -224,6 +247,7 @@ class ServoApp {
     supervisor_.disarm();
     reference_.halt();
     stop_requested_ = false;
+    identify_ = false;
   }
   bool clear_fault() { return supervisor_.clear_fault(); }
   void set_mode(AntiwindupMode mode) {
@@ -252,11 +276,18 @@ class ServoApp {
       reference_.halt();  // fault or disarm: the supervisor ramps the DAC, not the reference
       stop_requested_ = false;
     }
+    identify_ = identify_ && supervisor_.state() != supervisor::State::kIdle &&
+                supervisor_.state() != supervisor::State::kFault;
     if (plan.entered_tracking) {
       controller_.reset();
       controller_.set_mode(config_.mode);
       if (config_.rest_at_measured_position) static_cast<void>(reference_.set_rest(y));
-      reference_.start();
+      if (identify_) {
+        excitation_.begin(supervisor_.command());
+        hold_r_ = y;
+      } else {
+        reference_.start();
+      }
       injection_.restart();
     }
     const std::uint32_t t2 = cycles.now();
@@ -276,12 +307,17 @@ class ServoApp {
     std::uint32_t code = 0;
     last_injection_ = Sample{};
     if (plan.run_controller) {
-      const Sample u_m = controlled_step(r, y);
-      bool nonfinite = controller_.nonfinite();
-      if constexpr (!kQ31) nonfinite = nonfinite || !is_finite(u_m);
-      code = conversion_.dac_code(u_m);
-      supervisor_.check_controller({nonfinite, controller_.saturation_count()});
+      if (identify_) {
+        code = identify_step(y, counts);
+      } else {
+        const Sample u_m = controlled_step(r, y);
+        bool nonfinite = controller_.nonfinite();
+        if constexpr (!kQ31) nonfinite = nonfinite || !is_finite(u_m);
+        code = conversion_.dac_code(u_m);
+        supervisor_.check_controller({nonfinite, controller_.saturation_count()});
+      }
     }
+    last_counts_ = counts;
     const std::uint32_t t4 = cycles.now();
 
     // 5. output
@@ -380,6 +416,23 @@ class ServoApp {
     return controller_.step(r, y);
   }
 
+  // Stage 4 in identify mode (arm_identification): the excitation's code, or the controller's
+  // step with the excitation as its test signal.
+  std::uint32_t identify_step(Sample y, std::int32_t counts) {
+    if constexpr (kControllerTakesInjection) {
+      if (identify_closed_) {
+        const Sample u_m = controller_.step(hold_r_, y, excitation_.injection());
+        bool nonfinite = controller_.nonfinite();
+        if constexpr (!kQ31) nonfinite = nonfinite || !is_finite(u_m);
+        const std::uint32_t code = conversion_.dac_code(u_m);
+        supervisor_.check_controller({nonfinite, controller_.saturation_count()});
+        excitation_.observe(code, counts);
+        return code;
+      }
+    }
+    return excitation_.open_loop_code(counts);
+  }
+
   static reference::InjectionConfig injection_config(const ServoConfig& config,
                                                      const ControllerScaling& scaling) {
     reference::InjectionConfig injection = config.injection;
@@ -418,6 +471,11 @@ class ServoApp {
   reference::ReferenceGenerator<Format> reference_{};
   reference::InjectionGenerator<Format> injection_{};
   Sample last_injection_{};
+  identify::Excitation<Format> excitation_{};
+  bool identify_ = false;         // armed by arm_identification, until it leaves tracking
+  bool identify_closed_ = false;  // with the controller
+  Sample hold_r_{};               // closed loop: the position held
+  std::int32_t last_counts_ = 0;
   Controller controller_{};
   telemetry::TelemetryChannel<TelemetryCapacity> telemetry_;
   blob::CoefficientSet staging_{};  // decoded blob, before any check passed
