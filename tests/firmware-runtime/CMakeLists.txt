@@ -21,7 +21,7 @@ gtest_discover_tests(firmware_runtime_tests TEST_PREFIX "firmware.runtime.")
 # NANOSERVO_SANITIZE (the host preset CI runs): once plain and once with AddressSanitizer and
 # UndefinedBehaviorSanitizer, so every CI run covers both; in the host-debug preset the plain
 # one is sanitized already.
-add_executable(firmware_link_tests link_codec_test.cpp link_runtime_test.cpp)
+add_executable(firmware_link_tests link_codec_test.cpp link_runtime_test.cpp link_identify_test.cpp)
 target_link_libraries(firmware_link_tests PRIVATE nanoservo_firmware GTest::gtest_main)
 gtest_discover_tests(firmware_link_tests TEST_PREFIX "firmware.link.")
 add_executable(firmware_link_fuzz link_fuzz_test.cpp)

@@ -69,9 +69,9 @@ std::vector<std::vector<std::byte>> valid_lines(const LinkBench& bench,
                                                 std::span<const std::byte> blob) {
   std::vector<std::vector<std::byte>> lines;
   std::uint16_t seq = 1;
-  for (const CommandId id :
-       {CommandId::kHello, CommandId::kStatus, CommandId::kArm, CommandId::kStop,
-        CommandId::kDisarm, CommandId::kClearFault, CommandId::kLoadCommit}) {
+  for (const CommandId id : {CommandId::kHello, CommandId::kStatus, CommandId::kArm,
+                             CommandId::kStop, CommandId::kDisarm, CommandId::kClearFault,
+                             CommandId::kLoadCommit, CommandId::kIdentifyStart}) {
     lines.push_back(test::command_frame(seq++, id));
   }
   link::ConfigureRequest c = link::request_from(bench.app->config(), 0);
@@ -81,6 +81,17 @@ std::vector<std::vector<std::byte>> valid_lines(const LinkBench& bench,
                                       test::payload_of(link::TelemetryRequest{0xFFFF, 1, 0})));
   lines.push_back(test::command_frame(seq++, CommandId::kLoadBegin,
                                       test::payload_of(test::begin_request(blob, "fuzz"))));
+  const identify::PlanHeader plan{0, 2.0F, 0.5F, 0.25F, 15.0F, 30.0F, 0.03F, 2, 0.02F, 8, 0.05F, 2};
+  lines.push_back(test::command_frame(seq++, CommandId::kIdentifyPlan,
+                                      test::payload_of(link::IdentifyPlanRequest{plan})));
+  link::IdentifyFrequencies hz;
+  hz.count = 2;
+  hz.hz[0] = 20.0F;
+  hz.hz[1] = 5000.0F;
+  lines.push_back(
+      test::command_frame(seq++, CommandId::kIdentifyFrequencies, test::payload_of(hz)));
+  lines.push_back(test::command_frame(seq++, CommandId::kIdentifyRead,
+                                      test::payload_of(link::IdentifyReadRequest{0})));
   lines.push_back(test::command_frame(
       seq++, CommandId::kLoadChunk,
       test::chunk_payload(
@@ -211,20 +222,21 @@ TEST(LinkFuzz, InvalidFramesChangeNothing) {
 
 // Frames with a good CRC and random header and payload: the parser and the commands see every
 // kind of nonsense. Each gets one answer with its sequence; arming never happens without a
-// verified controller.
+// verified controller, except the open-loop identify mode (which needs none).
 TEST(LinkFuzz, ResealedRandomCommandsEachGetOneAnswer) {
   LinkBench bench;
   std::mt19937_64 rng(42);
   auto below = [&](std::size_t n) {
     return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
   };
-  const std::array<std::size_t, 6> lengths = {0, 5, 7, 9, link::kConfigureRequestBytes, 255};
+  const std::array<std::size_t, 8> lengths = {
+      0, 2, 5, 7, 9, link::kIdentifyPlanBytes, link::kConfigureRequestBytes, 255};
   std::size_t answered = 0;
   for (std::size_t i = 0; i < kResealedFrames; ++i) {
     const auto sequence = static_cast<std::uint16_t>(i);
     std::vector<std::byte> payload(below(4) == 0 ? below(256) : lengths[below(lengths.size())]);
     for (std::byte& b : payload) b = static_cast<std::byte>(below(4) == 0 ? 0 : below(256));
-    const auto command = static_cast<std::uint8_t>(below(4) == 0 ? below(256) : 1 + below(11));
+    const auto command = static_cast<std::uint8_t>(below(4) == 0 ? below(256) : 1 + below(15));
     std::vector<std::byte> line(link::kMaxCommandLineBytes);
     line.resize(link::encode_command({sequence, command, link::kProtocolVersion}, payload, line));
     bench.port.send(line);
@@ -236,7 +248,7 @@ TEST(LinkFuzz, ResealedRandomCommandsEachGetOneAnswer) {
     bench.tick();
     const supervisor::State s = bench.app->supervisor().state();
     if (s == supervisor::State::kArming || s == supervisor::State::kTracking) {
-      ASSERT_TRUE(bench.app->coefficients_loaded());
+      ASSERT_TRUE(bench.app->coefficients_loaded() || bench.app->identifying());
     }
   }
   EXPECT_EQ(answered, kResealedFrames);

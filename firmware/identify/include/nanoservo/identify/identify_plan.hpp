@@ -56,6 +56,28 @@ enum class PlanError : std::uint8_t {
   kBlockTooLong,  // a block or a segment above the lock-in's limits
 };
 
+constexpr const char* to_string(PlanError e) {
+  switch (e) {
+    case PlanError::kOk:
+      return "ok";
+    case PlanError::kBadHeader:
+      return "points, blocks, times or gains out of range";
+    case PlanError::kIncomplete:
+      return "fewer frequencies loaded than the plan announces";
+    case PlanError::kBadFrequency:
+      return "frequencies not finite, not strictly increasing or outside [fs/65536, fs/4]";
+    case PlanError::kBadAmplitude:
+      return "amplitude not positive";
+    case PlanError::kDacRange:
+      return "excitation beyond the drive range";
+    case PlanError::kTravel:
+      return "excitation beyond the travel";
+    case PlanError::kBlockTooLong:
+      return "a block or a settling time beyond the lock-in's limits";
+  }
+  return "unknown plan error";
+}
+
 struct PointTiming {
   std::uint32_t periods_per_block = 0;  // m
   std::uint32_t block_samples = 0;      // B

@@ -31,6 +31,7 @@
 #include "nanoservo/app/board.hpp"
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/base/crc32.hpp"
+#include "nanoservo/identify/identify_run.hpp"
 #include "nanoservo/link/build_id.hpp"
 #include "nanoservo/link/command_decoder.hpp"
 #include "nanoservo/link/config_mapping.hpp"
@@ -92,6 +93,7 @@ class BoardRuntime {
 
   // Main loop. `now` = ServoApp::sample_index() (control samples since boot).
   void service(std::uint32_t now) {
+    identify_.service(app_);  // the identify mode's main-loop half (README.md, "Identification")
     if (flush_response() && finish_telemetry_frame()) {
       receive(now);
       if (flush_response()) {
@@ -241,6 +243,18 @@ class BoardRuntime {
         return;
       case CommandId::kLoadCommit:
         reply = payload.empty() ? load_commit() : bad_length(payload.size(), 0);
+        return;
+      case CommandId::kIdentifyPlan:
+        reply = identify_plan(payload);
+        return;
+      case CommandId::kIdentifyFrequencies:
+        reply = identify_frequencies(payload);
+        return;
+      case CommandId::kIdentifyStart:
+        reply = payload.empty() ? identify_start() : bad_length(payload.size(), 0);
+        return;
+      case CommandId::kIdentifyRead:
+        reply = identify_read(payload);
         return;
       default:
         reply = execute_state_command(id, payload);
@@ -433,6 +447,100 @@ class BoardRuntime {
   }
 
   float loop_rate_hz() const { return app_.config().reference.sample_rate_hz; }
+  double fs() const { return static_cast<double>(loop_rate_hz()); }
+
+  static Reply bad_plan(identify::PlanError error, std::uint32_t b = 0) {
+    return refuse(Reason::kBadPlan, {0, 0, static_cast<std::uint32_t>(error), b});
+  }
+
+  Reply identify_plan(std::span<const std::byte> payload) {
+    IdentifyPlanRequest request;
+    if (!decode_message(payload, request)) return bad_length(payload.size(), kIdentifyPlanBytes);
+    if (identify_.active()) return not_idle();
+    plan_ = identify::Plan{};
+    const identify::PlanError error = identify::check_header(request.header, fs());
+    if (error != identify::PlanError::kOk) return bad_plan(error);
+    plan_.header = request.header;
+    return ok();
+  }
+
+  Reply identify_frequencies(std::span<const std::byte> payload) {
+    IdentifyFrequencies f;
+    if (!decode_message(payload, f)) return bad_length(payload.size(), 5);
+    if (identify_.active()) return not_idle();
+    if (f.first != plan_.received || f.first + f.count > plan_.header.points) {
+      return bad_plan(identify::PlanError::kIncomplete, plan_.received);
+    }
+    for (std::size_t i = 0; i < f.count; ++i) plan_.frequency_hz[f.first + i] = f.hz[i];
+    plan_.received += f.count;
+    return ok();
+  }
+
+  // What the envelope check needs: where the stage is, its travel and drive range (the DAC's
+  // open loop, the controller's σ1 … σ2 closed loop).
+  identify::Envelope envelope() const {
+    const double um = static_cast<double>(app_.config().um_per_count);
+    const double volts_per_code =
+        static_cast<double>(app_.config().dac_full_scale_v) / App::kDacMaxCode;
+    const supervisor::SupervisorConfig& s = app_.supervisor().config();
+    identify::Envelope e;
+    e.position_um = app_.last_position_counts() * um;
+    e.drive_v = app_.supervisor().command() * volts_per_code;
+    e.travel_min_um = s.travel_min_counts * um;
+    e.travel_max_um = s.travel_max_counts * um;
+    e.drive_max_v = App::kDacMaxCode * volts_per_code;
+    if (plan_.header.closed_loop != 0) {
+      e.drive_min_v = static_cast<double>(app_.active_coefficients().sigma1_v);
+      e.drive_max_v = static_cast<double>(app_.active_coefficients().sigma2_v);
+    }
+    return e;
+  }
+
+  Reply identify_start() {
+    if (const Reply settled = refuse_unless_settled(); settled.status != Status::kOk) {
+      return settled;
+    }
+    if (plan_.header.points == 0) return bad_plan(identify::PlanError::kIncomplete);
+    const identify::PlanError error = identify::check_frequencies(plan_, fs());
+    if (error != identify::PlanError::kOk) return bad_plan(error, plan_.received);
+    const bool closed = plan_.header.closed_loop != 0;
+    if (closed && !app_.coefficients_loaded()) return refuse(Reason::kNoController);
+    const identify::EnvelopeCheck check = identify::check_envelope(plan_.header, envelope());
+    if (check.error != identify::PlanError::kOk) {
+      return refuse(check.error == identify::PlanError::kDacRange ? Reason::kDriveRange
+                                                                  : Reason::kTravelRange,
+                    {0, 0, std::bit_cast<std::uint32_t>(check.value),
+                     std::bit_cast<std::uint32_t>(check.bound)});
+    }
+    if (!app_.arm_identification(closed)) return not_idle();
+    const app::ServoConfig& c = app_.config();
+    const identify::BoardScales board{
+        fs(),
+        static_cast<double>(c.dac_full_scale_v),
+        App::kDacMaxCode,
+        static_cast<double>(c.um_per_count),
+        app_.supervisor().config().safe_dac_code,
+        static_cast<double>(app_.active_coefficients().scaling.voltage_full_scale_v)};
+    identify_.start(plan_, identify::run_scales(plan_.header, board));
+    const std::uint64_t samples = identify::plan_samples(plan_, fs());
+    return ok(IdentifyStartInfo{static_cast<std::uint32_t>(samples),
+                                static_cast<std::uint16_t>(identify_.segments())});
+  }
+
+  Reply identify_read(std::span<const std::byte> payload) {
+    IdentifyReadRequest q;
+    if (!decode_message(payload, q)) return bad_length(payload.size(), 2);
+    if (q.index < identify_.results()) return ok(IdentifyPoint{identify_.result(q.index)});
+    if (q.index >= identify_.segments()) return bad_request(Reason::kBadField, {0, 0, 0, 0});
+    if (identify_.active()) {
+      return refuse(Reason::kNotMeasured,
+                    {0, 0, identify_.results(), static_cast<std::uint32_t>(identify_.state())});
+    }
+    const auto fault = static_cast<std::uint32_t>(app_.supervisor().latched_fault());
+    return refuse(Reason::kRunAborted,
+                  {0, 0, identify_.point_reached(),
+                   fault | (static_cast<std::uint32_t>(identify_.cause()) << 8U)});
+  }
 
   App& app_;
   Port& port_;
@@ -454,6 +562,8 @@ class BoardRuntime {
   std::uint32_t watchdog_ms_ = 0;
   std::uint32_t watchdog_ticks_ = 0;
   std::uint32_t watchdog_trips_ = 0;
+  identify::Plan plan_{};  // as loaded by identify-plan and identify-frequencies
+  identify::IdentifyRun<App> identify_{};
 };
 
 }  // namespace nanoservo::link

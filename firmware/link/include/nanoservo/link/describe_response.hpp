@@ -3,9 +3,11 @@
 // designed for 10000 Hz, loop runs at 20000 Hz"). Not for the firmware (uses std::string).
 #include <bit>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "nanoservo/blob/coefficient_blob.hpp"
+#include "nanoservo/identify/identify_plan.hpp"
 #include "nanoservo/link/messages.hpp"
 #include "nanoservo/link/protocol.hpp"
 #include "nanoservo/link/stream_splitter.hpp"
@@ -21,6 +23,13 @@ inline std::string hz(std::uint32_t bits) {
   text.erase(text.find_last_not_of('0') + 1);
   if (!text.empty() && text.back() == '.') text.pop_back();
   return text + " Hz";
+}
+
+// An f32 carried in a refusal's a or b, to 4 significant digits.
+inline std::string number(std::uint32_t bits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", static_cast<double>(std::bit_cast<float>(bits)));
+  return text;
 }
 
 inline std::string hex(std::uint32_t value) {
@@ -59,6 +68,21 @@ inline std::string explain(Reason reason, const Refusal& f) {
       return "payload of " + n(f.a) + " bytes, expected " + n(f.b);
     case Reason::kBadField:
       return "field at payload offset " + n(f.a) + " out of range";
+    case Reason::kBadPlan:
+      return std::string("excitation plan rejected: ") +
+             identify::to_string(static_cast<identify::PlanError>(f.a));
+    case Reason::kDriveRange:
+      return "excitation would drive the output to " + number(f.a) + " V, beyond " + number(f.b) +
+             " V";
+    case Reason::kTravelRange:
+      return "excitation would move the stage to " + number(f.a) + " um, beyond the travel limit " +
+             number(f.b) + " um";
+    case Reason::kNotMeasured:
+      return "point not measured yet (" + n(f.a) + " measured)";
+    case Reason::kRunAborted:
+      return "identification ended at point " + n(f.a) + " (fault " +
+             supervisor::to_string(static_cast<supervisor::FaultCode>(f.b & 0xFFU)) +
+             ((f.b >> 8U) == 2U ? ", a lock-in block lost" : "") + ")";
     default:
       return to_string(reason);
   }

@@ -9,6 +9,8 @@
 #include <string_view>
 
 #include "nanoservo/base/byte_order.hpp"
+#include "nanoservo/identify/identify_plan.hpp"
+#include "nanoservo/identify/point_result.hpp"
 #include "nanoservo/link/protocol.hpp"
 
 namespace nanoservo::link {
@@ -396,6 +398,130 @@ constexpr void encode(ByteWriter& w, const VersionInfo& v) {
 
 constexpr bool decode(ByteReader& r, VersionInfo& v) {
   v.firmware_version = r.u8();
+  return !r.truncated() && r.remaining() == 0;
+}
+
+// identify-plan -> request payload (README.md, "Identification"): the plan's header.
+struct IdentifyPlanRequest {
+  identify::PlanHeader header{};
+};
+inline constexpr std::size_t kIdentifyPlanBytes = 37;
+
+constexpr void encode(ByteWriter& w, const IdentifyPlanRequest& p) {
+  const identify::PlanHeader& h = p.header;
+  w.u8(h.closed_loop);
+  for (const float v : {h.bias_v, h.amplitude_v, h.amplitude2_v, h.dc_gain_um_per_v,
+                        h.peak_gain_um_per_v, h.settle_s}) {
+    w.f32(v);
+  }
+  w.u16(h.settle_periods);
+  w.f32(h.block_s);
+  w.u8(h.blocks);
+  w.f32(h.ramp_s);
+  w.u8(h.points);
+}
+
+constexpr bool decode(ByteReader& r, IdentifyPlanRequest& p) {
+  identify::PlanHeader& h = p.header;
+  h.closed_loop = r.u8();
+  for (float* v : {&h.bias_v, &h.amplitude_v, &h.amplitude2_v, &h.dc_gain_um_per_v,
+                   &h.peak_gain_um_per_v, &h.settle_s}) {
+    *v = r.f32();
+  }
+  h.settle_periods = r.u16();
+  h.block_s = r.f32();
+  h.blocks = r.u8();
+  h.ramp_s = r.f32();
+  h.points = r.u8();
+  return !r.truncated() && r.remaining() == 0;
+}
+
+// identify-frequencies -> request payload: u8 index of the first, then 1 … 60 f32 frequencies.
+inline constexpr std::size_t kMaxFrequenciesPerFrame = 60;
+struct IdentifyFrequencies {
+  std::uint8_t first = 0;
+  std::uint8_t count = 0;
+  std::array<float, kMaxFrequenciesPerFrame> hz{};
+};
+
+constexpr void encode(ByteWriter& w, const IdentifyFrequencies& f) {
+  w.u8(f.first);
+  for (std::size_t i = 0; i < f.count; ++i) w.f32(f.hz[i]);
+}
+
+constexpr bool decode(ByteReader& r, IdentifyFrequencies& f) {
+  f.first = r.u8();
+  const std::size_t rest = r.remaining();
+  if (r.truncated() || rest == 0 || rest % 4 != 0 || rest / 4 > kMaxFrequenciesPerFrame) {
+    return false;
+  }
+  f.count = static_cast<std::uint8_t>(rest / 4);
+  for (std::size_t i = 0; i < f.count; ++i) f.hz[i] = r.f32();
+  return !r.truncated() && r.remaining() == 0;
+}
+
+// identify-start -> response payload (ok): the plan's board time and its segments.
+struct IdentifyStartInfo {
+  std::uint32_t samples = 0;   // both ramps and every segment, control samples
+  std::uint16_t segments = 0;  // points × amplitudes: the results identify-read returns
+};
+
+constexpr void encode(ByteWriter& w, const IdentifyStartInfo& i) {
+  w.u32(i.samples);
+  w.u16(i.segments);
+}
+
+constexpr bool decode(ByteReader& r, IdentifyStartInfo& i) {
+  i.samples = r.u32();
+  i.segments = r.u16();
+  return !r.truncated() && r.remaining() == 0;
+}
+
+// identify-read -> request payload: the result's index (segment order: point-major, the first
+// amplitude before the second).
+struct IdentifyReadRequest {
+  std::uint16_t index = 0;
+};
+
+constexpr void encode(ByteWriter& w, const IdentifyReadRequest& q) {
+  w.u16(q.index);
+}
+
+constexpr bool decode(ByteReader& r, IdentifyReadRequest& q) {
+  q.index = r.u16();
+  return !r.truncated() && r.remaining() == 0;
+}
+
+// identify-read -> response payload (ok): one measured point (identify/point_result.hpp).
+struct IdentifyPoint {
+  identify::PointResult result{};
+};
+inline constexpr std::size_t kIdentifyPointBytes = 44;
+
+constexpr void encode(ByteWriter& w, const IdentifyPoint& p) {
+  const identify::PointResult& x = p.result;
+  w.u16(x.point);
+  w.u8(x.amplitude);
+  w.u8(x.blocks);
+  w.u32(x.periods);
+  w.u32(x.block_samples);
+  for (const float v :
+       {x.frequency_hz, x.amplitude_v, x.u_re, x.u_im, x.y_re, x.y_im, x.g_sigma, x.distortion}) {
+    w.f32(v);
+  }
+}
+
+constexpr bool decode(ByteReader& r, IdentifyPoint& p) {
+  identify::PointResult& x = p.result;
+  x.point = r.u16();
+  x.amplitude = r.u8();
+  x.blocks = r.u8();
+  x.periods = r.u32();
+  x.block_samples = r.u32();
+  for (float* v : {&x.frequency_hz, &x.amplitude_v, &x.u_re, &x.u_im, &x.y_re, &x.y_im, &x.g_sigma,
+                   &x.distortion}) {
+    *v = r.f32();
+  }
   return !r.truncated() && r.remaining() == 0;
 }
 

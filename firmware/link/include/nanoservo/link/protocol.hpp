@@ -48,6 +48,10 @@ enum class CommandId : std::uint8_t {
   kStop = 0x09,
   kDisarm = 0x0A,
   kClearFault = 0x0B,
+  kIdentifyPlan = 0x0C,
+  kIdentifyFrequencies = 0x0D,
+  kIdentifyStart = 0x0E,
+  kIdentifyRead = 0x0F,
 };
 
 constexpr const char* to_string(CommandId id) {
@@ -74,6 +78,14 @@ constexpr const char* to_string(CommandId id) {
       return "disarm";
     case CommandId::kClearFault:
       return "clear-fault";
+    case CommandId::kIdentifyPlan:
+      return "identify-plan";
+    case CommandId::kIdentifyFrequencies:
+      return "identify-frequencies";
+    case CommandId::kIdentifyStart:
+      return "identify-start";
+    case CommandId::kIdentifyRead:
+      return "identify-read";
   }
   return "unknown command";
 }
@@ -129,6 +141,11 @@ enum class Reason : std::uint8_t {
   kBadPayloadLength = 21,
   kBadField = 22,
   kVersionMismatch = 23,
+  kBadPlan = 24,
+  kDriveRange = 25,
+  kTravelRange = 26,
+  kNotMeasured = 27,
+  kRunAborted = 28,
 };
 
 constexpr const char* to_string(Reason reason) {
@@ -181,6 +198,16 @@ constexpr const char* to_string(Reason reason) {
       return "field out of range";
     case Reason::kVersionMismatch:
       return "protocol version mismatch";
+    case Reason::kBadPlan:
+      return "excitation plan rejected";
+    case Reason::kDriveRange:
+      return "excitation would saturate the drive";
+    case Reason::kTravelRange:
+      return "excitation would leave the travel range";
+    case Reason::kNotMeasured:
+      return "point not measured yet";
+    case Reason::kRunAborted:
+      return "identification ended before this point";
   }
   return "unknown reason";
 }
