@@ -71,6 +71,9 @@ nanoservo_component(board_port TARGET PATHS tools/board/include/nanoservo/board/
 nanoservo_component(board_capture TARGET PATHS tools/board/include tools/board/src
                     DEPENDS board_port sim_report)
 nanoservo_component(board_command TARGET PATHS tools/board/src/cli DEPENDS board_capture cli_support)
+# `nanoservo identify --port`: the identify mode run on a board, its rows for the fit.
+nanoservo_component(identify_board TARGET PATHS tools/identify/board
+                    DEPENDS identify_fit board_command)
 
 # ---- test fixtures, images, benchmarks, the program and the tests ----------------------------
 # The shared test fixtures: firmware-clean headers that the target images use too, and on the

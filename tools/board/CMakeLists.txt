@@ -19,4 +19,6 @@ add_library(nanoservo_board_command STATIC src/cli/board_command.cpp src/cli/boa
                                            src/cli/board_plan.cpp src/cli/board_track.cpp
                                            src/cli/board_capture_files.cpp src/cli/board_run.cpp)
 target_link_libraries(nanoservo_board_command PRIVATE nanoservo_host_flags)
+# Its session helpers (board_link.hpp: with_board, InterruptCatcher) serve `identify --port`.
+target_include_directories(nanoservo_board_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 nanoservo_register_subcommand(nanoservo_board_command NANOSERVO_HAVE_BOARD)

@@ -16,6 +16,7 @@
 
 #include "console.hpp"
 #include "nanoservo/control/tracking_controller.hpp"
+#include "nanoservo/identify/excitation.hpp"
 #include "nanoservo/reference/injection_generator.hpp"
 #include "nanoservo/testing/bench_controllers.hpp"
 #include "reference_cascade.hpp"
@@ -362,6 +363,59 @@ __attribute__((noinline)) void run_injection_cases() {
   run_injection_stage<nanoservo::Q31>("injection_pulse_q31");
 }
 
+// One tick of the identify mode's excitation and lock-in (firmware/identify/excitation.hpp):
+// open loop (the drive code from bias + sine) while settling and while integrating (the
+// lock-in's six references and eight multiply-accumulates: the most expensive tick), and closed
+// loop (the test signal, then the observation of the controller's code) while integrating.
+// Constant time per phase of the schedule: the counts of the samples measured in a phase agree.
+template <class Format>
+void run_identify_stage(const char* open_name, const char* closed_name) {
+  static nanoservo::identify::Excitation<Format> excitation;
+  nanoservo::identify::Segment segment;
+  segment.increment = nanoservo::reference::PhaseAccumulator::increment_for(3.0 / 400.0);
+  segment.amplitude_codes_q8 = 31457 * 256;  // 0.3 V of a 20-bit DAC over 10 V
+  segment.amplitude_per_unit_v = 0.3F * 0x1p-31F;
+  segment.amplitude_q31 = 20132659;  // 0.3 V of a 32 V full scale
+  segment.settle_samples = 400;
+  segment.block_samples = 400;
+  segment.blocks = 8;
+  excitation.begin(0);
+  excitation.start(segment);
+  volatile std::int32_t counts = 36000;
+  volatile std::uint32_t code = 314572;
+  int sample = 0;
+  for (const auto& [at, where] : {std::pair{10, "_settle"}, std::pair{700, "_integrate"}}) {
+    for (; sample < at; ++sample) output_sink<std::uint32_t> = excitation.open_loop_code(counts);
+    const unsigned id = next_id++;
+    bench_begin(id);
+    output_sink<std::uint32_t> = excitation.open_loop_code(counts);
+    bench_end(id);
+    ++sample;
+    print("case ");
+    print_unsigned(id);
+    print(" stage ");
+    print(open_name);
+    print(where);
+    print(" 0\n");
+  }
+  const unsigned id = next_id++;
+  bench_begin(id);
+  output_sink<typename Format::Sample> = excitation.injection();
+  excitation.observe(code, counts);
+  bench_end(id);
+  print("case ");
+  print_unsigned(id);
+  print(" stage ");
+  print(closed_name);
+  print("_integrate 0\n");
+}
+
+// The identify cases in a function of their own, as the injection cases are.
+__attribute__((noinline)) void run_identify_cases() {
+  run_identify_stage<nanoservo::F32>("identify_open_f32", "identify_closed_f32");
+  run_identify_stage<nanoservo::Q31>("identify_open_q31", "identify_closed_q31");
+}
+
 constexpr nanoservo::ControllerLayout kLayoutF32 =
     nanoservo::controller_layout_of(nanoservo::bench::kBenchControllerF32);
 
@@ -494,6 +548,7 @@ int main() {
   run_cascade(df1_same_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_cascade(df1_eight_sections, "df1_32x64_q31", std::int32_t{1000}, std::int32_t{2147483647});
   run_stages();
+  run_identify_cases();
 
   // Stack of one robust step, and the controllers' static storage.
   static_cast<void>(controller_f32.configure(nanoservo::bench::kBenchControllerF32));
