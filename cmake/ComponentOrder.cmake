@@ -74,6 +74,8 @@ nanoservo_component(board_command TARGET PATHS tools/board/src/cli DEPENDS board
 # `nanoservo identify --port`: the identify mode run on a board, its rows for the fit.
 nanoservo_component(identify_board TARGET PATHS tools/identify/board
                     DEPENDS identify_fit board_command)
+nanoservo_component(identify_command TARGET PATHS tools/identify/cli
+                    DEPENDS identify_fit identify_board cli_support)
 
 # ---- test fixtures, images, benchmarks, the program and the tests ----------------------------
 # The shared test fixtures: firmware-clean headers that the target images use too, and on the
@@ -82,9 +84,9 @@ nanoservo_component(testing TARGET PATHS tests/testing DEPENDS firmware sim_runn
 nanoservo_component(boards PATHS hal/boards DEPENDS hal closed_loop testing)
 nanoservo_component(bench_target TARGET PATHS tools/bench/target DEPENDS cli_support testing)
 nanoservo_component(benchmarks PATHS tools/bench/firmware tools/bench/sim tools/bench/design
-                    DEPENDS testing sim_runner design)
+                    DEPENDS testing sim_runner design identify_fit)
 nanoservo_component(cli PATHS tools/cli DEPENDS sim_command design_cli bench_target
-                    virtual_board_command board_command)
-nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report identify_fit)
+                    virtual_board_command board_command identify_command)
+nanoservo_component(tests PATHS tests DEPENDS cli benchmarks sim_report)
 
 nanoservo_write_components()

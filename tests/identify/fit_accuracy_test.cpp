@@ -4,6 +4,7 @@
 // (sim::simulated_stage_coefficients), on the paper stage and on two others.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -26,8 +27,8 @@ void expect_within(const PlantCoefficients& c, const stage::StageCoefficients& t
                    const std::string& what) {
   const double e[4] = {relative_error(c.a[2], t.a2), relative_error(c.a[1], t.a1),
                        relative_error(c.a[0], t.a0), relative_error(c.b[0], t.b0)};
-  std::printf("%s: a2 %+.4f %%, a1 %+.4f %%, a0 %+.4f %%, b0 %+.4f %%\n", what.c_str(), 100 * e[0],
-              100 * e[1], 100 * e[2], 100 * e[3]);
+  std::printf("%s: a2 %+.2e, a1 %+.2e, a0 %+.2e, b0 %+.2e (relative)\n", what.c_str(), e[0], e[1],
+              e[2], e[3]);
   for (const double x : e) EXPECT_LT(std::abs(x), bound) << what;
 }
 
@@ -55,6 +56,31 @@ INSTANTIATE_TEST_SUITE_P(Stages, FitAccuracy,
                                            Truth{"resonance_0_85_damping_0_6", {0.0, 0.85, 0.6}},
                                            Truth{"load_150g", {150.0, 1.0, 1.0}}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
+
+}  // namespace
+}  // namespace nanoservo::identify
+
+namespace nanoservo::identify {
+namespace {
+
+// The virtual board's latency is what the model says: the same measurement fitted as if the
+// code acted in the tick it was computed (no computation delay) misses by far more than 0.5 %
+// (24 %, with a residual variance ~1e8 times the delayed model's).
+TEST(SamplingModel, WithoutTheComputationDelayTheFitMisses) {
+  const FrfData data = testing::synthetic_frf({});
+  FitOptions options;
+  options.sampling.delay_samples = 0;
+  const stage::StageCoefficients t = sim::simulated_stage_coefficients("linear", {});
+  const PlantFit fit = fit_plant(data, options);
+  const double worst = std::max({std::abs(relative_error(fit.fitted.a[2], t.a2)),
+                                 std::abs(relative_error(fit.fitted.a[1], t.a1)),
+                                 std::abs(relative_error(fit.fitted.a[0], t.a0)),
+                                 std::abs(relative_error(fit.fitted.b[0], t.b0))});
+  std::printf("without the delay: worst coefficient error %.3g, s2 %.3g\n", worst,
+              fit.residual_variance);
+  EXPECT_GT(worst, 0.005);
+  EXPECT_GT(fit.residual_variance, 1e4);
+}
 
 }  // namespace
 }  // namespace nanoservo::identify
