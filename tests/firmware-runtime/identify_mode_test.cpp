@@ -52,19 +52,23 @@ struct Bench {
     ASSERT_TRUE(app->arm_identification(false));
     run.start(plan, identify::run_scales(plan.header, {kFs, 10.0, kMaxCode, kUmPerCount, 0, 32.0}));
   }
-  void tick() {
+  // One control tick, then `passes` main-loop passes (a main loop may run several times
+  // between two ticks, as the virtual board's does).
+  void tick(int passes = 1) {
     board.encoder_.sample.count = static_cast<std::int32_t>(board.dac_.pending / 8U);
     app->on_tick();
-    run.service(*app);
+    for (int i = 0; i < passes; ++i) run.service(*app);
     ++ticks;
   }
 };
 
-TEST(IdentifyMode, OpenLoopMeasuresAStaticGainBehindTheLatch) {
+class IdentifyMode : public ::testing::TestWithParam<int> {};
+
+TEST_P(IdentifyMode, OpenLoopMeasuresAStaticGainBehindTheLatch) {
   Bench b;
   const identify::Plan plan = two_point_plan();
   b.start(plan);
-  while (b.run.active() && b.ticks < 200000) b.tick();
+  while (b.run.active() && b.ticks < 200000) b.tick(GetParam());
   ASSERT_EQ(b.run.state(), identify::RunState::kDone);
   ASSERT_EQ(b.run.results(), 4U);
   EXPECT_EQ(b.app->supervisor().state(), supervisor::State::kIdle);
@@ -97,7 +101,10 @@ TEST(IdentifyMode, OpenLoopMeasuresAStaticGainBehindTheLatch) {
   EXPECT_LE(most, static_cast<std::uint32_t>((2.5 + 0.5) / 10.0 * kMaxCode) + 1U);
 }
 
-TEST(IdentifyMode, AFaultMidRunStopsTheExcitationThroughTheSupervisorsRamp) {
+// One main-loop pass per tick, and three (the handover of each segment takes a tick).
+INSTANTIATE_TEST_SUITE_P(MainLoopPasses, IdentifyMode, ::testing::Values(1, 3));
+
+TEST(IdentifyModeFault, AFaultMidRunStopsTheExcitationThroughTheSupervisorsRamp) {
   Bench b;
   b.start(two_point_plan());
   while (b.run.results() < 2 && b.ticks < 200000) b.tick();

@@ -88,6 +88,9 @@ class Excitation {
     end_tick(code, counts);
   }
 
+  // Main loop: a segment or ramp handed over that the ISR has not taken yet (until it has, the
+  // lock-in still shows the previous segment's blocks).
+  bool handing_over() const { return pending_seq_.load(std::memory_order_acquire) != taken_seq_; }
   // Main loop.
   bool idle() const {
     return pending_seq_.load(std::memory_order_acquire) == taken_seq_ && n_ >= total_ &&

@@ -157,6 +157,7 @@ class IdentifyRun {
 
   template <class Excitation>
   void measure(App& app, Excitation& x) {
+    if (x.handing_over()) return;
     const LockIn& lock_in = x.lock_in();
     while (harvested_ < lock_in.blocks_completed() && harvested_ < plan_->header.blocks) {
       BlockSums sums{};
