@@ -73,3 +73,35 @@ add_test(NAME board.track.monitor_keeps_it_tracking_and_silence_trips_the_watchd
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/track-monitor)
 set_tests_properties(board.track.monitor_keeps_it_tracking_and_silence_trips_the_watchdog
                      PROPERTIES TIMEOUT 60 PROCESSORS 1)
+
+# `nanoservo identify --port` on the virtual board (identify_virtual_board.sh): the firmware's
+# identify mode over the pty, the fit, and the fitted a2, a1, a0, b0 against the simulated
+# stage's true linear part (identify_truth_check.cpp), hysteresis off, within 0.5 %: the stage
+# as shipped, a 15 % lower resonance with 60 % of the damping, and a 150 g load (20 points, one
+# amplitude, speed 20: the claim needs no linearity check).
+add_executable(identify_truth_check identify_truth_check.cpp)
+target_link_libraries(identify_truth_check PRIVATE nanoservo_sim_setup nlohmann_json::nlohmann_json
+                      nanoservo_host_flags)
+set(identify_driver ${CMAKE_CURRENT_SOURCE_DIR}/identify_virtual_board.sh)
+foreach(case "linear_stage;linear;0;1;1" "softer_stage;linear;0;0.85;0.6"
+             "load_150g;linear;150;1;1")
+  list(POP_FRONT case name)
+  add_test(NAME board.identify.${name}
+           COMMAND ${identify_driver} $<TARGET_FILE:nanoservo> $<TARGET_FILE:identify_truth_check>
+                   ${CMAKE_CURRENT_BINARY_DIR}/identify-${name} 0.005 20 20 0 ${case})
+  set_tests_properties(board.identify.${name} PROPERTIES TIMEOUT 60 PROCESSORS 1)
+endforeach()
+# identify -> design -> load -> track on the 150 g stage, the shipped design's run beside it
+# (identify_then_track.sh).
+add_test(NAME board.identify.then_design_and_track_table1_50hz
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identify_then_track.sh $<TARGET_FILE:nanoservo>
+                 ${PROJECT_SOURCE_DIR}/tools/designs ${CMAKE_CURRENT_BINARY_DIR}/identify-track 20)
+set_tests_properties(board.identify.then_design_and_track_table1_50hz
+                     PROPERTIES TIMEOUT 120 PROCESSORS 1)
+# An excitation beyond the drive or the travel: refused before anything moves, exit 2, nothing
+# written (identify_refused.sh).
+add_test(NAME board.identify.excitation_beyond_drive_or_travel_is_refused
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identify_refused.sh $<TARGET_FILE:nanoservo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/identify-refused)
+set_tests_properties(board.identify.excitation_beyond_drive_or_travel_is_refused
+                     PROPERTIES TIMEOUT 60 PROCESSORS 1)

@@ -83,8 +83,9 @@ void fit_and_write(const identify::FrfData& data, const std::string& source,
 
 void run(const IdentifyOptions& o) {
   if (o.frf.empty() == o.board.port.empty()) {
-    throw UserError("give --frf FILE (a measured frequency response) or --port PATH (measure on a "
-                    "board), one of them");
+    throw UserError(
+        "give --frf FILE (a measured frequency response) or --port PATH (measure on a "
+        "board), one of them");
   }
   check_output_target(o.out);
   identify::DesignTemplate design;

@@ -19,8 +19,8 @@ struct Excitation {
   unsigned points = 40;
   double f_min_hz = 20.0;
   double f_max_hz = 4900.0;  // below fs/4, where a third harmonic aliases onto the bin
-  double amplitude_v = 0.3;
-  double amplitude2_v = 0.15;  // the linearity check's; 0: one amplitude
+  double amplitude_v = 0.2;
+  double amplitude2_v = 0.1;  // the linearity check's; 0: one amplitude
   double bias_v = 3.0;
   bool closed_loop = false;
   double settle_s = 0.03;
