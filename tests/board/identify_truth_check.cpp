@@ -2,7 +2,9 @@
 // The fitted a2, a1, a0, b0 of `nanoservo identify`'s fit.json against the simulated stage's
 // true linear part for the same stage options (sim::simulated_stage_coefficients): prints each
 // coefficient's relative error and exits 1 if one is beyond TOLERANCE (a fraction), 2 on bad
-// arguments.
+// arguments. A STAGE that ends in .json is another identification's fit.json, the reference
+// instead of the simulated stage (the QEMU board's identification against the virtual
+// board's); the three scales are then ignored.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,10 +26,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   const nlohmann::json fit = nlohmann::json::parse(in);
+  const std::string stage = argv[3];
   const double tolerance = std::stod(argv[2]);
   const nanoservo::sim::StageVariation variation{std::stod(argv[4]), std::stod(argv[5]),
                                                  std::stod(argv[6])};
-  const auto truth = nanoservo::sim::simulated_stage_coefficients(argv[3], variation);
+  nanoservo::stage::StageCoefficients truth;
+  if (stage.ends_with(".json")) {
+    std::ifstream reference_file(stage);
+    const nlohmann::json reference = nlohmann::json::parse(reference_file).at("fitted");
+    truth = {reference.at("a2").get<double>(), reference.at("a1").get<double>(),
+             reference.at("a0").get<double>(), reference.at("b0").get<double>()};
+  } else {
+    truth = nanoservo::sim::simulated_stage_coefficients(stage, variation);
+  }
   const struct {
     const char* name;
     double value;
@@ -39,8 +50,8 @@ int main(int argc, char** argv) {
     const double fitted = fit.at("fitted").at(e.name).get<double>();
     const double error = fitted / e.value - 1.0;
     const bool ok = std::abs(error) <= tolerance;
-    std::printf("  %s fitted %.6g true %.6g error %+.3f %%%s\n", e.name, fitted, e.value,
-                100.0 * error, ok ? "" : "  BEYOND TOLERANCE");
+    std::printf("  %s fitted %.6g reference %.6g relative error %+.2e%s\n", e.name, fitted, e.value,
+                error, ok ? "" : "  BEYOND TOLERANCE");
     if (!ok) status = 1;
   }
   return status;

@@ -142,4 +142,12 @@ if(TARGET nanoservo_virtual_board)
                      ${qemu_board_work}/${mcu}-board-run)
     set_tests_properties(target.qemu_board.${mcu}.board_run PROPERTIES TIMEOUT 120 PROCESSORS 2)
   endforeach()
+  # `nanoservo identify --port` on the M4F image against the same plan on the virtual board
+  # (qemu_board/identify_on_target.sh); one core keeps the CI short, the M3 runs the same code.
+  add_test(NAME target.qemu_board.cortex-m4f.identify
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/qemu_board/identify_on_target.sh
+                   $<TARGET_FILE:nanoservo> $<TARGET_FILE:target_qemu_board> ${NANOSERVO_QEMU}
+                   mps2-an386 ${NANOSERVO_QEMU_BOARD_IMAGE_cortex_m4f}
+                   $<TARGET_FILE:identify_truth_check> ${qemu_board_work}/cortex-m4f-identify)
+  set_tests_properties(target.qemu_board.cortex-m4f.identify PROPERTIES TIMEOUT 120 PROCESSORS 2)
 endif()
