@@ -149,6 +149,13 @@ if(TARGET nanoservo_identify_command)
   nanoservo_bad_input(identify_negative_gain "the fitted b0 = -512999 is not positive"
     identify --frf ${fixtures}/identify-negative-gain.csv --no-plots --out OUT)
   nanoservo_bad_input(identify_missing_frf "--frf FILE is required" identify --out OUT)
+  nanoservo_bad_input(identify_frf_and_port "--frf and --port: give one of them"
+    identify --frf ${frf} --port /dev/null --out OUT)
+  nanoservo_bad_input(identify_port_too_few_points "--points 1: must be 2 to 64"
+    identify --port /dev/null --points 1 --out OUT)
+  nanoservo_bad_input(identify_port_second_amplitude
+    "--amplitude2: must be 0 (none) or below --amplitude"
+    identify --port /dev/null --amplitude 0.2 --amplitude2 0.3 --out OUT)
   nanoservo_bad_input(identify_missing_file "no-such.csv: cannot open"
     identify --frf ${fixtures}/no-such.csv --out OUT)
   nanoservo_bad_input(identify_excess_above_order "--excess 4: must be 1 to the order (3)"

@@ -82,10 +82,15 @@ void fit_and_write(const identify::FrfData& data, const std::string& source,
 }
 
 void run(const IdentifyOptions& o) {
-  if (o.frf.empty() == o.board.port.empty()) {
+  if (o.frf.empty() && o.board.port.empty()) {
     throw UserError(
-        "give --frf FILE (a measured frequency response) or --port PATH (measure on a "
-        "board), one of them");
+        "--frf FILE is required (the measured frequency response), or --port PATH to "
+        "measure it on a board");
+  }
+  if (!o.frf.empty() && !o.board.port.empty()) {
+    throw UserError(
+        "--frf and --port: give one of them (a measured response, or a board to "
+        "measure)");
   }
   check_output_target(o.out);
   identify::DesignTemplate design;
