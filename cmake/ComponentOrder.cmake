@@ -13,10 +13,13 @@ nanoservo_component(reference TARGET PATHS firmware/reference DEPENDS control)
 nanoservo_component(supervisor TARGET PATHS firmware/supervisor DEPENDS control)
 nanoservo_component(telemetry TARGET PATHS firmware/telemetry DEPENDS control)
 nanoservo_component(blob TARGET PATHS firmware/blob DEPENDS control)
+# identify: the stepped-sine excitation and its lock-in (firmware/identify/README.md).
+nanoservo_component(identify TARGET PATHS firmware/identify DEPENDS reference)
 # The persistent record store (two flash slots); the record it keeps is opaque to it.
 nanoservo_component(store TARGET PATHS firmware/store DEPENDS base)
 # app owns the board interface it needs (app/board.hpp); hal and sim implement it.
-nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob)
+nanoservo_component(app TARGET PATHS firmware/app DEPENDS reference supervisor telemetry blob
+                    identify)
 # link: the framed command protocol by which a host operates a board (firmware/link/README.md).
 nanoservo_component(link TARGET PATHS firmware/link DEPENDS app store)
 nanoservo_component(generated TARGET PATHS firmware/generated DEPENDS control)
@@ -54,7 +57,6 @@ nanoservo_component(design_cli TARGET PATHS tools/design/model/src/design_comman
                     DEPENDS design cli_support)
 # Plant identification on the host: frf.csv, the model fit, fit.json and identified.toml.
 nanoservo_component(identify_fit TARGET PATHS tools/identify/fit DEPENDS design)
-nanoservo_component(identify_command TARGET PATHS tools/identify/cli DEPENDS identify_fit cli_support)
 nanoservo_component(sim_runner TARGET PATHS sim/src/runner
                     DEPENDS sim_setup closed_loop firmware config)
 nanoservo_component(sim_report TARGET PATHS sim/src/report DEPENDS sim_runner design plot)
@@ -69,6 +71,11 @@ nanoservo_component(board_port TARGET PATHS tools/board/include/nanoservo/board/
 nanoservo_component(board_capture TARGET PATHS tools/board/include tools/board/src
                     DEPENDS board_port sim_report)
 nanoservo_component(board_command TARGET PATHS tools/board/src/cli DEPENDS board_capture cli_support)
+# `nanoservo identify --port`: the identify mode run on a board, its rows for the fit.
+nanoservo_component(identify_board TARGET PATHS tools/identify/board
+                    DEPENDS identify_fit board_command)
+nanoservo_component(identify_command TARGET PATHS tools/identify/cli
+                    DEPENDS identify_fit identify_board cli_support)
 
 # ---- test fixtures, images, benchmarks, the program and the tests ----------------------------
 # The shared test fixtures: firmware-clean headers that the target images use too, and on the

@@ -15,6 +15,14 @@ target_include_directories(nanoservo_identify_fit PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(nanoservo_identify_fit PUBLIC nanoservo_design_headers nlohmann_json::nlohmann_json
                       PRIVATE nanoservo_config nanoservo_host_flags)
 
+# board: `nanoservo identify --port`, the measurement on a board over its link
+# (firmware/identify/README.md), handed to the fit as frf.csv rows.
+add_library(nanoservo_identify_board STATIC board/src/board_identification.cpp
+                                            board/src/cli/identify_on_board.cpp)
+target_include_directories(nanoservo_identify_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/board/include
+                                                           ${CMAKE_CURRENT_SOURCE_DIR}/board/src/cli)
+target_link_libraries(nanoservo_identify_board PRIVATE nanoservo_host_flags)
+
 # `nanoservo identify`, with the default template design file built in.
 set(default_template_cpp ${CMAKE_CURRENT_BINARY_DIR}/default_template.cpp)
 set(default_template ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml)
@@ -25,5 +33,6 @@ add_custom_command(OUTPUT ${default_template_cpp}
 add_library(nanoservo_identify_command STATIC cli/identify_command.cpp ${default_template_cpp})
 target_include_directories(nanoservo_identify_command PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nanoservo_identify_command PRIVATE nanoservo_identify_fit
-                      nanoservo_cli_support nanoservo_plot nanoservo_host_flags)
+                      nanoservo_identify_board nanoservo_cli_support nanoservo_plot
+                      nanoservo_host_flags)
 nanoservo_register_subcommand(nanoservo_identify_command NANOSERVO_HAVE_IDENTIFY)

@@ -6,6 +6,7 @@
 
 #include "cli_support.hpp"
 #include "default_template.hpp"
+#include "identify_on_board.hpp"
 #include "nanoservo/design/model/design_spec.hpp"
 #include "nanoservo/identify/fit/fit_outputs.hpp"
 #include "nanoservo/plot/plot.hpp"
@@ -21,6 +22,7 @@ struct IdentifyOptions {
   int order = 3;
   std::optional<int> excess;  // default: the order (an all-pole plant)
   bool no_plots = false;
+  BoardIdentifyOptions board;  // --port: measured on a board (identify_on_board.hpp)
 };
 
 identify::DesignTemplate design_template(const IdentifyOptions& o) {
@@ -80,7 +82,16 @@ void fit_and_write(const identify::FrfData& data, const std::string& source,
 }
 
 void run(const IdentifyOptions& o) {
-  if (o.frf.empty()) throw UserError("--frf FILE is required (the measured frequency response)");
+  if (o.frf.empty() && o.board.port.empty()) {
+    throw UserError(
+        "--frf FILE is required (the measured frequency response), or --port PATH to "
+        "measure it on a board");
+  }
+  if (!o.frf.empty() && !o.board.port.empty()) {
+    throw UserError(
+        "--frf and --port: give one of them (a measured response, or a board to "
+        "measure)");
+  }
   check_output_target(o.out);
   identify::DesignTemplate design;
   try {
@@ -99,6 +110,12 @@ void run(const IdentifyOptions& o) {
   // The measurement: from --frf here; a run on a board produces the same FrfData and hands it
   // to fit_and_write as well.
   identify::FrfData data;
+  if (!o.board.port.empty()) {
+    const design::model::PlantSpec& p = design.spec.plant;
+    data = identify_on_board(o.board, {p.a2, p.a1, p.a0, p.b0});
+    fit_and_write(data, "the board on " + o.board.port, design, o);
+    return;
+  }
   try {
     data = identify::read_frf_csv(o.frf, static_cast<std::size_t>(structure.parameters()));
   } catch (const identify::FrfError& e) {
@@ -123,7 +140,12 @@ void add_identify_command(CLI::App& app) {
       "plants only) and DIR/bode.png.\n"
       "On bad input (a malformed csv, NaN, non-monotonic or duplicate frequencies, fewer points\n"
       "than parameters) or a fit that is refused (not converged, an unstable pole, b0 <= 0)\n"
-      "nothing is written and the exit code is 2.");
+      "nothing is written and the exit code is 2.\n"
+      "--port PATH instead of --frf measures on a board first (the firmware's identify mode:\n"
+      "stepped sine about --bias with a lock-in, a progress line per point, the board time);\n"
+      "a plan beyond the drive or travel is refused before anything moves (exit 2), a fault\n"
+      "during the run names the point it reached (exit 3), Ctrl-C stops the board (exit 130);\n"
+      "then nothing is written.");
   cmd->add_option("--frf", o->frf, "the measured frequency response (frf.csv format)")
       ->type_name("FILE");
   cmd->add_option("--out", o->out, "output directory")->type_name("DIR")->required();
@@ -136,6 +158,7 @@ void add_identify_command(CLI::App& app) {
                   "pole-zero excess of G (1 to the order; default: the order, no zeros)")
       ->type_name("N");
   cmd->add_flag("--no-plots", o->no_plots, "skip bode.png (gnuplot)");
+  add_board_identify_options(*cmd, o->board);
   cmd->callback([o] { run(*o); });
 }
 
