@@ -54,6 +54,7 @@ target_link_libraries(nanoservo_sim_runner PRIVATE nanoservo_host_flags)
 # with its sweeps and the linear robustness column (which uses the design library's loop).
 add_library(nanoservo_sim_report STATIC
   src/report/outputs.cpp
+  src/report/adaptation_plot.cpp
   src/report/report.cpp
   src/report/report_linear_loop.cpp
   src/report/report_sweeps.cpp

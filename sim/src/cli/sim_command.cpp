@@ -32,6 +32,7 @@ struct SimOptions {
   std::string out;
   std::string only_case;
   bool interference = false;
+  double stage_gain = 1.0;
   bool no_plots = false;
   bool no_trace = false;
 };
@@ -52,6 +53,7 @@ void run_one(const SimOptions& o) {
   request.numeric = o.numeric;
   request.stage_preset = o.stage;
   request.interference = o.interference;
+  request.stage_gain = o.stage_gain;
   request.keep_trace = !(o.no_trace && o.no_plots);
 
   StagedOutputDir out(o.out);
@@ -145,7 +147,7 @@ void add_sim_command(CLI::App& app) {
   CLI::Option* list =
       sim->add_flag("--list", options->list, "list the built-in scenarios (takes no other option)");
   CLI::Option* aw = sim->add_option("--aw", options->aw, "antiwindup mode")
-                        ->check(CLI::IsMember({"none", "wp", "robust"}))
+                        ->check(CLI::IsMember({"none", "wp", "robust", "adaptive"}))
                         ->capture_default_str();
   CLI::Option* numeric = sim->add_option("--numeric", options->numeric, "controller arithmetic")
                              ->check(CLI::IsMember({"f32", "q31"}))
@@ -164,6 +166,10 @@ void add_sim_command(CLI::App& app) {
   CLI::Option* interference =
       sim->add_flag("--interference", options->interference,
                     "switch on the scenario's periodic interference (Figs. 13, 17, 18)");
+  CLI::Option* stage_gain = sim->add_option(
+      "--stage-gain", options->stage_gain,
+      "the stage's static gain relative to the identified stage's, in [0.5, 2] (default 1): a "
+      "plant the adaptive mode's model gain must find");
   CLI::Option* no_plots = sim->add_flag("--no-plots", options->no_plots, "skip the figures");
   CLI::Option* no_trace = sim->add_flag(
       "--no-trace", options->no_trace,
@@ -172,14 +178,14 @@ void add_sim_command(CLI::App& app) {
   CLI::Option* out = sim->add_option("--out", options->out, "output directory");
   // --all chooses the modes, formats and stages itself: a flag that picks one run's would be
   // silently ignored.
-  for (CLI::Option* one_run : {scenario, aw, numeric, stage, only_case, interference}) {
+  for (CLI::Option* one_run : {scenario, aw, numeric, stage, only_case, interference, stage_gain}) {
     all->excludes(one_run);
   }
   // --list runs nothing, so every other option would be ignored (checked here rather than by
   // excludes(), which would list all eleven in every line of --help).
-  const std::vector<CLI::Option*> others{scenario, all,        aw,        numeric,
-                                         stage,    controller, only_case, interference,
-                                         no_plots, no_trace,   out};
+  const std::vector<CLI::Option*> others{scenario,   all,        aw,        numeric,
+                                         stage,      controller, only_case, interference,
+                                         stage_gain, no_plots,   no_trace,  out};
   sim->callback([options, list, others] {
     if (list->count() > 0) {
       for (const CLI::Option* other : others) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "adaptation_plot.hpp"
 #include "nanoservo/plot/plot.hpp"
 
 namespace nanoservo::sim {
@@ -111,6 +112,12 @@ nlohmann::json metrics_json(const Scenario& scenario, const RunResult& r) {
   j["q31_saturation_count"] = m.q31_saturations;
   j["nonfinite"] = m.nonfinite;
   j["supervisor_fault"] = m.fault;
+  if (r.aw == "adaptive") {
+    j["model_gain_end"] = m.model_gain_end;
+    j["model_gain_window_min"] = m.model_gain_window_min;
+    j["model_gain_window_max"] = m.model_gain_window_max;
+    j["model_gain_finite"] = m.model_gain_finite;
+  }
   j["paper"] = scenario.paper;
   j["controller"] = r.controller_origin;
   j["controller_layout"] =
@@ -141,16 +148,23 @@ void write_trace_csv(const RunResult& r, const std::filesystem::path& file) {
   std::ofstream out(file);
   if (!out) throw ScenarioError("cannot write " + file.string());
   // Units: t in s; r, y, y_measured, e, e_controller, y_d, y_lin in um; all others in V.
+  // The adaptive mode adds its model gain ĝ (dimensionless) as a last column.
+  const bool adaptive = r.aw == "adaptive";
   out << "t,r,y,y_measured,e,e_controller,y_d,y_lin,u_lin,u_d,u,u_m,u_tilde,drive,hysteresis,"
-         "interference\n";
+         "interference"
+      << (adaptive ? ",model_gain\n" : "\n");
   char line[512];
   for (const TraceRow& t : r.trace) {
-    std::snprintf(
-        line, sizeof line,
-        "%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.6f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f\n", t.t,
-        t.r, t.y_true, t.y, t.e, t.e_ctrl, t.y_d, t.y_lin, t.u_lin, t.u_d, t.u, t.u_m, t.u_tilde,
-        t.drive_v, t.h_v, t.interference_v);
+    std::snprintf(line, sizeof line,
+                  "%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.6f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f",
+                  t.t, t.r, t.y_true, t.y, t.e, t.e_ctrl, t.y_d, t.y_lin, t.u_lin, t.u_d, t.u,
+                  t.u_m, t.u_tilde, t.drive_v, t.h_v, t.interference_v);
     out << line;
+    if (adaptive) {
+      std::snprintf(line, sizeof line, ",%.7f", t.model_gain);
+      out << line;
+    }
+    out << "\n";
   }
   if (!out) throw ScenarioError("cannot write " + file.string());
 }
@@ -268,6 +282,7 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   const std::string control_png = prefix + "control.png";
   plot::write_png(control, dir / control_png);
   files.push_back(control_png);
+  if (r.aw == "adaptive") files.push_back(write_adaptation_plot(r, dir, prefix));
   return files;
 }
 

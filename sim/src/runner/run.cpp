@@ -168,6 +168,7 @@ class RunObserver {
   // False ends the run after this sample.
   bool operator()(const closed_loop::LoopSample& s) {
     if (request_.keep_trace) record(s);
+    track_model_gain(s.n);
     // Outside [min, max], infinite or NaN (every comparison with NaN is false): one test.
     const bool out_of_travel = !(s.y_true_um >= kTravelMinUm && s.y_true_um <= kTravelMaxUm);
     const bool error_too_large = s.n >= first_ && std::abs(s.e_um) > kDivergenceErrorUm;
@@ -193,13 +194,25 @@ class RunObserver {
  private:
   [[nodiscard]] double time_s(std::int64_t n) const { return static_cast<double>(n) / fs_; }
 
+  void track_model_gain(std::int64_t n) {
+    Metrics& m = result_.metrics;
+    const double g = static_cast<double>(servo_.controller().model_gain());
+    m.model_gain_finite = m.model_gain_finite && std::isfinite(g);
+    m.model_gain_end = g;
+    if (n < first_) return;
+    const bool first = n == first_;
+    m.model_gain_window_min = first ? g : std::min(m.model_gain_window_min, g);
+    m.model_gain_window_max = first ? g : std::max(m.model_gain_window_max, g);
+  }
+
   void record(const closed_loop::LoopSample& s) {
     const LoopSignals<double> c = physical<Format>(servo_.controller().signals(), scaling_);
     const PlantSample& p = board_.plant().last();
     result_.trace.push_back(
         TraceRow{time_s(s.n), s.r_um, s.y_true_um, c.y, s.e_um, c.e, c.y_d, c.y_lin, c.u_lin, c.u_d,
                  c.u, c.u_m, c.u_tilde, p.drive_v, p.hysteresis_v,
-                 static_cast<double>(servo_.last_injection()) * injection_v_per_unit_});
+                 static_cast<double>(servo_.last_injection()) * injection_v_per_unit_,
+                 static_cast<double>(servo_.controller().model_gain())});
   }
 
   const RunRequest& request_;

@@ -19,6 +19,10 @@ struct RunRequest {
   std::string numeric = "f32";  // f32 | q31
   std::string stage_preset;     // empty: the scenario's
   bool interference = false;    // force the scenario's [interference] on
+  // The true stage's static gain relative to the identified stage's (its force constant κ
+  // scaled after the hysteresis calibration), in [0.5, 2]: a plant the adaptive mode's model
+  // gain must find (tools/design/README.md, "Adaptive internal-model control").
+  double stage_gain = 1.0;
   bool keep_trace = true;
   // Replaces the supervisor's limits, which are otherwise the firmware's defaults scaled to the
   // scenario's encoder. For characterizations only: widening the encoder-jump and travel limits
@@ -64,12 +68,18 @@ struct Metrics {
   double measured_e_m_nm = 0.0;  // max |r - y_measured| (encoder incl. noise)
   std::uint32_t q31_saturations = 0;
   bool nonfinite = false;
-  std::string fault;  // the supervisor's latched fault and when, empty if none
+  // The adaptive mode's model gain ĝ (tools/design/README.md, "Adaptive internal-model
+  // control"): at the end of the run and its range over the window (gain_initial elsewhere).
+  double model_gain_end = 0.0;
+  double model_gain_window_min = 0.0;
+  double model_gain_window_max = 0.0;
+  bool model_gain_finite = true;  // ĝ finite at every sample
+  std::string fault;              // the supervisor's latched fault and when, empty if none
 };
 
 struct TraceRow {
   double t, r, y_true, y, e, e_ctrl, y_d, y_lin, u_lin, u_d, u, u_m, u_tilde, drive_v, h_v,
-      interference_v;
+      interference_v, model_gain;
 };
 
 struct StageInfo {

@@ -29,7 +29,7 @@ constexpr const char* kLabelCharacters =
   throw ScenarioError(source + ": [" + table + "] " + key + ": " + message);
 }
 
-const std::set<std::string> kAwModes = {"none", "wp", "robust"};
+const std::set<std::string> kAwModes = {"none", "wp", "robust", "adaptive"};
 const std::set<std::string> kStagePresets = {"paper", "stress", "linear"};
 const std::set<std::string> kControllers = {"paper_50hz", "paper_5hz", "paper_50hz_robust",
                                             "paper_50hz_paper_shape"};

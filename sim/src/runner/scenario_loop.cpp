@@ -130,7 +130,7 @@ closed_loop::LoopReference loop_reference(const Scenario& scenario) {
 // The hysteresis calibration (gain compensation, homing) belongs to the stage as identified;
 // the case's variation and load then change its mechanics.
 void build_stage(const Scenario& scenario, const CaseSpec& spec, const std::string& preset,
-                 ScenarioLoop& loop) {
+                 double stage_gain, ScenarioLoop& loop) {
   BoucWenParameters hysteresis;
   try {
     hysteresis = hysteresis_preset(preset);
@@ -143,6 +143,7 @@ void build_stage(const Scenario& scenario, const CaseSpec& spec, const std::stri
       stage::with_variation(stage::kIdentifiedPhysics, spec.resonance_scale, spec.damping_factor);
   physics = stage::with_load(physics, spec.load_g * 1e-3);
   loop.physics = calibrated_physics(physics, loop.calibration);
+  loop.physics.force_per_volt_n_per_v *= stage_gain;
   closed_loop::LoopStage& stage = loop.input.stage;
   stage.matrices =
       discretize(loop.physics, 1.0 / scenario.sample_rate_hz, scenario.stage.sub_steps);
@@ -156,12 +157,17 @@ AntiwindupMode parse_mode(const std::string& aw) {
   if (aw == "none") return AntiwindupMode::kNone;
   if (aw == "wp") return AntiwindupMode::kWestonPostlethwaite;
   if (aw == "robust") return AntiwindupMode::kRobust;
-  throw ScenarioError("--aw '" + aw + "': expected none, wp or robust");
+  if (aw == "adaptive") return AntiwindupMode::kAdaptive;
+  throw ScenarioError("--aw '" + aw + "': expected none, wp, robust or adaptive");
 }
 
 void check_request(const Scenario& scenario, const RunRequest& request,
                    const ControllerSet& controllers) {
   parse_mode(request.aw);
+  if (!(request.stage_gain >= 0.5 && request.stage_gain <= 2.0)) {
+    throw ScenarioError("--stage-gain " + format_number(request.stage_gain) +
+                        ": expected a value in [0.5, 2]");
+  }
   if (request.numeric != "f32" && request.numeric != "q31") {
     throw ScenarioError("--numeric '" + request.numeric + "': expected f32 or q31");
   }
@@ -188,7 +194,8 @@ ScenarioLoop describe_loop(const Scenario& scenario, const CaseSpec& spec,
   check_request(scenario, request, controllers);
   ScenarioLoop loop;
   build_stage(scenario, spec,
-              request.stage_preset.empty() ? scenario.stage.preset : request.stage_preset, loop);
+              request.stage_preset.empty() ? scenario.stage.preset : request.stage_preset,
+              request.stage_gain, loop);
   closed_loop::LoopInput& in = loop.input;
   in.run = loop_run(scenario, request);
   in.actuator.dac.sigma1_v = scenario.actuator.sigma1_v;

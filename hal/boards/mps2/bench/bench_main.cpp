@@ -112,6 +112,8 @@ const char* mode_name(AntiwindupMode mode) {
       return "wp";
     case AntiwindupMode::kRobust:
       return "robust";
+    case AntiwindupMode::kAdaptive:
+      return "adaptive";
   }
   return "?";
 }
@@ -482,7 +484,8 @@ int main() {
   print("case 0 calibration\n");
 
   for (const AntiwindupMode mode :
-       {AntiwindupMode::kNone, AntiwindupMode::kWestonPostlethwaite, AntiwindupMode::kRobust}) {
+       {AntiwindupMode::kNone, AntiwindupMode::kWestonPostlethwaite, AntiwindupMode::kRobust,
+        AntiwindupMode::kAdaptive}) {
     run_f32(mode, false);
     run_f32(mode, true);
     run_q31(mode, false);

@@ -246,7 +246,7 @@ void add_cascade_comparisons(const bt::ImageResult& image, json& comparisons) {
 void add_budget_rows(const std::vector<bt::ImageResult>& images, const Options& o, BenchReport& r) {
   for (const auto& image : images) {
     for (const std::string numeric : {"f32", "q31"}) {
-      for (const std::string aw : {"none", "wp", "robust"}) {
+      for (const std::string aw : {"none", "wp", "robust", "adaptive"}) {
         add_budget_row(image, numeric, aw, o, r);
       }
     }

@@ -8,6 +8,7 @@ enum class AntiwindupMode : std::uint8_t {
   kNone = 0,                 // internal-model tracking controller alone (Fig. 17 baseline)
   kWestonPostlethwaite = 1,  // M = I: y_d = G_m ũ, no θ1 term
   kRobust = 2,               // the paper's θ1, θ2 (26), (37)
+  kAdaptive = 3,  // adaptive internal-model control: y_d = ĝ·G_m ũ, u = ĝ⁻¹·(...)
 };
 
 template <class Sample>

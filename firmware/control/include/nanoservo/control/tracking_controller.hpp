@@ -17,6 +17,13 @@
 // Mode none drops both θ paths, so every saturation winds up the internal model (Fig. 17).
 // W-P uses M = I, the IMC choice: u_d = (M - I) ũ = 0 and y_d = G_m M ũ = G_m ũ, which needs
 // no extra filter design and makes W-P differ from robust AW only through θ̃1 (29).
+// Adaptive is the internal-model control of tools/design/README.md, "Adaptive internal-model
+// control": the IMC filter Q = ĝ⁻¹·C/(1 + C·G_m) realized as C in feedback around the model,
+// which is W-P's structure with the model G̃ = ĝ·G_m and the command scaled by ĥ ≈ 1/ĝ:
+//   u     = ĥ·A_d/Λ_d (u_lin) + u_b (+ d)
+//   y_d   ← ĝ·z·G_m ũ,   m ← z·G_m u_m   (theta2_wp's sections, two states; u_m is the
+//                                           plant's input, d included)
+//   ĝ, ĥ  ← the estimator's update from (m, y) (model_gain_estimator.hpp)
 //
 // Units. F32: positions in µm, voltages in V; the float cascades carry the physical gains.
 // Q31: every signal is a fraction of its ControllerScaling full scale; r, y, y_d, y_lin of the
@@ -70,6 +77,7 @@
 
 #include "nanoservo/control/coefficients.hpp"
 #include "nanoservo/control/controller_layout.hpp"
+#include "nanoservo/control/model_gain_estimator.hpp"
 #include "nanoservo/control/signals.hpp"
 #include "nanoservo/numeric/cascade.hpp"
 #include "nanoservo/numeric/fixed_cascade.hpp"
@@ -90,6 +98,7 @@ enum class ConfigureStatus : std::uint8_t {
   kBadTheta2Wp = 5,
   kBadSaturationBounds = 6,  // σ1 >= σ2, not finite, or (Q31) outside the voltage full scale
   kBadScaling = 7,           // Q31 full scales not positive powers of two with p_fs/e_fs <= 2^30
+  kBadAdaptiveModel = 8,     // adaptive_parameters_valid() fails, or (Q31) R_min off its range
 };
 
 namespace detail {
@@ -124,6 +133,7 @@ class TrackingController {
   using Sample = typename Format::Sample;
   using Section = typename numeric::FormatTraits<Format>::Section;
   using Coefficients = ControllerCoefficients<Section>;
+  using Estimator = ModelGainEstimator<Format>;
 
   // Validates everything first; on any error nothing changes and the status names the block.
   ConfigureStatus configure(const Coefficients& c) {
@@ -158,6 +168,23 @@ class TrackingController {
       sigma1 = c.sigma1_v;
       sigma2 = c.sigma2_v;
     }
+    if (!adaptive_parameters_valid(c.adaptive)) return ConfigureStatus::kBadAdaptiveModel;
+    Estimator estimator;
+    int model_shift = 0;
+    if constexpr (std::same_as<Format, Q31>) {
+      if (!estimator.configure(c.adaptive, c.scaling.position_full_scale_um)) {
+        return ConfigureStatus::kBadAdaptiveModel;
+      }
+      const float a1 = c.sigma1_v < 0.0F ? -c.sigma1_v : c.sigma1_v;
+      const float a2 = c.sigma2_v < 0.0F ? -c.sigma2_v : c.sigma2_v;
+      float reach = c.adaptive.model_input_bound_v;
+      while (reach < (a1 > a2 ? a1 : a2) && model_shift < 30) {
+        reach *= 2.0F;
+        ++model_shift;
+      }
+    } else {
+      estimator.configure(c.adaptive);
+    }
     // All checks passed: from here on nothing can fail. Each cascade's configure() returns kOk,
     // since acceptable() above ran its layout and validate() checks on the same coefficients.
     static_cast<void>(k_.configure(c.k));
@@ -165,6 +192,9 @@ class TrackingController {
     static_cast<void>(theta1_.configure(c.theta1));
     static_cast<void>(theta2_.configure(c.theta2));
     static_cast<void>(theta2_wp_.configure(c.theta2_wp));
+    static_cast<void>(model_.configure(c.theta2_wp));
+    estimator_ = estimator;
+    model_shift_ = model_shift;
     error_shift_ = error_shift;
     sigma1_ = sigma1;
     sigma2_ = sigma2;
@@ -235,6 +265,8 @@ class TrackingController {
   std::uint32_t error_clip_count() const { return error_clips_; }
   bool nonfinite() const { return !(nonfinite_probe_ == 0.0F); }
   bool configured() const { return configured_; }
+  // ĝ, the adaptive model gain (gain_initial outside the adaptive mode).
+  float model_gain() const { return estimator_.gain(); }
 
  private:
   static constexpr bool acceptable(const numeric::CascadeLayout& layout,
@@ -253,6 +285,9 @@ class TrackingController {
     theta1_.reset();
     theta2_.reset();
     theta2_wp_.reset();
+    model_.reset();
+    estimator_.reset();
+    model_next_ = Sample{};
     u_d_next_ = Sample{};
     y_d_next_ = Sample{};
   }
@@ -272,10 +307,11 @@ class TrackingController {
     }
   }
 
-  // y_lin, e and ũ are locals here (not stored, signals() derives them).
+  // y_lin, e and ũ are locals here (not stored, signals() derives them). The mode is the only
+  // run-time branch, taken once at the internal model's output; robust is tested first (its
+  // path skips the others).
   template <bool kInject>
   [[gnu::always_inline]] inline float step_f32(float r, float y, [[maybe_unused]] float d) {
-    constexpr float kTransferDecay = 1.0F - 1.0F / 128.0F;
     LoopSignals<float>& s = signals_;
     s.r = r;
     s.y = y;
@@ -287,7 +323,28 @@ class TrackingController {
     const float e = r - y_lin;
     const float u_lin = k_.step(e);
     s.u_lin = u_lin;
-    float u = internal_model_.step(u_lin - u_d) + transfer_;
+    const float v = internal_model_.step(u_lin - u_d);
+    if (mode_ == AntiwindupMode::kRobust) return finish_f32<kInject, AntiwindupMode::kRobust>(v, d);
+    if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
+      return finish_f32<kInject, AntiwindupMode::kWestonPostlethwaite>(v, d);
+    }
+    if (mode_ == AntiwindupMode::kAdaptive) {
+      return finish_f32<kInject, AntiwindupMode::kAdaptive>(v, d);
+    }
+    return finish_f32<kInject, AntiwindupMode::kNone>(v, d);
+  }
+
+  // u from the internal model's output v, the saturation and the mode's antiwindup filters.
+  template <bool kInject, AntiwindupMode kMode>
+  [[gnu::always_inline]] inline float finish_f32(float v, [[maybe_unused]] float d) {
+    constexpr float kTransferDecay = 1.0F - 1.0F / 128.0F;
+    LoopSignals<float>& s = signals_;
+    float u = 0.0F;
+    if constexpr (kMode == AntiwindupMode::kAdaptive) {
+      u = estimator_.inverse_gain() * v + transfer_;
+    } else {
+      u = v + transfer_;
+    }
     if constexpr (kInject) u = u + d;
     s.u = u;
     transfer_ *= kTransferDecay;
@@ -300,18 +357,22 @@ class TrackingController {
     // and NaN for ±inf or NaN, and NaN stays (why u alone suffices: header comment). Before the
     // mode dispatch, so each mode's path ends the step without a jump back.
     nonfinite_probe_ = (nonfinite_probe_ + u) - u;
-    step_antiwindup_f32(u - u_m);
-    return u_m;
-  }
-
-  // The mode is the only run-time branch; robust is tested first (its path skips the others).
-  [[gnu::always_inline]] inline void step_antiwindup_f32(float u_tilde) {
-    if (mode_ == AntiwindupMode::kRobust) {
+    const float u_tilde = u - u_m;
+    if constexpr (kMode == AntiwindupMode::kRobust) {
       u_d_next_ = theta1_.step(u_tilde);
       y_d_next_ = theta2_.step(u_tilde);
-    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
+    } else if constexpr (kMode == AntiwindupMode::kWestonPostlethwaite) {
       y_d_next_ = theta2_wp_.step(u_tilde);
+    } else if constexpr (kMode == AntiwindupMode::kAdaptive) {
+      const float y_model = theta2_wp_.step(u_tilde);
+      // The estimate's own probe: a non-finite candidate is clamped to a finite ĝ, so u alone
+      // would not show it.
+      const float candidate = estimator_.update(model_next_, s.y);
+      nonfinite_probe_ = (nonfinite_probe_ + candidate) - candidate;
+      model_next_ = model_.step(u_m);
+      y_d_next_ = estimator_.gain() * y_model;
     }
+    return u_m;
   }
 
   template <bool kInject>
@@ -333,8 +394,32 @@ class TrackingController {
     s.u_lin = k_.step(s.e, saturations);
     const std::int32_t u_im = internal_model_.step(
         numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations), saturations);
+    std::int32_t u_m = 0;
+    if (mode_ == AntiwindupMode::kRobust) {
+      u_m = finish_q31<kInject, AntiwindupMode::kRobust>(u_im, d, saturations);
+    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
+      u_m = finish_q31<kInject, AntiwindupMode::kWestonPostlethwaite>(u_im, d, saturations);
+    } else if (mode_ == AntiwindupMode::kAdaptive) {
+      u_m = finish_q31<kInject, AntiwindupMode::kAdaptive>(u_im, d, saturations);
+    } else {
+      u_m = finish_q31<kInject, AntiwindupMode::kNone>(u_im, d, saturations);
+    }
+    saturations_ = saturations;
+    return u_m;
+  }
+
+  // As finish_f32; ĥ·v is a 2^-29 product, floored, inside the one clamp of u.
+  template <bool kInject, AntiwindupMode kMode>
+  [[gnu::always_inline]] inline std::int32_t finish_q31(std::int32_t u_im,
+                                                        [[maybe_unused]] std::int32_t d,
+                                                        std::uint32_t& saturations) {
+    LoopSignals<std::int32_t>& s = signals_;
     const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
-    if constexpr (kInject) {
+    if constexpr (kMode == AntiwindupMode::kAdaptive) {
+      const std::int64_t scaled =
+          (std::int64_t{estimator_.inverse_units()} * u_im) >> Estimator::kGainFractionBits;
+      s.u = numeric::saturate_to_q31(scaled + u_b + (kInject ? d : 0), saturations);
+    } else if constexpr (kInject) {
       // one clamp of the whole sum
       s.u = numeric::saturate_to_q31(std::int64_t{u_im} + u_b + d, saturations);
     } else {
@@ -345,29 +430,35 @@ class TrackingController {
     const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
     s.u_m = upper > sigma1_ ? upper : sigma1_;
     s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations);
-    step_antiwindup_q31(s.u_tilde, saturations);
-    saturations_ = saturations;
+    if constexpr (kMode == AntiwindupMode::kRobust) {
+      u_d_next_ = theta1_.step(s.u_tilde, saturations);
+      y_d_next_ = theta2_.step(s.u_tilde, saturations);
+    } else if constexpr (kMode == AntiwindupMode::kWestonPostlethwaite) {
+      y_d_next_ = theta2_wp_.step(s.u_tilde, saturations);
+    } else if constexpr (kMode == AntiwindupMode::kAdaptive) {
+      const std::int32_t y_model = theta2_wp_.step(s.u_tilde, saturations);
+      estimator_.update(model_next_, s.y);
+      // u_m / 2^s within the model's input bound; the output shift back is exact or counted.
+      const std::int32_t model_output = model_.step(s.u_m >> model_shift_, saturations);
+      model_next_ =
+          numeric::saturate_to_q31(std::int64_t{model_output} * (1 << model_shift_), saturations);
+      y_d_next_ = numeric::saturate_to_q31(
+          (std::int64_t{estimator_.gain_units()} * y_model) >> Estimator::kGainFractionBits,
+          saturations);
+    }
     return s.u_m;
   }
 
   unsigned error_shift_amount() const { return static_cast<unsigned>(error_shift_); }
-
-  // Robust is tested first, as in step_antiwindup_f32 (its path skips the other test).
-  [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde,
-                                                         std::uint32_t& saturations) {
-    if (mode_ == AntiwindupMode::kRobust) {
-      u_d_next_ = theta1_.step(u_tilde, saturations);
-      y_d_next_ = theta2_.step(u_tilde, saturations);
-    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
-      y_d_next_ = theta2_wp_.step(u_tilde, saturations);
-    }
-  }
 
   numeric::CascadeFor<Format, Layout.fixed, Layout.k> k_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.internal_model> internal_model_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta1> theta1_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta2> theta2_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta2_wp> theta2_wp_;
+  numeric::CascadeFor<Format, Layout.fixed, Layout.theta2_wp> model_;  // G_m u_m, adaptive
+  Estimator estimator_{};
+  Sample model_next_{};  // m of the next step, adaptive
   LoopSignals<Sample> signals_{};
   Sample u_d_next_{};
   Sample y_d_next_{};
@@ -377,6 +468,7 @@ class TrackingController {
   float nonfinite_probe_ = 0.0F;    // +0 while every step was finite, NaN after (F32)
   std::int64_t transfer_wide_ = 0;  // Q31 transfer offset u_b, Q31 * 2^32
   int error_shift_ = 0;
+  int model_shift_ = 0;  // Q31 adaptive model input shift s (AdaptiveModelParameters)
   std::uint32_t saturations_ = 0;
   std::uint32_t error_clips_ = 0;
   AntiwindupMode mode_ = AntiwindupMode::kRobust;

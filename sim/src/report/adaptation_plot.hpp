@@ -1,0 +1,15 @@
+#pragma once
+// The adaptive mode's model gain ĝ against time (tools/design/README.md, "Adaptive
+// internal-model control"): one plot per adaptive run, beside tracking.png and control.png.
+#include <filesystem>
+#include <string>
+
+#include "run.hpp"
+
+namespace nanoservo::sim {
+
+// Writes PREFIXadaptation.png from the run's trace and returns its file name.
+std::string write_adaptation_plot(const RunResult& result, const std::filesystem::path& dir,
+                                  const std::string& prefix);
+
+}  // namespace nanoservo::sim
