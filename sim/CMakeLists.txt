@@ -55,6 +55,7 @@ target_link_libraries(nanoservo_sim_runner PRIVATE nanoservo_host_flags)
 add_library(nanoservo_sim_report STATIC
   src/report/outputs.cpp
   src/report/adaptation_plot.cpp
+  src/report/report_adaptive.cpp
   src/report/report.cpp
   src/report/report_linear_loop.cpp
   src/report/report_sweeps.cpp

@@ -1,5 +1,7 @@
 #include "report_paper_tables.hpp"
 
+#include "report_adaptive.hpp"
+
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -28,43 +30,6 @@ std::string fault_sentence(const RunTable& runs, const Key& key) {
          "supervisor latched \"" + it->second.result.metrics.fault +
          "\" and ramped the DAC to safe (|e| then exceeds 20 µm): a protective stop on the " +
          "windup, not an unbounded oscillation (sim/README.md, Fig. 17).";
-}
-
-// Whether the paper's ordering robust < W-P < adaptive IM (Table II) reproduces, from the runs.
-std::string ordering_paragraph(const RunTable& runs, const std::string& scenario) {
-  std::string out =
-      "**Ordering (Table II: robust < W-P < adaptive IM).** The adaptive internal model [20] is "
-      "not implemented in nanoservo, so only robust against W-P can be compared; the third "
-      "place of the ordering is not checked.";
-  for (const std::string stage : {"paper", "stress"}) {
-    for (const std::string numeric : {"f32", "q31"}) {
-      const auto r = runs.find({scenario, "nominal", "robust", numeric, stage});
-      const auto w = runs.find({scenario, "nominal", "wp", numeric, stage});
-      if (r == runs.end() || w == runs.end()) continue;
-      const Metrics& a = r->second.result.metrics;
-      const Metrics& b = w->second.result.metrics;
-      out += " " + stage + " stage, " + numeric + ": ";
-      if (a.diverged || b.diverged || !a.fault.empty() || !b.fault.empty()) {
-        out += "a run failed (see the table).";
-        continue;
-      }
-      auto compare = [](const std::string& name, double robust, double wp, int digits,
-                        const std::string& unit) {
-        return name + " " + fixed(robust, digits) + (robust < wp ? " < " : " ≥ ") +
-               fixed(wp, digits) + unit;
-      };
-      out += compare("e_m", a.e_m_nm, b.e_m_nm, 1, " nm") + ", " +
-             compare("L2", a.l2_nm, b.l2_nm, 1, " nm") + ", " +
-             compare("sat[u]_m", a.sat_u_m_v, b.sat_u_m_v, 4, " V") + ";";
-    }
-  }
-  out +=
-      " Why the two stay close: both compensators use the nominal stage model, and then W-P "
-      "with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
-      "differs from the model (tools/design/README.md, \"Antiwindup\"). In Table II that "
-      "difference is the Bouc-Wen "
-      "hysteresis alone; the parameter and load sweeps below widen it.";
-  return out;
 }
 
 // "31 / 0, 4.9 mV": window samples with u below sigma1 / above sigma2, and sat[u]_m.
@@ -174,14 +139,14 @@ std::string table1_markdown(const RunTable& runs) {
   }
   md << "\nThe clipped columns count the window samples with u below σ1 and above σ2.\n"
      << table1_clipping_sentence(runs, {"table1-50hz", "table1-5hz"});
-  md << "\nThe paper's adaptive internal model [20] (660.6 / 447.3 nm at 50 Hz, 211.9 / 140.8 nm "
-        "at "
-        "5 Hz) is not implemented here. Other modes on the paper stage (the antiwindup path acts "
-        "only on the clipped samples):\n\n| scenario | aw | f32 e_m | f32 L2 | q31 e_m | q31 L2 "
+  md << table1_adaptive_markdown(runs);
+  md << "\nOther modes on the paper stage (the antiwindup path acts only on the clipped "
+        "samples; adaptive also divides the command by its model gain ĝ):\n\n| scenario | aw | f32 "
+        "e_m | f32 L2 | q31 e_m | q31 L2 "
         "| f32 clipped σ1 / σ2, sat[u]_m | q31 clipped σ1 / σ2, sat[u]_m "
         "|\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, paper] : table1) {
-    for (const std::string aw : {"wp", "none"}) {
+    for (const std::string aw : {"wp", "none", "adaptive"}) {
       const Key f{name, "nominal", aw, "f32", "paper"};
       const Key q{name, "nominal", aw, "q31", "paper"};
       md << "| " << name << " | " << aw << " | " << cell(runs, f, "e_m") << " | "
@@ -197,8 +162,8 @@ std::string table2_markdown(const RunTable& runs) {
   md << "\n## Table II: tracking with input saturation (σ2 = 6.75 V)\n\n"
      << "| index | paper robust | paper W-P [16] | paper adaptive [20] | sim robust f32 | sim "
         "robust q31 | "
-        "sim W-P f32 | sim W-P q31 | sim none f32 | sim none q31 "
-        "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "sim W-P f32 | sim W-P q31 | sim none f32 | sim none q31 | sim adaptive f32 | sim "
+        "adaptive q31 |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::string t2 = "table2-saturation";
   // index, the paper's row, the row's name
   const std::tuple<std::string, std::string, std::string> rows[] = {
@@ -208,7 +173,7 @@ std::string table2_markdown(const RunTable& runs) {
   for (const auto& [index, paper, name] : rows) {
     (void)name;
     md << "| " << paper;
-    for (const std::string aw : {"robust", "wp", "none"}) {
+    for (const std::string aw : {"robust", "wp", "none", "adaptive"}) {
       for (const std::string numeric : {"f32", "q31"}) {
         md << " | " << cell(runs, {t2, "nominal", aw, numeric, "paper"}, index);
       }
@@ -222,11 +187,13 @@ std::string table2_markdown(const RunTable& runs) {
      << fault_sentence(runs, {t2, "nominal", "none", "f32", "paper"})
      << fault_sentence(runs, {t2, "nominal", "none", "q31", "paper"}) << "\n\n"
      << "Stress stage (12 % hysteresis):\n\n| index | robust f32 | robust q31 | W-P f32 | W-P q31 "
-        "| none f32 | none q31 |\n|---|---|---|---|---|---|---|\n";
+        "| none f32 | none q31 | adaptive f32 | adaptive q31 "
+        "|\n|---|---|---|---|---|---|---|---|---|"
+        "\n";
   for (const auto& [index, paper, name] : rows) {
     (void)paper;
     md << "| " << name;  // the stress table printed the lookup keys "l2" and "sat"
-    for (const std::string aw : {"robust", "wp", "none"}) {
+    for (const std::string aw : {"robust", "wp", "none", "adaptive"}) {
       for (const std::string numeric : {"f32", "q31"}) {
         md << " | " << cell(runs, {t2, "nominal", aw, numeric, "stress"}, index);
       }
@@ -234,7 +201,13 @@ std::string table2_markdown(const RunTable& runs) {
     md << " |\n";
   }
 
-  md << "\n" << ordering_paragraph(runs, t2) << "\n";
+  md << "\n"
+     << ordering_paragraph(runs, t2)
+     << " Why robust and W-P stay close: both compensators use the nominal stage model, and then "
+        "W-P with M = I and robust AW differ only through θ̃1 (29), which acts where the plant "
+        "differs from the model (tools/design/README.md, \"Antiwindup\"). In Table II that "
+        "difference is the Bouc-Wen hysteresis alone; the parameter and load sweeps below widen "
+        "it.\n";
   return md.str();
 }
 
