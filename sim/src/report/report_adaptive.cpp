@@ -81,15 +81,16 @@ std::string ordering_paragraph(const RunTable& runs, const std::string& scenario
              order_text("sat[u]_m", r->sat_u_m_v, w->sat_u_m_v, a->sat_u_m_v, 4, " V") + ".";
     }
   }
+  const Metrics* g = find_metrics(runs, {scenario, "nominal", "adaptive", "f32", "paper"});
+  const double gain_offset = g == nullptr ? 0.0 : std::abs(1.0 - g->model_gain_end);
   out +=
       " Why adaptive stays beside W-P instead of two to three times above it: the adaptive "
       "mode is W-P's structure with the model ĝ·G_m and the command scaled by 1/ĝ, and its "
       "IMC filter keeps the internal model, so between saturations it is the designed loop "
       "with its gain divided by ĝ. On the paper stage ĝ settles at " +
       gain_text(runs, {scenario, "nominal", "adaptive", "f32", "paper"}) +
-      " (f32): the hysteretic stage's equivalent gain is within 1 % of the model's, and the "
-      "adaptive indices lie within " +
-      fixed(100.0 * difference, 1) +
+      " (f32): the hysteretic stage's equivalent gain is " + fixed(100.0 * gain_offset, 2) +
+      " % from the model's, and the adaptive indices lie within " + fixed(100.0 * difference, 1) +
       " % of W-P's on both stages and formats. The paper calls [20] \"a particular case of "
       "the W-P compensator without tracking capability\": an IMC filter without the internal "
       "model, which leaves the reference-frequency error that the internal model removes. "
