@@ -43,6 +43,7 @@ if(VALGRIND_EXECUTABLE AND NOT NANOSERVO_SANITIZE)
 endif()
 
 # The shipped paper designs in the loop with their own plant model (see the test's header).
-add_executable(firmware_generated_design_test generated_design_loop_test.cpp)
+add_executable(firmware_generated_design_test generated_design_loop_test.cpp
+  adaptive_mode_test.cpp)
 target_link_libraries(firmware_generated_design_test PRIVATE nanoservo_testing GTest::gtest_main)
 gtest_discover_tests(firmware_generated_design_test TEST_PREFIX "firmware.")

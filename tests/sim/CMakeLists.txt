@@ -19,7 +19,8 @@ add_executable(sim_tests
   depth_sweep_test.cpp
   outputs_test.cpp
   loop_core_test.cpp
-  pinned_figures_test.cpp)
+  pinned_figures_test.cpp
+  adaptive_model_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_sim_report nanoservo_testing
                       nanoservo_host_flags GTest::gtest_main)
 # required_tools.hpp: skip or fail a test that needs a generated controller this build lacks

@@ -1,7 +1,7 @@
 // Pinned.*: the simulator's figures that README.md and sim/README.md quote, held to the values
-// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them). The acceptance bounds of
-// the same runs are in tracking_targets_test.cpp; a 10 % regression passes those and fails
-// these. Each test prints its measured figures as a line to copy into the header.
+// in tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them).
+// The acceptance bounds of the same runs are in tracking_targets_test.cpp; a 10 % regression passes
+// those and fails these. Each test prints its measured figures as a line to copy into the header.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,6 +75,31 @@ TEST(Pinned, TableTwoRobust) {
 TEST(Pinned, TableTwoWestonPostlethwaite) {
   RUN_OR_SKIP(o, "table2-saturation", "wp");
   EXPECT_PINNED(o, kTableTwoWestonPostlethwaite);
+}
+
+// ĝ is held to 1e-4, not kRelative: 1 % of ĝ is larger than 1 - ĝ itself (0.6 %), the
+// hysteresis' whole effect on the equivalent gain.
+void expect_model_gain(const Outcome& o, const pinned::ModelGains& expected, const char* name) {
+  std::printf("pinned %s = {%.6f, %.6f};\n", name, o.f32.model_gain_end, o.q31.model_gain_end);
+  EXPECT_NEAR(o.f32.model_gain_end, expected.f32, 1e-4) << name << " f32";
+  EXPECT_NEAR(o.q31.model_gain_end, expected.q31, 1e-4) << name << " q31";
+}
+
+TEST(Pinned, TableOneAt50HzAdaptive) {
+  RUN_OR_SKIP(o, "table1-50hz", "adaptive");
+  EXPECT_PINNED(o, kTableOneAt50HzAdaptive);
+  expect_model_gain(o, pinned::kModelGainTableOneAt50Hz, "kModelGainTableOneAt50Hz");
+}
+
+TEST(Pinned, TableOneAt5HzAdaptive) {
+  RUN_OR_SKIP(o, "table1-5hz", "adaptive");
+  EXPECT_PINNED(o, kTableOneAt5HzAdaptive);
+}
+
+TEST(Pinned, TableTwoAdaptive) {
+  RUN_OR_SKIP(o, "table2-saturation", "adaptive");
+  EXPECT_PINNED(o, kTableTwoAdaptive);
+  expect_model_gain(o, pinned::kModelGainTableTwo, "kModelGainTableTwo");
 }
 
 }  // namespace

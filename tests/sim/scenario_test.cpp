@@ -39,7 +39,7 @@ TEST(Scenario, LoadSweepIsZeroTo200gIn25gSteps) {
   for (std::size_t i = 0; i < s.cases.size(); ++i) {
     EXPECT_DOUBLE_EQ(s.cases[i].load_g, 25.0 * static_cast<double>(i));
   }
-  EXPECT_EQ(s.aw_modes, (std::vector<std::string>{"wp", "robust"}));
+  EXPECT_EQ(s.aw_modes, (std::vector<std::string>{"wp", "robust", "adaptive"}));
   EXPECT_DOUBLE_EQ(s.actuator.sigma2_v, 6.75);
 }
 
@@ -103,7 +103,7 @@ TEST(Scenario, WrongTypesAndValuesAreRejected) {
   EXPECT_EQ(error_of("title = \"no name\"\n"),
             "bad.toml: name: missing (a scenario name is required)");
   EXPECT_EQ(error_of(std::string(kMinimal) + "aw_modes = [\"fast\"]\n"),
-            "bad.toml: aw_modes: 'fast' is not one of none, robust, wp");
+            "bad.toml: aw_modes: 'fast' is not one of adaptive, none, robust, wp");
   EXPECT_EQ(error_of(std::string(kMinimal) + "[[case]]\nlabel = \"a\"\n[[case]]\nlabel = \"a\"\n"),
             "bad.toml: [case] label: duplicate 'a'");
 }

@@ -67,6 +67,22 @@ void check_structure(const json& report) {
       }
     }
   }
+  // The adaptive mode (tools/design/README.md, "Adaptive internal-model control") runs W-P's
+  // θ2_wp, a second G_m and the estimator: more than W-P, measured on both cores and formats.
+  for (const std::string target : {"cortex-m4f", "cortex-m3"}) {
+    for (const std::string numeric : {"f32", "q31"}) {
+      const json* a = row(report, target, numeric, "adaptive");
+      const json* w = row(report, target, numeric, "wp");
+      expect(a != nullptr, "row " + target + " " + numeric + " adaptive present");
+      if (a == nullptr || w == nullptr) continue;
+      expect((*a)["instructions_per_step"].get<std::uint64_t>() >
+                 (*w)["instructions_per_step"].get<std::uint64_t>(),
+             name(*a) + ": more work than W-P");
+      expect((*a)["saturated_case_saturated"].get<bool>() &&
+                 (*a)["unsaturated_case_unsaturated"].get<bool>(),
+             name(*a) + ": both cases in their condition");
+    }
+  }
   int host_rows = 0;
   for (const json& r : report["rows"]) {
     if (r["target"] != "host") continue;
@@ -79,7 +95,7 @@ void check_structure(const json& report) {
 
 void check_constant_time(const json& report, const std::string& target,
                          const std::string& numeric) {
-  for (const std::string aw : {"none", "wp", "robust"}) {
+  for (const std::string aw : {"none", "wp", "robust", "adaptive"}) {
     const json* r = row(report, target, numeric, aw);
     expect(r != nullptr, "row present");
     if (r == nullptr) continue;

@@ -156,7 +156,9 @@ class ModelGainEstimator<Q31> {
     const std::int32_t product = clamp32((std::int64_t{dm} * error) >> 31);
     const auto denominator = static_cast<std::uint32_t>(power_ >> 31) + floor_;
     const int shift = 31 - std::countl_zero(denominator) + shift_base_;
-    const std::int32_t candidate = product >> (shift > 31 ? 31 : shift);
+    // A select, not a branch, on every target (wide_arithmetic.hpp, min64).
+    const auto bounded_shift = static_cast<int>(numeric::min64(shift, 31));
+    const std::int32_t candidate = product >> bounded_shift;
     const std::int64_t delta = numeric::clamp64(candidate, -max_step_, max_step_);
     gain_ = static_cast<std::int32_t>(numeric::clamp64(gain_ + delta, gain_min_, gain_max_));
     const std::int64_t two = std::int64_t{2} << kGainFractionBits;

@@ -378,48 +378,17 @@ class TrackingController {
   template <bool kInject>
   [[gnu::always_inline]] inline std::int32_t step_q31(std::int32_t r, std::int32_t y,
                                                       [[maybe_unused]] std::int32_t d) {
+    // Adaptive runs in a function of its own: inlined here, its registers and spills cost the
+    // other modes' steps 12 to 17 instructions on ARMv7-M (`nanoservo bench`).
+    if (mode_ == AntiwindupMode::kAdaptive) return step_adaptive_q31<kInject>(r, y, d);
     LoopSignals<std::int32_t>& s = signals_;
     // The saturation count in a local for the step: the section kernels write memory through
     // pointers the compiler cannot tell apart from saturations_, so it would store and reload
     // the member around each of them.
     std::uint32_t saturations = saturations_;
-    s.r = r;
-    s.y = y;
-    s.y_d = y_d_next_;
-    s.u_d = u_d_next_;
-    s.y_lin = numeric::add_saturating_q31(y, s.y_d, saturations);
-    // (r - y_lin) * 2^(p - e): |r - y_lin| < 2^32 and the shift is at most 30.
-    s.e =
-        numeric::shifted_difference_saturating_q31(r, s.y_lin, error_shift_amount(), error_clips_);
-    s.u_lin = k_.step(s.e, saturations);
-    const std::int32_t u_im = internal_model_.step(
-        numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations), saturations);
-    std::int32_t u_m = 0;
-    if (mode_ == AntiwindupMode::kRobust) {
-      u_m = finish_q31<kInject, AntiwindupMode::kRobust>(u_im, d, saturations);
-    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
-      u_m = finish_q31<kInject, AntiwindupMode::kWestonPostlethwaite>(u_im, d, saturations);
-    } else if (mode_ == AntiwindupMode::kAdaptive) {
-      u_m = finish_q31<kInject, AntiwindupMode::kAdaptive>(u_im, d, saturations);
-    } else {
-      u_m = finish_q31<kInject, AntiwindupMode::kNone>(u_im, d, saturations);
-    }
-    saturations_ = saturations;
-    return u_m;
-  }
-
-  // As finish_f32; ĥ·v is a 2^-29 product, floored, inside the one clamp of u.
-  template <bool kInject, AntiwindupMode kMode>
-  [[gnu::always_inline]] inline std::int32_t finish_q31(std::int32_t u_im,
-                                                        [[maybe_unused]] std::int32_t d,
-                                                        std::uint32_t& saturations) {
-    LoopSignals<std::int32_t>& s = signals_;
+    const std::int32_t u_im = front_q31(r, y, saturations);
     const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
-    if constexpr (kMode == AntiwindupMode::kAdaptive) {
-      const std::int64_t scaled =
-          (std::int64_t{estimator_.inverse_units()} * u_im) >> Estimator::kGainFractionBits;
-      s.u = numeric::saturate_to_q31(scaled + u_b + (kInject ? d : 0), saturations);
-    } else if constexpr (kInject) {
+    if constexpr (kInject) {
       // one clamp of the whole sum
       s.u = numeric::saturate_to_q31(std::int64_t{u_im} + u_b + d, saturations);
     } else {
@@ -430,35 +399,75 @@ class TrackingController {
     const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
     s.u_m = upper > sigma1_ ? upper : sigma1_;
     s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations);
-    if constexpr (kMode == AntiwindupMode::kRobust) {
-      u_d_next_ = theta1_.step(s.u_tilde, saturations);
-      y_d_next_ = theta2_.step(s.u_tilde, saturations);
-    } else if constexpr (kMode == AntiwindupMode::kWestonPostlethwaite) {
-      y_d_next_ = theta2_wp_.step(s.u_tilde, saturations);
-    } else if constexpr (kMode == AntiwindupMode::kAdaptive) {
-      const std::int32_t y_model = theta2_wp_.step(s.u_tilde, saturations);
-      estimator_.update(model_next_, s.y);
-      // u_m / 2^s within the model's input bound; the output shift back is exact or counted.
-      const std::int32_t model_output = model_.step(s.u_m >> model_shift_, saturations);
-      model_next_ =
-          numeric::saturate_to_q31(std::int64_t{model_output} * (1 << model_shift_), saturations);
-      y_d_next_ = numeric::saturate_to_q31(
-          (std::int64_t{estimator_.gain_units()} * y_model) >> Estimator::kGainFractionBits,
-          saturations);
-    }
+    step_antiwindup_q31(s.u_tilde, saturations);
+    saturations_ = saturations;
     return s.u_m;
   }
 
+  // r, y to the internal model's output: y_lin, e, K and A_d/Λ_d, the part every mode shares.
+  [[gnu::always_inline]] inline std::int32_t front_q31(std::int32_t r, std::int32_t y,
+                                                       std::uint32_t& saturations) {
+    LoopSignals<std::int32_t>& s = signals_;
+    s.r = r;
+    s.y = y;
+    s.y_d = y_d_next_;
+    s.u_d = u_d_next_;
+    s.y_lin = numeric::add_saturating_q31(y, s.y_d, saturations);
+    // (r - y_lin) * 2^(p - e): |r - y_lin| < 2^32 and the shift is at most 30.
+    s.e =
+        numeric::shifted_difference_saturating_q31(r, s.y_lin, error_shift_amount(), error_clips_);
+    s.u_lin = k_.step(s.e, saturations);
+    return internal_model_.step(numeric::subtract_saturating_q31(s.u_lin, s.u_d, saturations),
+                                saturations);
+  }
+
   unsigned error_shift_amount() const { return static_cast<unsigned>(error_shift_); }
+
+  // Robust is tested first (its path skips the other test).
+  [[gnu::always_inline]] inline void step_antiwindup_q31(std::int32_t u_tilde,
+                                                         std::uint32_t& saturations) {
+    if (mode_ == AntiwindupMode::kRobust) {
+      u_d_next_ = theta1_.step(u_tilde, saturations);
+      y_d_next_ = theta2_.step(u_tilde, saturations);
+    } else if (mode_ == AntiwindupMode::kWestonPostlethwaite) {
+      y_d_next_ = theta2_wp_.step(u_tilde, saturations);
+    }
+  }
+
+  // The adaptive step: u = ĥ·v + u_b (+ d), ĥ·v a 2^-29 product, floored, inside the one clamp
+  // of u; then y_d ← ĝ·z·G_m ũ, the estimator's update and m ← z·G_m u_m.
+  template <bool kInject>
+  [[gnu::noinline]] std::int32_t step_adaptive_q31(std::int32_t r, std::int32_t y,
+                                                   [[maybe_unused]] std::int32_t d) {
+    LoopSignals<std::int32_t>& s = signals_;
+    std::uint32_t saturations = saturations_;
+    const std::int32_t u_im = front_q31(r, y, saturations);
+    const std::int64_t u_b = (transfer_wide_ + (std::int64_t{1} << 31)) >> 32;
+    const std::int64_t scaled =
+        (std::int64_t{estimator_.inverse_units()} * u_im) >> Estimator::kGainFractionBits;
+    s.u = numeric::saturate_to_q31(scaled + u_b + (kInject ? d : 0), saturations);
+    transfer_wide_ -= transfer_wide_ >> 7;
+    const std::int32_t upper = s.u < sigma2_ ? s.u : sigma2_;
+    s.u_m = upper > sigma1_ ? upper : sigma1_;
+    s.u_tilde = numeric::subtract_saturating_q31(s.u, s.u_m, saturations);
+    const std::int32_t y_model = theta2_wp_.step(s.u_tilde, saturations);
+    estimator_.update(model_next_, s.y);
+    // u_m / 2^s within the model's input bound; the output shift back is exact or counted.
+    const std::int32_t model_output = model_.step(s.u_m >> model_shift_, saturations);
+    model_next_ =
+        numeric::saturate_to_q31(std::int64_t{model_output} * (1 << model_shift_), saturations);
+    y_d_next_ = numeric::saturate_to_q31(
+        (std::int64_t{estimator_.gain_units()} * y_model) >> Estimator::kGainFractionBits,
+        saturations);
+    saturations_ = saturations;
+    return s.u_m;
+  }
 
   numeric::CascadeFor<Format, Layout.fixed, Layout.k> k_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.internal_model> internal_model_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta1> theta1_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta2> theta2_;
   numeric::CascadeFor<Format, Layout.fixed, Layout.theta2_wp> theta2_wp_;
-  numeric::CascadeFor<Format, Layout.fixed, Layout.theta2_wp> model_;  // G_m u_m, adaptive
-  Estimator estimator_{};
-  Sample model_next_{};  // m of the next step, adaptive
   LoopSignals<Sample> signals_{};
   Sample u_d_next_{};
   Sample y_d_next_{};
@@ -468,11 +477,17 @@ class TrackingController {
   float nonfinite_probe_ = 0.0F;    // +0 while every step was finite, NaN after (F32)
   std::int64_t transfer_wide_ = 0;  // Q31 transfer offset u_b, Q31 * 2^32
   int error_shift_ = 0;
-  int model_shift_ = 0;  // Q31 adaptive model input shift s (AdaptiveModelParameters)
   std::uint32_t saturations_ = 0;
   std::uint32_t error_clips_ = 0;
   AntiwindupMode mode_ = AntiwindupMode::kRobust;
   bool configured_ = false;
+  // The adaptive mode's state last: the members above keep the offsets the other modes' steps
+  // address with short immediates (placed before them, they cost the Q31 robust step 17
+  // instructions on ARMv7-M; `nanoservo bench`).
+  numeric::CascadeFor<Format, Layout.fixed, Layout.theta2_wp> model_;  // G_m u_m, adaptive
+  Estimator estimator_{};
+  Sample model_next_{};  // m of the next step, adaptive
+  int model_shift_ = 0;  // Q31 adaptive model input shift s (AdaptiveModelParameters)
 };
 
 }  // namespace nanoservo

@@ -56,6 +56,20 @@ inline constexpr BothFormats kTableTwoRobust = {{1488.04, 372.47, 0.0720763},
 inline constexpr BothFormats kTableTwoWestonPostlethwaite = {{1464.79, 366.675, 0.0835314},
                                                              {1465.06, 366.679, 0.0826563}};
 
+// The adaptive internal-model mode (tools/design/README.md, "Adaptive internal-model control"),
+// paper stage: Tables I and II, and the model gain ĝ each run ends at (f32, q31). Acceptance:
+// AdaptiveModel.* (convergence to the linear stage's gain, bounded estimate).
+inline constexpr BothFormats kTableOneAt50HzAdaptive = {{292.2, 122.0, 0}, {292.4, 122.0, 0}};
+inline constexpr BothFormats kTableOneAt5HzAdaptive = {{20.31, 2.32, 0.0063},
+                                                       {15.54, 2.06, 0.0065}};
+inline constexpr BothFormats kTableTwoAdaptive = {{1460.8, 366.1, 0.0831}, {1460.8, 366.1, 0.0820}};
+struct ModelGains {
+  double f32;
+  double q31;
+};
+inline constexpr ModelGains kModelGainTableOneAt50Hz = {0.994331, 0.994334};
+inline constexpr ModelGains kModelGainTableTwo = {0.993696, 0.993697};
+
 // Fig. 17: table2-saturation without antiwindup (sim/README.md, "Fig. 17"). The paper shows a
 // divergence; float32 settles into a bounded orbit instead (Fig17.*: not diverged, no fault,
 // e_m below the runner's 20 um limit), and Q31 stops on the supervisor's range check at the
