@@ -216,8 +216,7 @@ void write_stage_model(ReportState& state) {
   md << "## Stage model\n\n";
   const stage::StagePhysics& p = stage::kIdentifiedPhysics;
   md << "G(s) = b0/(s³ + a2 s² + a1 s + a0), identified a2 = 5810, a1 = 1.09e7, a0 = 3.52e10, "
-        "b0 = 5.13e5, split physically (sim/stage/include/nanoservo/stage/stage_physics.hpp): "
-        "electrical "
+        "b0 = 5.13e5, split physically (sim/stage/include/nanoservo/stage/stage_physics.hpp): electrical "
         "pole "
      << fixed(p.electrical_pole_rad_s, 1)
      << " rad/s, platform stiffness 80 N/µm / 4.8² = " << fixed(p.stiffness_n_per_m * 1e-6, 3)

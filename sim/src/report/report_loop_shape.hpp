@@ -2,8 +2,8 @@
 // report.md's "Fig. 17 beside the paper's loop shape": table2-saturation (σ2 = 6.75 V) and
 // table1-50hz run again with the generated paper_50hz_paper_shape controller (the printed K with
 // its right-half-plane zero pair moved to −50 ± j314.8 rad/s, tools/design/README.md,
-// "Paper-shape stand-in"; a comparison, never shipped), next to the report's own controller. It
-// answers, from the runs, whether the missing divergence without antiwindup (the bounded orbit that
+// "Paper-shape stand-in"; a comparison, never shipped), next to the report's own controller. It answers, from the runs, whether the missing
+// divergence without antiwindup (the bounded orbit that
 // Fig17.WithoutAntiwindupF32SettlesIntoABoundedOrbit asserts) is a property of the shipped
 // design's larger margin (sim/README.md, "Fig. 17").
 #include <string>

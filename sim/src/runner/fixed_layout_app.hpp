@@ -1,11 +1,11 @@
 #pragma once
 // The firmware app types the runner puts on the SimBoard. AnyLayoutApp runs the run-time
 // cascades that take any controller shape. FixedLayoutApp is built for the layout of the
-// generated paper_50hz design (controller_layout_of, control/controller_layout.hpp): every block
-// runs as an unrolled sequence of kind-specific kernels, with the same results and fewer
-// instructions, the way the MCU image is built. It accepts only coefficients of exactly that
-// layout, so the runner picks it when runs_fixed_layout() says the controller has it (the paper_5hz
-// design and blobs written for the same shape do), and AnyLayoutApp otherwise.
+// generated paper_50hz design (controller_layout_of, control/controller_layout.hpp): every block runs as an
+// unrolled sequence of kind-specific kernels, with the same results and fewer instructions, the
+// way the MCU image is built. It accepts only coefficients of exactly that layout, so the runner
+// picks it when runs_fixed_layout() says the controller has it (the paper_5hz design and blobs
+// written for the same shape do), and AnyLayoutApp otherwise.
 #include "nanoservo/app/servo_app.hpp"
 #include "nanoservo/numeric/cascade_layout.hpp"
 #include "nanoservo/sim/sim_board.hpp"
