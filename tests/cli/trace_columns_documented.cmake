@@ -1,8 +1,9 @@
 # Every column of the trace.csv that `nanoservo sim` writes is named in sim/README.md's
 # "trace.csv" table (the file's header carries no units; the table is where a user finds them).
+# The adaptive mode's trace, whose header is every other mode's plus model_gain.
 # Inputs: NANOSERVO, README, OUT.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${NANOSERVO} sim --scenario table1-50hz --no-plots --out ${OUT}
+execute_process(COMMAND ${NANOSERVO} sim --scenario table1-50hz --aw adaptive --no-plots --out ${OUT}
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE errors)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "nanoservo sim exited ${status}: ${errors}")
