@@ -162,7 +162,9 @@ void expect_bounded_under(const Coefficients& c, Fault fault) {
   const Run r = run<Format>(c, o);
   const AdaptiveModelParameters limits{};
   for (double g : r.gain) {
-    ASSERT_TRUE(g >= limits.gain_min && g <= limits.gain_max) << g;
+    ASSERT_TRUE(g >= static_cast<double>(limits.gain_min) &&
+                g <= static_cast<double>(limits.gain_max))
+        << g;
   }
   if (fault == Fault::kNotANumber) {
     EXPECT_TRUE(r.nonfinite_flag) << "a NaN reading must reach the fault path";

@@ -28,7 +28,8 @@ struct Gained {
 // One run per format of `name`'s first case in the adaptive mode.
 std::optional<Gained> run_adaptive(Scenario scenario, const std::string& stage, double stage_gain,
                                    bool interference, bool keep_trace) {
-  const std::optional<ControllerSet> controllers = generated_controller(scenario.controller);
+  const std::optional<ControllerSet> controllers =
+      testing::generated_controller(scenario.controller);
   if (!controllers) return std::nullopt;
   Gained out;
   for (const std::string numeric : {"f32", "q31"}) {
