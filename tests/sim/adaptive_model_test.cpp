@@ -56,8 +56,8 @@ std::optional<Gained> run_adaptive(Scenario scenario, const std::string& stage, 
 // The last time ĝ was more than 1 % away from `gain`.
 double settling_time_s(const RunResult& r, double gain) {
   double last = 0.0;
-  for (const TraceRow& row : r.trace) {
-    if (std::abs(row.model_gain - gain) > 0.01 * gain) last = row.t;
+  for (std::size_t i = 0; i < r.model_gain_trace.size(); ++i) {
+    if (std::abs(r.model_gain_trace[i] - gain) > 0.01 * gain) last = r.trace[i].t;
   }
   return last;
 }

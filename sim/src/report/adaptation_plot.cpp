@@ -15,7 +15,7 @@ std::string write_adaptation_plot(const RunResult& r, const std::filesystem::pat
   std::vector<double> t, g;
   for (std::size_t i = 0; i < r.trace.size(); i += k) {
     t.push_back(r.trace[i].t);
-    g.push_back(r.trace[i].model_gain);
+    g.push_back(r.model_gain_trace[i]);
   }
   plot::Page page;
   page.height_px = 500;
@@ -34,6 +34,15 @@ std::string write_adaptation_plot(const RunResult& r, const std::filesystem::pat
   const std::string file = prefix + "adaptation.png";
   plot::write_png(page, dir / file);
   return file;
+}
+
+std::vector<std::string> with_adaptation_plot(const RunResult& r, const std::filesystem::path& dir,
+                                              const std::string& prefix,
+                                              std::vector<std::string> files) {
+  if (!r.trace.empty() && r.model_gain_trace.size() == r.trace.size()) {
+    files.push_back(write_adaptation_plot(r, dir, prefix));
+  }
+  return files;
 }
 
 }  // namespace nanoservo::sim

@@ -149,19 +149,20 @@ void write_trace_csv(const RunResult& r, const std::filesystem::path& file) {
   if (!out) throw ScenarioError("cannot write " + file.string());
   // Units: t in s; r, y, y_measured, e, e_controller, y_d, y_lin in um; all others in V.
   // The adaptive mode adds its model gain ĝ (dimensionless) as a last column.
-  const bool adaptive = r.aw == "adaptive";
+  const bool adaptive = r.model_gain_trace.size() == r.trace.size() && !r.trace.empty();
   out << "t,r,y,y_measured,e,e_controller,y_d,y_lin,u_lin,u_d,u,u_m,u_tilde,drive,hysteresis,"
          "interference"
       << (adaptive ? ",model_gain\n" : "\n");
   char line[512];
-  for (const TraceRow& t : r.trace) {
+  for (std::size_t i = 0; i < r.trace.size(); ++i) {
+    const TraceRow& t = r.trace[i];
     std::snprintf(line, sizeof line,
                   "%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.6f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f",
                   t.t, t.r, t.y_true, t.y, t.e, t.e_ctrl, t.y_d, t.y_lin, t.u_lin, t.u_d, t.u,
                   t.u_m, t.u_tilde, t.drive_v, t.h_v, t.interference_v);
     out << line;
     if (adaptive) {
-      std::snprintf(line, sizeof line, ",%.7f", t.model_gain);
+      std::snprintf(line, sizeof line, ",%.7f", r.model_gain_trace[i]);
       out << line;
     }
     out << "\n";
@@ -282,8 +283,7 @@ std::vector<std::string> write_plots(const Scenario& scenario, const RunResult& 
   const std::string control_png = prefix + "control.png";
   plot::write_png(control, dir / control_png);
   files.push_back(control_png);
-  if (r.aw == "adaptive") files.push_back(write_adaptation_plot(r, dir, prefix));
-  return files;
+  return with_adaptation_plot(r, dir, prefix, std::move(files));
 }
 
 std::string summary_text(const Scenario& scenario, const RunResult& r) {

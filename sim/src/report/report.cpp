@@ -169,6 +169,8 @@ nlohmann::json run_job(const Job& job, std::size_t job_count, ReportState& state
   std::ofstream(dir / sub / "metrics.json") << metrics.dump(2) << "\n";
   result.trace.clear();
   result.trace.shrink_to_fit();
+  result.model_gain_trace.clear();
+  result.model_gain_trace.shrink_to_fit();
   entry.checks = check_targets(job.scenario, result);
   ++t.runs;
   if (options.progress) {

@@ -211,8 +211,10 @@ class RunObserver {
     result_.trace.push_back(
         TraceRow{time_s(s.n), s.r_um, s.y_true_um, c.y, s.e_um, c.e, c.y_d, c.y_lin, c.u_lin, c.u_d,
                  c.u, c.u_m, c.u_tilde, p.drive_v, p.hysteresis_v,
-                 static_cast<double>(servo_.last_injection()) * injection_v_per_unit_,
-                 static_cast<double>(servo_.controller().model_gain())});
+                 static_cast<double>(servo_.last_injection()) * injection_v_per_unit_});
+    if (servo_.controller().mode() == AntiwindupMode::kAdaptive) {
+      result_.model_gain_trace.push_back(static_cast<double>(servo_.controller().model_gain()));
+    }
   }
 
   const RunRequest& request_;

@@ -79,7 +79,7 @@ struct Metrics {
 
 struct TraceRow {
   double t, r, y_true, y, e, e_ctrl, y_d, y_lin, u_lin, u_d, u, u_m, u_tilde, drive_v, h_v,
-      interference_v, model_gain;
+      interference_v;
 };
 
 struct StageInfo {
@@ -110,6 +110,9 @@ struct RunResult {
   std::string controller_origin;
   bool fixed_layout = false;  // the app ran the generated design's fixed layout
   std::vector<TraceRow> trace;
+  // The adaptive mode's model gain ĝ at each trace row (empty in the other modes), beside the
+  // rows so that TraceRow keeps its 128 bytes.
+  std::vector<double> model_gain_trace;
 };
 
 // Throws ScenarioError for a request that cannot run (unknown mode, missing controller format).

@@ -483,9 +483,8 @@ int main() {
   bench_end(0);
   print("case 0 calibration\n");
 
-  for (const AntiwindupMode mode :
-       {AntiwindupMode::kNone, AntiwindupMode::kWestonPostlethwaite, AntiwindupMode::kRobust,
-        AntiwindupMode::kAdaptive}) {
+  for (const AntiwindupMode mode : {AntiwindupMode::kNone, AntiwindupMode::kWestonPostlethwaite,
+                                    AntiwindupMode::kRobust, AntiwindupMode::kAdaptive}) {
     run_f32(mode, false);
     run_f32(mode, true);
     run_q31(mode, false);
