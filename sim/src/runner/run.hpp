@@ -19,6 +19,10 @@ struct RunRequest {
   std::string numeric = "f32";  // f32 | q31
   std::string stage_preset;     // empty: the scenario's
   bool interference = false;    // force the scenario's [interference] on
+  // The true stage's static gain relative to the identified stage's (its force constant κ
+  // scaled after the hysteresis calibration), in [0.5, 2]: a plant the adaptive mode's model
+  // gain must find (tools/design/README.md, "Adaptive internal-model control").
+  double stage_gain = 1.0;
   bool keep_trace = true;
   // Replaces the supervisor's limits, which are otherwise the firmware's defaults scaled to the
   // scenario's encoder. For characterizations only: widening the encoder-jump and travel limits
@@ -72,6 +76,12 @@ struct Metrics {
   double scan_e_m_nm = 0.0;
   double scan_l2_nm = 0.0;
   std::int64_t scan_samples = 0;
+  // The adaptive mode's model gain ĝ (tools/design/README.md, "Adaptive internal-model
+  // control"): at the end of the run and its range over the window (gain_initial elsewhere).
+  double model_gain_end = 0.0;
+  double model_gain_window_min = 0.0;
+  double model_gain_window_max = 0.0;
+  bool model_gain_finite = true;  // ĝ finite at every sample
 };
 
 struct TraceRow {
@@ -107,6 +117,9 @@ struct RunResult {
   std::string controller_origin;
   bool fixed_layout = false;  // the app ran the generated design's fixed layout
   std::vector<TraceRow> trace;
+  // The adaptive mode's model gain ĝ at each trace row (empty in the other modes), beside the
+  // rows so that TraceRow keeps its 128 bytes.
+  std::vector<double> model_gain_trace;
 };
 
 // Throws ScenarioError for a request that cannot run (unknown mode, missing controller format).
