@@ -209,10 +209,22 @@ TEST(AdaptiveMode, ConfigureRefusesParametersTheLawCannotRun) {
     expect_refused(generated::paper_50hz::kControllerF32, spoil);
     expect_refused(generated::paper_50hz::kControllerQ31, spoil);
   }
-  // Q31 only: a floor below 2 µm² makes the normalizing shift negative (α = 2^-10, μ = 1/2 need
-  // ⌊log2 D⌋ ≥ 18 with D = R_min · 2^31 / 128²).
-  expect_refused(generated::paper_50hz::kControllerQ31,
-                 [](AdaptiveModelParameters& a) { a.power_floor_um2 = 1.0F; });
+}
+
+// Q31: a floor below 2 µm² would make the normalizing shift negative (α = 2^-10, μ = 1/2 need
+// ⌊log2 D⌋ ≥ 18 with D = R_min · 2^31 / 128²), so configure() raises it to 2 µm², the smallest
+// floor the shift represents: the law then runs exactly as with R_min = 2 µm².
+TEST(AdaptiveMode, Q31RaisesAFloorItsShiftCannotRepresent) {
+  Options stated, raised;
+  stated.plant_gain = raised.plant_gain = 0.85;
+  stated.steps = raised.steps = 4000;
+  raised.adaptive.power_floor_um2 = 1.0F;
+  ASSERT_EQ(stated.adaptive.power_floor_um2, 2.0F);
+  const nanoservo::Run a = run<Q31>(generated::paper_50hz::kControllerQ31, stated);
+  const nanoservo::Run b = run<Q31>(generated::paper_50hz::kControllerQ31, raised);
+  ASSERT_EQ(a.gain.size(), b.gain.size());
+  EXPECT_EQ(a.gain, b.gain);
+  EXPECT_NE(a.gain.back(), 1.0);  // the law moved: the comparison is not of two idle runs
 }
 
 }  // namespace

@@ -114,20 +114,27 @@ class ModelGainEstimator<Q31> {
  public:
   static constexpr int kGainFractionBits = 29;
 
-  // False when the floor is too small for the shift to stay non-negative (or too large).
+  // False when the floor is too large for D. A floor too small for the normalization's shift to
+  // stay non-negative (R_min below p_fs²·2^(-31 - shift_base), i.e. p_fs above 128 µm at the
+  // default R_min, μ and λ) is raised to the smallest one it represents: R_min only bounds the
+  // step while the excitation is weak, and a larger full scale resolves smaller powers no
+  // better. The float32 law keeps the stated R_min (tools/design/README.md, "Adaptive
+  // internal-model control").
   bool configure(const AdaptiveModelParameters& a, float position_full_scale_um) {
     const double p = static_cast<double>(position_full_scale_um);
-    const double floor_units = static_cast<double>(a.power_floor_um2) / (p * p) * 2147483648.0;
-    if (!(floor_units >= 1.0) || !(floor_units <= 1073741824.0)) return false;
+    double floor_units = static_cast<double>(a.power_floor_um2) / (p * p) * 2147483648.0;
+    if (!(floor_units > 0.0) || !(floor_units <= 1073741824.0)) return false;
     // -log2 of a power of two from its exponent field (adaptive_parameters_valid holds).
     const auto negative_log2 = [](float v) {
       return 127 - static_cast<int>(std::bit_cast<std::uint32_t>(v) >> 23U);
     };
     const int step_shift = negative_log2(a.step_size);
     rate_shift_ = negative_log2(a.forgetting_rate);
-    floor_ = static_cast<std::uint32_t>(floor_units);
     shift_base_ = rate_shift_ + step_shift - kGainFractionBits;
-    if (31 - std::countl_zero(floor_) + shift_base_ < 0) return false;
+    if (shift_base_ > 0 || shift_base_ < -30) return false;
+    const double smallest = static_cast<double>(1U << static_cast<unsigned>(-shift_base_));
+    if (floor_units < smallest) floor_units = smallest;
+    floor_ = static_cast<std::uint32_t>(floor_units);
     gain_initial_ = to_units(a.gain_initial);
     inverse_initial_ = to_units(1.0F / a.gain_initial);
     gain_min_ = to_units(a.gain_min);
