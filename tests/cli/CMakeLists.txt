@@ -44,6 +44,7 @@ if(TARGET nanoservo_design_cli)
   nanoservo_bad_input(design_malformed_toml "malformed.toml" design ${fixtures}/malformed.toml --out OUT)
   nanoservo_bad_input(design_negative_rate "rate_hz" design ${fixtures}/negative-rate.toml --out OUT)
   nanoservo_bad_input(design_sigma_order "sigma" design ${fixtures}/sigma-order.toml --out OUT)
+  nanoservo_bad_input(design_adaptive_rate "forgetting_rate" design ${fixtures}/adaptive-rate.toml --out OUT)
   # An --out below a file is refused up front, before the design's progress lines.
   nanoservo_bad_input(design_out_below_a_file "malformed.toml is not a directory"
     design ${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml --out ${fixtures}/malformed.toml/sub)
@@ -124,6 +125,12 @@ if(TARGET nanoservo_virtual_board_command AND TARGET nanoservo_board_command)
     board --port /dev/null run --scenario no-such-scenario --out OUT)
   nanoservo_bad_input(board_track_off_stroke "the reference leaves the stroke [0, 100] um"
     board --port /dev/null track --offset 80 --amplitude 50)
+  # --aw adaptive passes the option check (the port is the first thing refused); others do not.
+  nanoservo_bad_input(board_track_aw_adaptive_reaches_the_port "no such port: /dev/no-such-port"
+    board --port /dev/no-such-port track --aw adaptive)
+  nanoservo_bad_input(board_run_aw_adaptive_reaches_the_port "no such port: /dev/no-such-port"
+    board --port /dev/no-such-port run --scenario table1-50hz --aw adaptive --out OUT)
+  nanoservo_bad_input(board_track_unknown_aw "--aw: bogus not in" board --port /dev/null track --aw bogus)
   set_tests_properties(cli.bad_input.virtual_board_zero_speed cli.bad_input.virtual_board_unknown_stage
                        cli.bad_input.virtual_board_negative_load
                        cli.bad_input.virtual_board_unknown_scenario

@@ -34,6 +34,13 @@ foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust paper-50h
             -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_and_diff.cmake)
 endforeach()
 
+# A design file's [adaptive] table reaches design.json, the header and the blob.
+add_test(NAME design.generated.adaptive_table_reaches_the_blob
+  COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
+          -DDESIGN=${PROJECT_SOURCE_DIR}/tools/designs/paper-50hz.toml
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/adaptive-table
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_table_reaches_the_blob.cmake)
+
 # `nanoservo design` on bad input: one message, exit 2, nothing written.
 add_test(NAME design.cli.bad_file_writes_nothing
   COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>

@@ -77,6 +77,24 @@ TEST(DesignSpec, RobustFilesAreThePaperDataInRobustMode) {
   }
 }
 
+// [adaptive] is optional: without it the law is AdaptiveModelParameters' defaults (the shipped
+// designs' blobs and headers carry those), with it each key replaces its default.
+TEST(DesignSpec, AdaptiveTableDefaultsAndOverrides) {
+  std::string text = read(kPaper50);
+  const AdaptiveModelParameters defaults{};
+  const DesignSpec plain = parse_design_text(text, "a.toml");
+  EXPECT_EQ(plain.adaptive.forgetting_rate, defaults.forgetting_rate);
+  EXPECT_EQ(plain.adaptive.power_floor_um2, defaults.power_floor_um2);
+  EXPECT_EQ(plain.adaptive.gain_max, defaults.gain_max);
+  text += "\n[adaptive]\nstep_size = 0.25\nforgetting_rate = 0.000244140625\ngain_max = 1.75\n";
+  const DesignSpec tuned = parse_design_text(text, "a.toml");
+  EXPECT_EQ(tuned.adaptive.step_size, 0.25F);
+  EXPECT_EQ(tuned.adaptive.forgetting_rate, 0x1p-12F);
+  EXPECT_EQ(tuned.adaptive.gain_max, 1.75F);
+  EXPECT_EQ(tuned.adaptive.gain_min, defaults.gain_min);
+  EXPECT_EQ(tuned.adaptive.max_gain_step, defaults.max_gain_step);
+}
+
 TEST(DesignSpec, HashIsOfTheBytes) {
   const std::string text = read(kPaper50);
   EXPECT_EQ(parse_design_text(text, "a.toml").source_hash, fnv1a64(text));
@@ -172,6 +190,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "[stabilizer] robust_fit_sections: must be between 1 and 3"},
         BadInput{"harmonic gain negative", "harmonic_gain = 1.0", "harmonic_gain = -1.0",
                  "[stabilizer] harmonic_gain: must be in [0, 100]"},
+        BadInput{"adaptive rate not a power of two", "[robustness]\n",
+                 "[adaptive]\nforgetting_rate = 0.001\n[robustness]\n",
+                 "[adaptive] forgetting_rate: must be a power of two"},
+        BadInput{"adaptive gain order", "[robustness]\n",
+                 "[adaptive]\ngain_min = 1.2\n[robustness]\n",
+                 "[adaptive] gain_initial: must lie in [gain_min, gain_max]"},
+        BadInput{"adaptive step too large", "[robustness]\n",
+                 "[adaptive]\nmax_gain_step = 0.1\n[robustness]\n",
+                 "[adaptive] max_gain_step: must be in"},
+        BadInput{"adaptive unknown key", "[robustness]\n", "[adaptive]\nmu = 0.5\n[robustness]\n",
+                 "[adaptive] mu: unknown key"},
         BadInput{"robust fit sections real", "robust_zeta = 0.25",
                  "robust_zeta = 0.25\nrobust_fit_sections = 2.0",
                  "[stabilizer] robust_fit_sections: must be an integer"},

@@ -22,6 +22,9 @@ using test::serialize_set;
 
 constexpr std::size_t kPayload = blob::kBlobHeaderBytes;
 constexpr std::size_t kFirstF32Block = kPayload + 4;
+// The last controller's six scalars start this far before the end: they are followed only by
+// its adaptive parameters (README.md, "Controller").
+constexpr std::size_t kScalarsFromEnd = 24 + blob::kAdaptiveBytes;
 
 TEST(CoefficientBlob, HeaderLayoutIsLittleEndianAndDocumented) {
   const ControllerF32 f32 = test::sample_controller_f32();
@@ -39,9 +42,15 @@ TEST(CoefficientBlob, HeaderLayoutIsLittleEndianAndDocumented) {
   EXPECT_EQ(bytes[kFirstF32Block], std::byte{3});
   EXPECT_EQ(bytes[kFirstF32Block + 1], std::byte{0});
   EXPECT_EQ(test::get_u32(bytes, kFirstF32Block + 2), 0x3F000000U);
-  // Size from the README formula: header 16 + 4 + per block (1 + n * 21) + 24 scalars.
+  // Size from the README formula: header 16 + 4 + per block (1 + n * 21) + 24 scalars + 32
+  // adaptive parameters, the last ones gain_initial = 1.0f ... model_input_bound_v = 1.0f.
   const std::size_t sections = 3 + 1 + 2 + 8 + 0;
-  EXPECT_EQ(bytes.size(), 16U + 4U + 5U + sections * 21U + 24U);
+  EXPECT_EQ(bytes.size(), 16U + 4U + 5U + sections * 21U + 24U + 32U);
+  const std::size_t adaptive = bytes.size() - blob::kAdaptiveBytes;
+  EXPECT_EQ(test::get_u32(bytes, adaptive), 0x3F800000U);       // gain_initial 1.0
+  EXPECT_EQ(test::get_u32(bytes, adaptive + 16), 0x3A800000U);  // forgetting_rate 2^-10
+  EXPECT_EQ(test::get_u32(bytes, adaptive + 24), 0x40000000U);  // power_floor_um2 2.0
+  EXPECT_EQ(test::get_u32(bytes, adaptive + 28), 0x3F800000U);  // model_input_bound_v 1.0
 }
 
 TEST(CoefficientBlob, RoundTripIsBitExactForBothFormats) {
@@ -69,6 +78,8 @@ TEST(CoefficientBlob, RoundTripIsBitExactForBothFormats) {
       EXPECT_EQ(decoded.q31.k.sections[0].mantissa[1], -2147483647);
       EXPECT_EQ(decoded.q31.k.sections[1].exponent[1], -21);
       EXPECT_EQ(decoded.q31.scaling.error_full_scale_um, 0.5F);
+      EXPECT_EQ(decoded.q31.adaptive.step_size, q31.adaptive.step_size);
+      EXPECT_EQ(decoded.q31.adaptive.gain_max, q31.adaptive.gain_max);
     }
   }
 }
@@ -82,6 +93,8 @@ TEST(CoefficientBlob, MaxSizeBlobFitsKMaxBlobBytes) {
   }
   const auto bytes = serialize({&f32, &q31});
   EXPECT_EQ(bytes.size(), blob::kMaxBlobBytes);
+  // README.md's figure: 16 + 4 + (5 + 8·5·21 + 24 + 32) + (5 + 8·5·26 + 24 + 32).
+  EXPECT_EQ(blob::kMaxBlobBytes, 2022U);
   std::array<std::byte, blob::kMaxBlobBytes - 1> small{};
   EXPECT_EQ(blob::serialize_coefficient_blob({&f32, &q31}, small).error,
             BlobError::kOutputTooSmall);
@@ -125,7 +138,7 @@ TEST(CoefficientBlob, EveryValidationRuleRejectsWithItsOwnCode) {
   const ControllerF32 f32 = test::sample_controller_f32();
   const auto good = serialize({&f32, nullptr});
   const std::size_t k0 = kFirstF32Block + 1;  // block k, section 0 (kind byte)
-  const std::size_t scalars = good.size() - 24;
+  const std::size_t scalars = good.size() - kScalarsFromEnd;
   const Tamper cases[] = {
       {"contents mask zero", kPayload, 0x00, BlobError::kBadContentsMask},
       {"contents mask unknown bit", kPayload, 0x05, BlobError::kBadContentsMask},
@@ -153,7 +166,7 @@ TEST(CoefficientBlob, SaturationBoundsAndDelta1UnusedCoefficientsAreChecked) {
   ControllerF32 f32 = test::sample_controller_f32();
   auto bytes = serialize({&f32, nullptr});
   // sigma1 := sigma2 (6.75f = 0x40D80000).
-  const std::size_t scalars = bytes.size() - 24;
+  const std::size_t scalars = bytes.size() - kScalarsFromEnd;
   test::put_u32(bytes, scalars, 0x40D80000U);
   reseal(bytes);
   EXPECT_EQ(blob::decode_coefficient_blob(bytes, nullptr).error, BlobError::kBadSaturationBounds);
@@ -191,7 +204,7 @@ TEST(CoefficientBlob, SubnormalFloatsAreRejected) {
   }
   // sigma1 (still below sigma2) as a subnormal.
   auto bytes = serialize({&f32, nullptr});
-  const std::size_t scalars = bytes.size() - 24;
+  const std::size_t scalars = bytes.size() - kScalarsFromEnd;
   test::put_u32(bytes, scalars, kSmallestSubnormal);
   reseal(bytes);
   const auto result = blob::decode_coefficient_blob(bytes, nullptr);
@@ -257,6 +270,63 @@ TEST(CoefficientBlob, Q31ExponentAndMantissaRulesAreTheKernels) {
   result = blob::decode_coefficient_blob(bytes, nullptr);
   EXPECT_EQ(result.error, BlobError::kMantissaOutOfRange);
   EXPECT_EQ(result.where.coefficient, 1);
+}
+
+// The adaptive parameters travel with every controller and are checked like the scalars: each
+// field by name, then the law as a whole (adaptive_parameters_valid, model_gain_estimator.hpp).
+TEST(CoefficientBlob, AdaptiveParametersRoundTripAndAreValidated) {
+  ControllerF32 f32 = test::sample_controller_f32();
+  ControllerQ31 q31 = test::sample_controller_q31();
+  f32.adaptive.step_size = 0.25F;
+  q31.adaptive.forgetting_rate = 0x1p-12F;
+  q31.adaptive.power_floor_um2 = 3.5F;
+  blob::CoefficientSet decoded;
+  ASSERT_TRUE(blob::decode_coefficient_blob(serialize({&f32, &q31}), &decoded).ok());
+  EXPECT_EQ(decoded.f32.adaptive.step_size, 0.25F);
+  EXPECT_EQ(decoded.f32.adaptive.forgetting_rate, 0x1p-10F);
+  EXPECT_EQ(decoded.q31.adaptive.forgetting_rate, 0x1p-12F);
+  EXPECT_EQ(decoded.q31.adaptive.power_floor_um2, 3.5F);
+
+  std::array<std::byte, blob::kMaxBlobBytes> buffer{};
+  ControllerQ31 bad = q31;
+  bad.adaptive.forgetting_rate = 0.001F;  // not a power of two: the Q31 law shifts by it
+  auto result = blob::serialize_coefficient_blob({nullptr, &bad}, buffer);
+  EXPECT_EQ(result.error, BlobError::kBadAdaptiveModel);
+  EXPECT_EQ(result.where.format, 1);
+  EXPECT_STREQ(blob::scalar_name(result.where.scalar), "adaptive.gain_initial");
+
+  const auto good = serialize({nullptr, &q31});
+  const std::size_t adaptive = good.size() - blob::kAdaptiveBytes;
+  auto bytes = good;
+  test::put_u32(bytes, adaptive + 8, 0x7FC00000U);  // gain_max NaN
+  reseal(bytes);
+  result = blob::decode_coefficient_blob(bytes, nullptr);
+  EXPECT_EQ(result.error, BlobError::kNonFiniteFloat);
+  EXPECT_STREQ(blob::scalar_name(result.where.scalar), "adaptive.gain_max");
+  EXPECT_EQ(result.where.offset, adaptive + 8);
+  bytes = good;
+  test::put_u32(bytes, adaptive + 4, 0x3F800001U);  // gain_min just above gain_initial = 1
+  reseal(bytes);
+  EXPECT_EQ(blob::decode_coefficient_blob(bytes, nullptr).error, BlobError::kBadAdaptiveModel);
+  bytes = good;
+  bytes.resize(bytes.size() - 4);  // model_input_bound_v cut off
+  reseal(bytes);
+  result = blob::decode_coefficient_blob(bytes, nullptr);
+  EXPECT_EQ(result.error, BlobError::kTruncatedPayload);
+  EXPECT_EQ(result.where.offset, adaptive);
+}
+
+// A version-1 blob (no adaptive parameters) is refused, not read with defaults: README.md,
+// "Controller", a blob has one encoding.
+TEST(CoefficientBlob, Version1IsRefused) {
+  const ControllerF32 f32 = test::sample_controller_f32();
+  auto bytes = serialize({&f32, nullptr});
+  bytes.resize(bytes.size() - blob::kAdaptiveBytes);
+  test::put_u32(bytes, 4, 1);
+  reseal(bytes);
+  const auto result = blob::decode_coefficient_blob(bytes, nullptr);
+  EXPECT_EQ(result.error, BlobError::kBadVersion);
+  EXPECT_EQ(result.where.offset, 4U);
 }
 
 // Every section the loader accepts also passes the kernels' own validate().
@@ -325,7 +395,8 @@ TEST(CoefficientStore, BadBlobKeepsPreviousCoefficientsActive) {
   ControllerF32 other = f32;
   other.sigma2_v = 9.0F;
   auto second = serialize({&other, &q31});
-  second[second.size() - 2] = std::byte{0x81};  // voltage full scale 16 -> 0x41810000
+  second[second.size() - blob::kAdaptiveBytes - 2] =
+      std::byte{0x81};  // voltage fs 16 -> 0x41810000
   reseal(second);
   EXPECT_FALSE(store.load(second).ok());
   EXPECT_EQ(store.active().f32.sigma2_v, 6.75F);

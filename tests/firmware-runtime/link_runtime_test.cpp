@@ -151,7 +151,7 @@ TEST(LinkRuntime, InterruptedUploadKeepsThePreviousController) {
   too_large.total_bytes = static_cast<std::uint32_t>(blob::kMaxBlobBytes + 1);
   const link::Response large = host.send(CommandId::kLoadBegin, too_large);
   expect_refused(large, Status::kRefused, Reason::kUploadTooLarge);
-  EXPECT_EQ(link::describe(large), "refused: blob of 1959 bytes exceeds the limit of 1958 bytes");
+  EXPECT_EQ(link::describe(large), "refused: blob of 2023 bytes exceeds the limit of 2022 bytes");
   begin("overrun");
   ASSERT_EQ(host.send(CommandId::kLoadChunk, test::chunk_payload(0, half)).header.status,
             Status::kOk);
@@ -433,6 +433,18 @@ TEST(LinkRuntime, ConfigureMapsOntoServoConfigOnlyWhileIdle) {
   expect_refused(bench.host->send(CommandId::kArm), Status::kRefused, Reason::kNotIdle);
 }
 
+// Mode 3, the adaptive internal-model mode, is selectable like the other three and reads back.
+TEST(LinkRuntime, ConfigureSelectsTheAdaptiveMode) {
+  LinkBench bench;
+  link::ConfigureRequest c = link::request_from(bench.app->config(), 750);
+  c.antiwindup = static_cast<std::uint8_t>(AntiwindupMode::kAdaptive);
+  ASSERT_EQ(bench.host->send(CommandId::kConfigure, c).header.status, Status::kOk);
+  EXPECT_EQ(bench.app->config().mode, AntiwindupMode::kAdaptive);
+  EXPECT_EQ(link::request_from(bench.app->config(), 750).antiwindup, 3);
+  bench.track();
+  EXPECT_EQ(bench.app->config().mode, AntiwindupMode::kAdaptive);
+}
+
 TEST(LinkRuntime, EveryRefusalSaysWhy) {
   LinkBench bench;
   test::LinkHost& host = *bench.host;
@@ -445,8 +457,9 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
   const link::Response waveform = configure([](auto& c) { c.waveform = 2; });
   expect_refused(waveform, Status::kBadRequest, Reason::kBadField);
   EXPECT_EQ(test::refusal_of(waveform).a, link::kFieldWaveform);
-  expect_refused(configure([](auto& c) { c.antiwindup = 3; }), Status::kBadRequest,
-                 Reason::kBadField);
+  const link::Response antiwindup = configure([](auto& c) { c.antiwindup = 4; });
+  expect_refused(antiwindup, Status::kBadRequest, Reason::kBadField);
+  EXPECT_EQ(test::refusal_of(antiwindup).a, link::kFieldAntiwindup);
   expect_refused(configure([](auto& c) { c.rest_at_measured_position = 2; }), Status::kBadRequest,
                  Reason::kBadField);
   expect_refused(configure([](auto& c) { c.injection_shape = 3; }), Status::kBadRequest,

@@ -240,7 +240,8 @@ TYPED_TEST(ServoAppFaults, SubnormalFloatInABlobWhileTracking) {
       h, FaultCode::kBadCoefficientBlob,
       [](auto& x) {
         auto bad = x.blob;
-        test::put_u32(bad, bad.size() - 24, 0x00000001U);  // q31 controller's sigma1_v
+        // The q31 controller's sigma1_v: its six scalars precede its adaptive parameters.
+        test::put_u32(bad, bad.size() - 24 - blob::kAdaptiveBytes, 0x00000001U);
         test::reseal(bad);
         EXPECT_EQ(x.app->load_coefficients(bad), app::AppStatus::kBlobRejected);
         EXPECT_EQ(x.app->last_blob_result().error, blob::BlobError::kSubnormalFloat);

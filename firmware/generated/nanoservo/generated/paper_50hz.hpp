@@ -49,6 +49,7 @@ inline constexpr ::nanoservo::ControllerF32 kControllerF32 = {
     /* .sigma2_v = */ 0x1.4p+3F,
     /* .sample_rate_hz = */ 0x1.388p+14F,
     /* .scaling = */ {0x1p+7F, 0x1p+3F, 0x1p+4F},
+    /* .adaptive = */ {0x1p+0F, 0x1p-1F, 0x1.8p+0F, 0x1p-12F, 0x1p-10F, 0x1p-1F, 0x1p+1F, 0x1p+0F},
 };
 
 inline constexpr ::nanoservo::ControllerQ31 kControllerQ31 = {
@@ -83,6 +84,7 @@ inline constexpr ::nanoservo::ControllerQ31 kControllerQ31 = {
     /* .sigma2_v = */ 0x1.4p+3F,
     /* .sample_rate_hz = */ 0x1.388p+14F,
     /* .scaling = */ {0x1p+7F, 0x1p+3F, 0x1p+4F},
+    /* .adaptive = */ {0x1p+0F, 0x1p-1F, 0x1.8p+0F, 0x1p-12F, 0x1p-10F, 0x1p-1F, 0x1p+1F, 0x1p+0F},
 };
 
 }  // namespace nanoservo::generated::paper_50hz

@@ -223,7 +223,7 @@ void add_board_run(CLI::App& board, std::shared_ptr<const BoardOptions> options)
   sub->add_option("--controller", o->controller_dir,
                   "upload DIR/controller.bin first (default: the board's controller)");
   sub->add_option("--aw", o->aw, "antiwindup mode")
-      ->check(CLI::IsMember({"none", "wp", "robust"}))
+      ->check(CLI::IsMember({"none", "wp", "robust", "adaptive"}))
       ->capture_default_str();
   sub->add_option("--channels", o->channels, "telemetry channels (with r, y, u)")
       ->capture_default_str();

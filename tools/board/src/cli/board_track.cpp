@@ -78,7 +78,7 @@ void add_board_track(CLI::App& board, std::shared_ptr<const BoardOptions> option
   sub->add_option("--ramp", o->ramp_s, "s of linear start of amplitude and offset")
       ->capture_default_str();
   sub->add_option("--aw", o->aw, "antiwindup mode")
-      ->check(CLI::IsMember({"none", "wp", "robust"}))
+      ->check(CLI::IsMember({"none", "wp", "robust", "adaptive"}))
       ->capture_default_str();
   sub->add_option("--scenario", o->scenario, "scenario whose supervisor limits to use")
       ->capture_default_str();

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include "nanoservo/config/toml_table_reader.hpp"
+#include "nanoservo/control/model_gain_estimator.hpp"
 #include "nanoservo/design/lti/polynomial.hpp"
 
 namespace nanoservo::design::model {
@@ -363,6 +364,42 @@ void read_robustness_table(TableReader& top, DesignSpec& spec) {
   t.reject_unknown_keys();
 }
 
+// One [adaptive] value as the float the blob stores, within [low, high] (and a power of two when
+// the Q31 law shifts by it: model_gain_estimator.hpp).
+float adaptive_value(TableReader& t, const std::string& key, float fallback, double low,
+                     double high, bool power_of_two) {
+  const double v = t.number_or(key, static_cast<double>(fallback));
+  const auto f = static_cast<float>(v);
+  if (!(v >= low) || !(v <= high)) {
+    t.fail(key, "must be in [" + format_number(low) + ", " + format_number(high) + "], got " +
+                    format_number(v));
+  }
+  if (power_of_two && !is_positive_power_of_two(f)) {
+    t.fail(key, "must be a power of two (the Q31 law shifts by it), got " + format_number(v));
+  }
+  return f;
+}
+
+// [adaptive], optional: the adaptive mode's gain law; the ranges are adaptive_parameters_valid's.
+void read_adaptive_table(TableReader& top, DesignSpec& spec) {
+  TableReader t = top.table("adaptive");
+  AdaptiveModelParameters& a = spec.adaptive;
+  a.gain_initial = adaptive_value(t, "gain_initial", a.gain_initial, 1e-3, 2.0, false);
+  a.gain_min = adaptive_value(t, "gain_min", a.gain_min, 1e-3, 2.0, false);
+  a.gain_max = adaptive_value(t, "gain_max", a.gain_max, 1e-3, 2.0, false);
+  if (!(a.gain_min <= a.gain_initial && a.gain_initial <= a.gain_max)) {
+    t.fail("gain_initial", "must lie in [gain_min, gain_max]");
+  }
+  a.max_gain_step = adaptive_value(t, "max_gain_step", a.max_gain_step, 1e-9, 0x1p-6, false);
+  a.forgetting_rate = adaptive_value(t, "forgetting_rate", a.forgetting_rate, 0x1p-20, 0.5, true);
+  a.step_size = adaptive_value(t, "step_size", a.step_size, 0x1p-8, 1.0, true);
+  a.power_floor_um2 = adaptive_value(t, "power_floor_um2", a.power_floor_um2, 1e-9, 1e5, false);
+  a.model_input_bound_v =
+      adaptive_value(t, "model_input_bound_v", a.model_input_bound_v, 1e-6, 1e5, false);
+  t.reject_unknown_keys();
+  if (!adaptive_parameters_valid(a)) t.fail("gain_initial", "the law is not valid");
+}
+
 // [paper], optional: the paper's printed K and θ blocks, for comparison.
 void read_paper_table(TableReader& top, DesignSpec& spec) {
   TableReader paper = top.table("paper");
@@ -423,8 +460,8 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
   };
   for (const auto& [key, node] : root) {
     static const std::set<std::string> known = {
-        "design",  "plant",       "reference",  "sampling",   "actuator",   "sensor",
-        "weights", "uncertainty", "antiwindup", "stabilizer", "robustness", "paper"};
+        "design",      "plant",      "reference",  "sampling",   "actuator", "sensor", "weights",
+        "uncertainty", "antiwindup", "stabilizer", "robustness", "adaptive", "paper"};
     if (known.count(std::string(key.str())) == 0) fail_top(std::string(key.str()), "unknown table");
   }
   read_design_table(top, spec);
@@ -438,6 +475,7 @@ DesignSpec parse_design_text(const std::string& text, const std::string& label) 
   read_antiwindup_table(top, spec);
   read_stabilizer_table(top, spec);
   if (top.has("robustness")) read_robustness_table(top, spec);
+  if (top.has("adaptive")) read_adaptive_table(top, spec);
   if (top.has("paper")) read_paper_table(top, spec);
   return spec;
 }

@@ -63,6 +63,7 @@ realize::RealizationInput realization_input(const DesignSpec& spec, const Design
   in.reference_offset_m = spec.reference.offset_m;
   in.sensor_resolution_m = spec.sensor.resolution_m;
   in.sensor_noise_rms_m = spec.sensor.noise_rms_m;
+  in.adaptive = spec.adaptive;
   in.design_name = r.symbol;
   in.source_name = spec.source_name;
   in.source_hash = spec.source_hash;

@@ -95,6 +95,12 @@ void write_controller(std::ostringstream& o, const ControllerCoefficients<Sectio
   o << "    /* .scaling = */ {" << float_literal(c.scaling.position_full_scale_um) << ", "
     << float_literal(c.scaling.error_full_scale_um) << ", "
     << float_literal(c.scaling.voltage_full_scale_v) << "},\n";
+  const AdaptiveModelParameters& a = c.adaptive;
+  o << "    /* .adaptive = */ {" << float_literal(a.gain_initial) << ", "
+    << float_literal(a.gain_min) << ", " << float_literal(a.gain_max) << ", "
+    << float_literal(a.max_gain_step) << ", " << float_literal(a.forgetting_rate) << ", "
+    << float_literal(a.step_size) << ", " << float_literal(a.power_floor_um2) << ", "
+    << float_literal(a.model_input_bound_v) << "},\n";
   o << "};\n";
 }
 
@@ -287,6 +293,16 @@ nlohmann::json blocks_json(const ControllerRealization& r) {
   blocks["scaling"] = {{"position_full_scale_um", sc.position_full_scale_um},
                        {"error_full_scale_um", sc.error_full_scale_um},
                        {"voltage_full_scale_v", sc.voltage_full_scale_v}};
+  // Both controllers carry the same law (controller_realization.cpp, store_tables).
+  const AdaptiveModelParameters& a = r.q31.adaptive;
+  blocks["adaptive"] = {{"gain_initial", a.gain_initial},
+                        {"gain_min", a.gain_min},
+                        {"gain_max", a.gain_max},
+                        {"max_gain_step", a.max_gain_step},
+                        {"forgetting_rate", a.forgetting_rate},
+                        {"step_size", a.step_size},
+                        {"power_floor_um2", a.power_floor_um2},
+                        {"model_input_bound_v", a.model_input_bound_v}};
   return blocks;
 }
 

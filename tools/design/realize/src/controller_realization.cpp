@@ -480,6 +480,7 @@ void store_tables(ControllerRealization& out, const RealizationInput& input,
   out.q31.sigma1_v = static_cast<float>(input.sigma1_v);
   out.f32.sample_rate_hz = out.q31.sample_rate_hz = static_cast<float>(input.sample_rate_hz);
   out.f32.scaling = out.q31.scaling = scaling;
+  out.f32.adaptive = out.q31.adaptive = input.adaptive;
 }
 
 // Open-loop noise gains to the block output.

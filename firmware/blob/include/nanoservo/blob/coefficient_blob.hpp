@@ -18,6 +18,7 @@
 #include "nanoservo/base/crc32.hpp"
 #include "nanoservo/base/float_bits.hpp"
 #include "nanoservo/control/coefficients.hpp"
+#include "nanoservo/control/model_gain_estimator.hpp"
 #include "nanoservo/numeric/quantize.hpp"
 
 namespace nanoservo::blob {
@@ -34,11 +35,13 @@ inline constexpr std::size_t kBlockCount = 5;  // k, internal_model, theta1, the
 
 inline constexpr std::size_t kSectionBytesF32 = 1 + 4 * kSectionCoefficients;
 inline constexpr std::size_t kSectionBytesQ31 = 1 + 5 * kSectionCoefficients;
-inline constexpr std::size_t kScalarBytes = 6 * 4;  // sigma1, sigma2, fs, three full scales
+inline constexpr std::size_t kScalarBytes = 6 * 4;      // sigma1, sigma2, fs, three full scales
+inline constexpr std::size_t kAdaptiveScalarCount = 8;  // AdaptiveModelParameters, in its order
+inline constexpr std::size_t kAdaptiveBytes = kAdaptiveScalarCount * 4;
 inline constexpr std::size_t kMaxControllerBytesF32 =
-    kBlockCount * (1 + kMaxSections * kSectionBytesF32) + kScalarBytes;
+    kBlockCount * (1 + kMaxSections * kSectionBytesF32) + kScalarBytes + kAdaptiveBytes;
 inline constexpr std::size_t kMaxControllerBytesQ31 =
-    kBlockCount * (1 + kMaxSections * kSectionBytesQ31) + kScalarBytes;
+    kBlockCount * (1 + kMaxSections * kSectionBytesQ31) + kScalarBytes + kAdaptiveBytes;
 inline constexpr std::size_t kMaxBlobBytes =
     kBlobHeaderBytes + 4 + kMaxControllerBytesF32 + kMaxControllerBytesQ31;
 
@@ -68,6 +71,7 @@ enum class BlobError : std::uint8_t {
   kBadSaturationBounds,    // not sigma1 < sigma2
   kBadSampleRate,          // sample rate not > 0
   kBadFullScale,           // a Q31 full scale is not a positive power of two
+  kBadAdaptiveModel,       // the adaptive parameters fail adaptive_parameters_valid()
   kOutputTooSmall,         // serializer: output buffer too small
   kNothingToWrite,         // serializer: no controller given
 };
@@ -118,6 +122,8 @@ constexpr const char* to_string(BlobError error) {
       return "sample rate must be > 0";
     case BlobError::kBadFullScale:
       return "Q31 full scale must be a positive power of two";
+    case BlobError::kBadAdaptiveModel:
+      return "adaptive model parameters out of their ranges (model_gain_estimator.hpp)";
     case BlobError::kOutputTooSmall:
       return "output buffer too small";
     case BlobError::kNothingToWrite:
@@ -133,7 +139,8 @@ struct BlobLocation {
   std::int8_t block = -1;   // 0..4: k, internal_model, theta1, theta2, theta2_wp
   std::int8_t section = -1;
   std::int8_t coefficient = -1;
-  std::int8_t scalar = -1;  // 0..5: sigma1, sigma2, sample_rate, position/error/voltage full scale
+  // 0..5: sigma1, sigma2, sample_rate, position/error/voltage full scale; 6..13: adaptive.*
+  std::int8_t scalar = -1;
 };
 
 struct [[nodiscard]] BlobResult {
@@ -149,14 +156,24 @@ constexpr const char* block_name(int block) {
   return block >= 0 && block < static_cast<int>(kBlockCount) ? kNames[block] : "-";
 }
 
+inline constexpr std::size_t kScalarNameCount = 6 + kAdaptiveScalarCount;
+
 constexpr const char* scalar_name(int scalar) {
-  constexpr const char* kNames[6] = {"sigma1_v",
-                                     "sigma2_v",
-                                     "sample_rate_hz",
-                                     "scaling.position_full_scale_um",
-                                     "scaling.error_full_scale_um",
-                                     "scaling.voltage_full_scale_v"};
-  return scalar >= 0 && scalar < 6 ? kNames[scalar] : "-";
+  constexpr const char* kNames[kScalarNameCount] = {"sigma1_v",
+                                                    "sigma2_v",
+                                                    "sample_rate_hz",
+                                                    "scaling.position_full_scale_um",
+                                                    "scaling.error_full_scale_um",
+                                                    "scaling.voltage_full_scale_v",
+                                                    "adaptive.gain_initial",
+                                                    "adaptive.gain_min",
+                                                    "adaptive.gain_max",
+                                                    "adaptive.max_gain_step",
+                                                    "adaptive.forgetting_rate",
+                                                    "adaptive.step_size",
+                                                    "adaptive.power_floor_um2",
+                                                    "adaptive.model_input_bound_v"};
+  return scalar >= 0 && scalar < static_cast<int>(kScalarNameCount) ? kNames[scalar] : "-";
 }
 
 // A decoded blob. Controllers not in the blob keep their default values.
@@ -183,6 +200,13 @@ constexpr auto& block_of(Controller& controller, std::size_t block) {
     default:
       return controller.theta2_wp;
   }
+}
+
+// The adaptive parameters in their blob order (README.md, "Controller").
+template <class Parameters>
+constexpr auto adaptive_fields(Parameters& a) {
+  return std::array{&a.gain_initial,    &a.gain_min,  &a.gain_max,        &a.max_gain_step,
+                    &a.forgetting_rate, &a.step_size, &a.power_floor_um2, &a.model_input_bound_v};
 }
 
 constexpr void write_section(ByteWriter& out, const SectionF32& section) {
@@ -214,6 +238,7 @@ constexpr BlobError write_controller(ByteWriter& out, const ControllerCoefficien
   out.f32(c.scaling.position_full_scale_um);
   out.f32(c.scaling.error_full_scale_um);
   out.f32(c.scaling.voltage_full_scale_v);
+  for (const float* field : adaptive_fields(c.adaptive)) out.f32(*field);
   return BlobError::kOk;
 }
 
@@ -285,6 +310,29 @@ constexpr BlobError read_section(ByteReader& in, SectionQ31& section, BlobLocati
   return check_delta1_and_kernel(section, section.mantissa, start, where);
 }
 
+// The adaptive parameters after the six scalars: finite, not subnormal, and a law both formats
+// can run (adaptive_parameters_valid, model_gain_estimator.hpp). Reported as scalars 6..13.
+constexpr BlobError read_adaptive(ByteReader& in, AdaptiveModelParameters& a, BlobLocation& where) {
+  const std::size_t start = in.offset();
+  const auto fields = adaptive_fields(a);
+  for (float* field : fields) *field = in.f32();
+  if (in.truncated()) {
+    where.offset = start;
+    return BlobError::kTruncatedPayload;
+  }
+  for (std::size_t i = 0; i < kAdaptiveScalarCount; ++i) {
+    where.scalar = static_cast<std::int8_t>(6 + i);
+    where.offset = start + 4 * i;
+    if (!is_finite(*fields[i])) return BlobError::kNonFiniteFloat;
+    if (is_subnormal(*fields[i])) return BlobError::kSubnormalFloat;
+  }
+  where.scalar = 6;
+  where.offset = start;
+  if (!adaptive_parameters_valid(a)) return BlobError::kBadAdaptiveModel;
+  where.scalar = -1;
+  return BlobError::kOk;
+}
+
 template <class Section>
 constexpr BlobError read_controller(ByteReader& in, ControllerCoefficients<Section>& c,
                                     BlobLocation& where) {
@@ -336,7 +384,7 @@ constexpr BlobError read_controller(ByteReader& in, ControllerCoefficients<Secti
     if (!is_positive_power_of_two(*scalars[i])) return BlobError::kBadFullScale;
   }
   where.scalar = -1;
-  return BlobError::kOk;
+  return read_adaptive(in, c.adaptive, where);
 }
 
 constexpr std::uint32_t blob_crc(std::span<const std::byte> header_first12,

@@ -14,7 +14,7 @@
 
 namespace nanoservo {
 
-inline constexpr std::uint32_t kCoefficientLayoutVersion = 1;
+inline constexpr std::uint32_t kCoefficientLayoutVersion = 2;
 // Q31 signal scaling: a Q31 value x represents x * 2^-31 * full_scale. All full scales are
 // powers of two so that conversions between signals are shifts.
 struct ControllerScaling {

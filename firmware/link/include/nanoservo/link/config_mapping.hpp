@@ -24,7 +24,7 @@ constexpr FieldCheck check_fields(const ConfigureRequest& c) {
     return {false, kFieldWaveform};  // a table waveform needs its table: not over the link
   }
   if (c.rest_at_measured_position > 1) return {false, kFieldRestAtMeasured};
-  if (c.antiwindup > static_cast<std::uint8_t>(AntiwindupMode::kRobust)) {
+  if (c.antiwindup > static_cast<std::uint8_t>(AntiwindupMode::kAdaptive)) {
     return {false, kFieldAntiwindup};
   }
   if (c.injection_shape > static_cast<std::uint8_t>(reference::InjectionShape::kSine)) {

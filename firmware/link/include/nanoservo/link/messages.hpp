@@ -203,7 +203,7 @@ struct ConfigureRequest {
   float phase_rad = 0.0F;
   std::uint32_t ramp_samples = 0;
   std::uint8_t rest_at_measured_position = 1;
-  std::uint8_t antiwindup = 2;  // AntiwindupMode: 0 none, 1 Weston-Postlethwaite, 2 robust
+  std::uint8_t antiwindup = 2;  // AntiwindupMode: 0 none, 1 W-P, 2 robust, 3 adaptive
   std::uint32_t max_encoder_step_counts = 0;
   std::int32_t travel_min_counts = 0;
   std::int32_t travel_max_counts = 0;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "nanoservo/control/coefficients.hpp"
+
 namespace nanoservo::design::model {
 
 class DesignInputError : public std::runtime_error {
@@ -168,6 +170,9 @@ struct DesignSpec {
   AntiwindupSpec antiwindup;
   StabilizerSpec stabilizer;
   RobustnessSpec robustness;
+  // [adaptive], optional: the gain law of the `adaptive` antiwindup mode, written into the blob
+  // (tools/design/README.md, "Adaptive internal-model control"); absent keys keep these defaults.
+  AdaptiveModelParameters adaptive;
   std::optional<PrintedStabilizer> printed_k;
   std::optional<PrintedAntiwindup> printed_theta;
 };

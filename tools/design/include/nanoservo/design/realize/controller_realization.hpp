@@ -99,6 +99,8 @@ struct RealizationInput {
   // 1.2 nm linear encoder with 0.3 nm RMS noise (tools/design/README.md, "Encoder").
   double sensor_resolution_m = 1.2e-9;
   double sensor_noise_rms_m = 0.3e-9;
+  // The adaptive mode's gain law, copied into both controllers ([adaptive] of the design file).
+  AdaptiveModelParameters adaptive{};
 };
 
 struct RealizationOptions {
