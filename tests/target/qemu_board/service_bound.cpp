@@ -13,14 +13,13 @@
 namespace nanoservo::qemu_board {
 namespace {
 
-// The worst call is the load-commit: 57 092 instructions on mps2-an386 and 69 469 on
-// mps2-an385 for the 877-byte paper-50hz blob of blob format 1 (its CRC-32, the blob's own CRC
-// and field-by-field validation, the controller's configure, the record for the store); every
-// other call took at most 18 447 (a configure on mps2-an385: float conversions in soft-float)
-// and 14 854 (a response with four telemetry frames of every channel). A commit's work grows at
-// most linearly with the blob, so the largest blob the link accepts (2 022 bytes in format 2,
-// whose adaptive parameters add 32 bytes per controller: 941 for paper-50hz) costs at most
-// 69 469 x 2022 / 877 = 160 167: the bound is 170 000. At one instruction per cycle on the
+// The worst call is the load-commit: up to 60 090 instructions on mps2-an386 and 76 416 on
+// mps2-an385 for the 941-byte paper-50hz blob (its CRC-32, the blob's own CRC and field-by-field
+// validation, the controller's configure, the record for the store); every other call took at
+// most 18 447 (a configure on mps2-an385: float conversions in soft-float) and 14 854 (a
+// response with four telemetry frames of every channel). A commit's work grows at most
+// linearly with the blob, so the largest blob the link accepts (2 022 bytes) costs at most
+// 76 416 x 2022 / 941 = 164 201: the bound is 170 000. At one instruction per cycle on the
 // 170 MHz G474 that is 1 ms of main-loop time (the ISR preempts it), far inside the
 // host's 100 ms keep-alive period and the 500 ms watchdog.
 constexpr std::uint64_t kBoundInstructions = 170'000;

@@ -220,6 +220,21 @@ std::vector<std::uint8_t> generate_blob(const ControllerRealization& r) {
   return out;
 }
 
+namespace {
+// The adaptive mode's gain law; both controllers carry the same one
+// (controller_realization.cpp, store_tables).
+nlohmann::json adaptive_json(const AdaptiveModelParameters& a) {
+  return {{"gain_initial", a.gain_initial},
+          {"gain_min", a.gain_min},
+          {"gain_max", a.gain_max},
+          {"max_gain_step", a.max_gain_step},
+          {"forgetting_rate", a.forgetting_rate},
+          {"step_size", a.step_size},
+          {"power_floor_um2", a.power_floor_um2},
+          {"model_input_bound_v", a.model_input_bound_v}};
+}
+}  // namespace
+
 nlohmann::json blocks_json(const ControllerRealization& r) {
   nlohmann::json blocks = nlohmann::json::object();
   for (const BlockReport& b : r.blocks) {
@@ -293,16 +308,7 @@ nlohmann::json blocks_json(const ControllerRealization& r) {
   blocks["scaling"] = {{"position_full_scale_um", sc.position_full_scale_um},
                        {"error_full_scale_um", sc.error_full_scale_um},
                        {"voltage_full_scale_v", sc.voltage_full_scale_v}};
-  // Both controllers carry the same law (controller_realization.cpp, store_tables).
-  const AdaptiveModelParameters& a = r.q31.adaptive;
-  blocks["adaptive"] = {{"gain_initial", a.gain_initial},
-                        {"gain_min", a.gain_min},
-                        {"gain_max", a.gain_max},
-                        {"max_gain_step", a.max_gain_step},
-                        {"forgetting_rate", a.forgetting_rate},
-                        {"step_size", a.step_size},
-                        {"power_floor_um2", a.power_floor_um2},
-                        {"model_input_bound_v", a.model_input_bound_v}};
+  blocks["adaptive"] = adaptive_json(r.q31.adaptive);
   return blocks;
 }
 
