@@ -91,6 +91,20 @@ foreach(case "linear_stage;linear;0;1;1" "softer_stage;linear;0;0.85;0.6"
                    ${CMAKE_CURRENT_BINARY_DIR}/identify-${name} 0.005 20 20 0 ${case})
   set_tests_properties(board.identify.${name} PROPERTIES TIMEOUT 60 PROCESSORS 1)
 endforeach()
+# The paper stage (hysteresis on) at the default 0.2 V about 3 V, 12 points, the linearity
+# check at 0.8 V: the fit sees the electrical pole raised by the Bouc-Wen slope (section "Plant
+# identification", "Hysteresis"). Eight runs gave a2 +16.9..+17.6 %, a1 +7.0..+7.3 %,
+# a0 +19.7..+20.3 %, b0 -1.2..-0.7 % against the linear part (the board's noise runs in real
+# time, so runs differ); the windows are +-2.5 % about the means, 3.5 times the widest spread
+# (a2, 0.7 %), and b0 not raised, its mean 5 standard deviations (0.18 %) below 0. The
+# linearity check must flag the 5 points below the resonance it measures at 0.8 V (+0.85 % to
+# +1.4 %, threshold 0.5 %).
+add_test(NAME board.identify.paper_stage_hysteresis_bias_is_flagged
+         COMMAND ${identify_driver} $<TARGET_FILE:nanoservo> $<TARGET_FILE:identify_truth_check>
+                 ${CMAKE_CURRENT_BINARY_DIR}/identify-paper-hysteresis 0 20 12 0.8 paper 0 1 1 5
+                 a2=0.147:0.197 a1=0.047:0.097 a0=0.174:0.224 b0=-0.035:0)
+set_tests_properties(board.identify.paper_stage_hysteresis_bias_is_flagged
+                     PROPERTIES TIMEOUT 60 PROCESSORS 1)
 # identify -> design -> load -> track on the 150 g stage, the shipped design's run beside it
 # (identify_then_track.sh).
 add_test(NAME board.identify.then_design_and_track_table1_50hz

@@ -1,9 +1,11 @@
 // identify_truth_check FIT_JSON TOLERANCE STAGE LOAD_G RESONANCE_SCALE DAMPING_SCALE
-// The fitted a2, a1, a0, b0 of `nanoservo identify`'s fit.json against the simulated stage's
-// true linear part for the same stage options (sim::simulated_stage_coefficients): prints each
-// coefficient's relative error and exits 1 if one is beyond TOLERANCE (a fraction), 2 on bad
-// arguments. A STAGE that ends in .json is another identification's fit.json, the reference
-// instead of the simulated stage (the QEMU board's identification against the virtual
+// [NAME=LOW:HIGH...] The fitted a2, a1, a0, b0 of `nanoservo identify`'s fit.json against the
+// simulated stage's true linear part for the same stage options
+// (sim::simulated_stage_coefficients): prints each coefficient's relative error and exits 1 if one
+// is beyond TOLERANCE (a fraction), 2 on bad arguments. NAME=LOW:HIGH replaces the tolerance of one
+// coefficient by a window of its relative error (the hysteretic stage's bias: section "Plant
+// identification", "Hysteresis"). A STAGE that ends in .json is another identification's fit.json,
+// the reference instead of the simulated stage (the QEMU board's identification against the virtual
 // board's); the three scales are then ignored.
 #include <cmath>
 #include <cstdio>
@@ -14,7 +16,7 @@
 #include "nanoservo/sim/plant_setup.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 7) {
+  if (argc < 7) {
     std::fprintf(stderr,
                  "usage: identify_truth_check FIT_JSON TOLERANCE STAGE LOAD_G RESONANCE_SCALE "
                  "DAMPING_SCALE\n");
@@ -49,9 +51,19 @@ int main(int argc, char** argv) {
   for (const auto& e : expected) {
     const double fitted = fit.at("fitted").at(e.name).get<double>();
     const double error = fitted / e.value - 1.0;
-    const bool ok = std::abs(error) <= tolerance;
-    std::printf("  %s fitted %.6g reference %.6g relative error %+.2e%s\n", e.name, fitted, e.value,
-                error, ok ? "" : "  BEYOND TOLERANCE");
+    double low = -tolerance, high = tolerance;
+    for (int i = 7; i < argc; ++i) {
+      const std::string window = argv[i];
+      if (window.starts_with(std::string(e.name) + "=")) {
+        low = std::stod(window.substr(3));
+        high = std::stod(window.substr(window.find(':') + 1));
+      }
+    }
+    const bool ok = error >= low && error <= high;
+    std::printf(
+        "  %s fitted %.6g reference %.6g relative error %+.2e (%s, window %+.3f .. %+.3f)%s\n",
+        e.name, fitted, e.value, error, error > 0.0 ? "raised" : "lowered", low, high,
+        ok ? "" : "  OUTSIDE THE WINDOW");
     if (!ok) status = 1;
   }
   return status;

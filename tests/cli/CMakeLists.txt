@@ -154,8 +154,8 @@ if(TARGET nanoservo_identify_command)
   nanoservo_bad_input(identify_port_too_few_points "--points 1: must be 2 to 64"
     identify --port /dev/null --points 1 --out OUT)
   nanoservo_bad_input(identify_port_second_amplitude
-    "--amplitude2: must be 0 (none) or below --amplitude"
-    identify --port /dev/null --amplitude 0.2 --amplitude2 0.3 --out OUT)
+    "--amplitude2: must be 0 (none) or differ from --amplitude"
+    identify --port /dev/null --amplitude 0.2 --amplitude2 0.2 --out OUT)
   nanoservo_bad_input(identify_missing_file "no-such.csv: cannot open"
     identify --frf ${fixtures}/no-such.csv --out OUT)
   nanoservo_bad_input(identify_excess_above_order "--excess 4: must be 1 to the order (3)"

@@ -40,7 +40,7 @@ void check_positive(const char* option, double v) {
 
 void expect_ok(const link::Response& r, CommandId id) {
   if (r.header.status != Status::kOk) {
-    throw PlanRefused(std::string(link::to_string(id)) + ": " + link::describe(r));
+    throw PlanRefused(std::string(link::to_string(id)) + ": " + link::describe(r), r.header.reason);
   }
 }
 
@@ -124,8 +124,9 @@ PlanFrames plan_frames(const Excitation& e, const PlantGuess& plant) {
   check_positive("--f-max", e.f_max_hz);
   if (!(e.f_max_hz > e.f_min_hz)) throw std::invalid_argument("--f-max: must be above --f-min");
   check_positive("--amplitude", e.amplitude_v);
-  if (!(e.amplitude2_v >= 0.0) || !(e.amplitude2_v < e.amplitude_v)) {
-    throw std::invalid_argument("--amplitude2: must be 0 (none) or below --amplitude");
+  if (!(e.amplitude2_v >= 0.0) || !std::isfinite(e.amplitude2_v) ||
+      e.amplitude2_v == e.amplitude_v) {
+    throw std::invalid_argument("--amplitude2: must be 0 (none) or differ from --amplitude");
   }
   if (!(e.bias_v >= 0.0) || !std::isfinite(e.bias_v)) {
     throw std::invalid_argument("--bias: must be 0 V or more");
@@ -174,6 +175,130 @@ FrfPoint frf_point(const MeasuredPoint& p, double loop_rate_hz) {
   return out;
 }
 
+namespace {
+
+// Loads and starts a plan, then reads every point as it completes (the reads are the link
+// watchdog's keepalive); `each` sees each result. Returns the plan's board time.
+double run_plan(board::BoardSession& s, const PlanFrames& frames, double loop_rate_hz,
+                const std::function<void(const identify::PointResult&)>& each,
+                const std::function<bool()>& interrupted) {
+  load_plan(s, frames);
+  const link::Response start = s.request(CommandId::kIdentifyStart);
+  expect_ok(start, CommandId::kIdentifyStart);
+  const auto info = decoded<link::IdentifyStartInfo>(start, CommandId::kIdentifyStart);
+  const std::size_t points = frames.frequencies_hz.size();
+  std::uint16_t received = 0;
+  while (received < info.segments) {
+    if (interrupted()) {
+      stop_board(s);
+      throw RunInterrupted("interrupted at point " + std::to_string(received + 1) + " of " +
+                           std::to_string(points) + ": the board stopped");
+    }
+    const link::Response r =
+        s.request(CommandId::kIdentifyRead, link::IdentifyReadRequest{received});
+    if (r.header.status == Status::kOk) {
+      each(decoded<link::IdentifyPoint>(r, CommandId::kIdentifyRead).result);
+      ++received;
+    } else if (r.header.reason == link::Reason::kNotMeasured) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    } else if (r.header.reason == link::Reason::kRunAborted) {
+      throw RunAborted("the identification ended at point " + std::to_string(received + 1) +
+                       " of " + std::to_string(points) + " (" + link::describe(r) +
+                       "): the supervisor ramped the drive to the safe code");
+    } else {
+      expect_ok(r, CommandId::kIdentifyRead);
+    }
+  }
+  return info.samples / loop_rate_hz;
+}
+
+// The linearity plan's points: the leading points of the plan (below the resonance) at which
+// the template plant's per-sample step 2π f |G(f)| a2 / fs stays within the first amplitude's
+// largest one, which the supervisor's encoder-jump check let pass (section "Plant
+// identification", "Linearity check").
+unsigned linearity_candidates(const Excitation& e, const PlantGuess& plant,
+                              const std::vector<float>& hz) {
+  const auto step = [&](float f) {
+    return static_cast<double>(f) * std::abs(plant_at(plant, static_cast<double>(f)));
+  };
+  double fastest = 0.0;
+  for (const float f : hz) fastest = std::max(fastest, step(f));
+  unsigned n = 0;
+  while (n < hz.size() && step(hz[n]) * e.amplitude2_v <= fastest * e.amplitude_v) ++n;
+  return n;
+}
+
+// The second amplitude over the leading points: the board's own plan check (drive range,
+// travel) decides how many it takes; a refused plan moves nothing, so the count shrinks until
+// one is accepted (or none, below two points). The supervisor's ramp after the first plan
+// (kStillRamping, kNotIdle) is waited out.
+std::vector<identify::PointResult> measure_linearity(board::BoardSession& s, const Excitation& e,
+                                                     const PlantGuess& plant,
+                                                     const PlanFrames& main, BoardMeasurement& m,
+                                                     const std::function<bool()>& interrupted) {
+  std::vector<identify::PointResult> results;
+  int waits = 0;
+  for (unsigned n = linearity_candidates(e, plant, main.frequencies_hz); n >= 2; --n) {
+    Excitation sub = e;
+    sub.points = n;
+    sub.f_max_hz = main.frequencies_hz[n - 1];
+    sub.amplitude_v = e.amplitude2_v;
+    sub.amplitude2_v = 0.0;
+    PlanFrames frames = plan_frames(sub, plant);
+    frames.frequencies_hz.assign(main.frequencies_hz.begin(), main.frequencies_hz.begin() + n);
+    try {
+      m.board_time_s += run_plan(
+          s, frames, m.loop_rate_hz, [&](const identify::PointResult& r) { results.push_back(r); },
+          interrupted);
+      return results;
+    } catch (const PlanRefused& refused) {
+      const bool busy =
+          refused.reason == link::Reason::kStillRamping || refused.reason == link::Reason::kNotIdle;
+      if (!busy || ++waits > 500) {
+        if (refused.reason != link::Reason::kDriveRange &&
+            refused.reason != link::Reason::kTravelRange) {
+          throw;
+        }
+        m.linearity_refusal = refused.what();
+        continue;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      ++n;  // the same plan again
+    }
+  }
+  return results;
+}
+
+}  // namespace
+
+std::string linearity_summary(const Excitation& e, const BoardMeasurement& m) {
+  char head[400];
+  std::snprintf(head, sizeof head,
+                "linearity: %zu of %zu points checked at %g V change |G| by more than %g %% "
+                "(and %g sigma) from %g V; the model is valid for %g V about %g V; flagged:",
+                m.flagged(), m.linearity.size(), e.amplitude2_v, 100.0 * e.linearity_threshold,
+                kLinearitySigmas, e.amplitude_v, e.amplitude_v, e.closed_loop ? 0.0 : e.bias_v);
+  std::string text = head;
+  for (const LinearityPoint& l : m.linearity) {
+    if (!l.flagged) continue;
+    char hz[24];
+    std::snprintf(hz, sizeof hz, " %.1f Hz", m.data.points[l.point].frequency_hz);
+    text += hz;
+  }
+  if (m.flagged() == 0) text += " none";
+  if (m.linearity.empty()) text += " (no linearity plan admitted: " + m.linearity_refusal + ")";
+  return text;
+}
+
+double linearity_bound(const Excitation& e, double sigma) {
+  return std::max(e.linearity_threshold, kLinearitySigmas * sigma);
+}
+
+std::size_t BoardMeasurement::flagged() const {
+  return static_cast<std::size_t>(
+      std::count_if(linearity.begin(), linearity.end(), [](const auto& l) { return l.flagged; }));
+}
+
 BoardMeasurement measure_on_board(board::BoardSession& s, const Excitation& e,
                                   const PlantGuess& plant, const PointProgress& progress,
                                   const std::function<bool()>& interrupted) {
@@ -182,46 +307,29 @@ BoardMeasurement measure_on_board(board::BoardSession& s, const Excitation& e,
   const auto hello = decoded<link::HelloInfo>(hr, CommandId::kHello);
   BoardMeasurement m;
   m.loop_rate_hz = static_cast<double>(hello.loop_rate_hz);
-  const PlanFrames frames = plan_frames(e, plant);
-  load_plan(s, frames);
-  const link::Response start = s.request(CommandId::kIdentifyStart);
-  expect_ok(start, CommandId::kIdentifyStart);
-  const auto info = decoded<link::IdentifyStartInfo>(start, CommandId::kIdentifyStart);
-  m.board_time_s = info.samples / m.loop_rate_hz;
-  const std::size_t per_point = e.amplitude2_v > 0.0 ? 2 : 1;
-  std::vector<identify::PointResult> received;
-  while (received.size() < info.segments) {
-    if (interrupted()) {
-      stop_board(s);
-      throw RunInterrupted("interrupted at point " +
-                           std::to_string(received.size() / per_point + 1) + " of " +
-                           std::to_string(e.points) + ": the board stopped");
+  Excitation first = e;
+  first.amplitude2_v = 0.0;
+  const PlanFrames frames = plan_frames(first, plant);
+  m.board_time_s = run_plan(
+      s, frames, m.loop_rate_hz,
+      [&](const identify::PointResult& r) {
+        m.data.points.push_back(frf_point(MeasuredPoint{r, std::nullopt}, m.loop_rate_hz));
+        if (progress) progress(m.data.points.size() - 1, e.points, m.data.points.back(), 0.0);
+      },
+      interrupted);
+  if (e.amplitude2_v > 0.0) {
+    for (const identify::PointResult& r : measure_linearity(s, e, plant, frames, m, interrupted)) {
+      FrfPoint& row = m.data.points.at(r.point);
+      const FrfPoint second = frf_point(MeasuredPoint{r, std::nullopt}, m.loop_rate_hz);
+      row.linearity = std::abs(second.g) / std::abs(row.g) - 1.0;
+      const double sigma =
+          std::hypot(row.g_sigma / std::abs(row.g), second.g_sigma / std::abs(second.g));
+      m.linearity.push_back(
+          {r.point, *row.linearity, sigma, std::abs(*row.linearity) > linearity_bound(e, sigma)});
     }
-    const link::Response r =
-        s.request(CommandId::kIdentifyRead,
-                  link::IdentifyReadRequest{static_cast<std::uint16_t>(received.size())});
-    if (r.header.status == Status::kOk) {
-      received.push_back(decoded<link::IdentifyPoint>(r, CommandId::kIdentifyRead).result);
-    } else if (r.header.reason == link::Reason::kNotMeasured) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      continue;
-    } else if (r.header.reason == link::Reason::kRunAborted) {
-      throw RunAborted("the identification ended at point " +
-                       std::to_string(received.size() / per_point + 1) + " of " +
-                       std::to_string(e.points) + " (" + link::describe(r) +
-                       "): the supervisor ramped the drive to the safe code");
-    } else {
-      expect_ok(r, CommandId::kIdentifyRead);
-    }
-    if (received.size() % per_point != 0) continue;
-    MeasuredPoint p{received[received.size() - per_point], std::nullopt};
-    if (per_point == 2) p.second = received.back();
-    m.data.points.push_back(frf_point(p, m.loop_rate_hz));
-    const FrfPoint& row = m.data.points.back();
-    if (row.linearity && std::abs(*row.linearity) > e.linearity_threshold) ++m.flagged;
-    if (progress) progress(m.data.points.size() - 1, e.points, row, m.board_time_s);
   }
   m.data.comments = comments(e, hello);
+  if (e.amplitude2_v > 0.0) m.data.comments.push_back(linearity_summary(e, m));
   return m;
 }
 

@@ -12,31 +12,24 @@
 namespace nanoservo::cli {
 namespace {
 
-void show_point(std::size_t index, std::size_t count, const identify::FrfPoint& p,
-                double threshold) {
+void show_point(std::size_t index, std::size_t count, const identify::FrfPoint& p) {
   const double degrees = std::arg(p.g) * 180.0 / std::numbers::pi;
-  char linearity[48] = "";
-  if (p.linearity) {
-    std::snprintf(linearity, sizeof linearity, "  linearity %+6.2f %%%s", 100.0 * *p.linearity,
-                  std::abs(*p.linearity) > threshold ? "  FLAGGED" : "");
-  }
-  std::fprintf(stderr,
-               "point %2zu/%zu  %8.2f Hz  |G| %9.4f um/V  phase %7.1f deg  distortion %6.3f %%%s\n",
-               index + 1, count, p.frequency_hz, std::abs(p.g) * 1e6, degrees, 100.0 * p.distortion,
-               linearity);
+  std::fprintf(
+      stderr, "point %2zu/%zu  %8.2f Hz  |G| %9.4f um/V  phase %7.1f deg  distortion %6.3f %%\n",
+      index + 1, count, p.frequency_hz, std::abs(p.g) * 1e6, degrees, 100.0 * p.distortion);
 }
 
 void show_summary(const identify::BoardMeasurement& m, const identify::Excitation& e) {
+  for (const identify::LinearityPoint& l : m.linearity) {
+    std::fprintf(
+        stderr, "linearity %2zu/%zu  %8.2f Hz  %g V against %g V  %+6.2f %%  (5 sigma %.3f %%)%s\n",
+        l.point + 1, m.data.points.size(), m.data.points[l.point].frequency_hz, e.amplitude2_v,
+        e.amplitude_v, 100.0 * l.change, 100.0 * identify::kLinearitySigmas * l.sigma,
+        l.flagged ? "  FLAGGED" : "");
+  }
   std::printf("identify: %zu points measured on the board, board time %.1f s (%.3f s a point)\n",
               m.data.points.size(), m.board_time_s, m.board_time_s / e.points);
-  if (e.amplitude2_v > 0.0) {
-    std::printf(
-        "  linearity: %zu of %zu points change gain by more than %.1f %% between %g V and %g V "
-        "(hysteresis: the small-signal gain depends on the amplitude); the model is valid for "
-        "%g V about %g V\n",
-        m.flagged, m.data.points.size(), 100.0 * e.linearity_threshold, e.amplitude_v,
-        e.amplitude2_v, e.amplitude_v, e.closed_loop ? 0.0 : e.bias_v);
-  }
+  if (e.amplitude2_v > 0.0) std::printf("  %s\n", identify::linearity_summary(e, m).c_str());
 }
 
 }  // namespace
@@ -53,7 +46,8 @@ void add_board_identify_options(CLI::App& identify, BoardIdentifyOptions& o) {
   identify.add_option("--amplitude", e.amplitude_v, "sine amplitude [V]")->capture_default_str();
   identify
       .add_option("--amplitude2", e.amplitude2_v,
-                  "second amplitude for the linearity check [V], 0: none")
+                  "second amplitude for the linearity check [V] over the points below the "
+                  "resonance, 0: none")
       ->capture_default_str();
   identify.add_option("--bias", e.bias_v, "open loop: the drive the sine is about [V]")
       ->capture_default_str();
@@ -84,7 +78,7 @@ identify::FrfData identify_on_board(const BoardIdentifyOptions& o,
           m = identify::measure_on_board(
               s, o.excitation, plant,
               [&](std::size_t i, std::size_t n, const identify::FrfPoint& p, double) {
-                show_point(i, n, p, o.excitation.linearity_threshold);
+                show_point(i, n, p);
               },
               [] { return InterruptCatcher::caught(); });
         } catch (const identify::PlanRefused& e) {

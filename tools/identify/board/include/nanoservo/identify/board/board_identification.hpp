@@ -20,7 +20,7 @@ struct Excitation {
   double f_min_hz = 20.0;
   double f_max_hz = 4900.0;  // below fs/4, where a third harmonic aliases onto the bin
   double amplitude_v = 0.2;
-  double amplitude2_v = 0.1;  // the linearity check's; 0: one amplitude
+  double amplitude2_v = 0.8;  // the linearity check's (4 x amplitude_v); 0: one amplitude
   double bias_v = 3.0;
   bool closed_loop = false;
   double settle_s = 0.03;
@@ -28,8 +28,14 @@ struct Excitation {
   double block_s = 0.02;
   unsigned blocks = 8;
   double ramp_s = 0.1;
-  double linearity_threshold = 0.02;  // |G(a2)|/|G(a1)| − 1 beyond it is flagged
+  double linearity_threshold = 0.005;  // |G(a2)|/|G(a1)| − 1 beyond it is flagged
 };
+
+// A point's gain change is flagged beyond the threshold and beyond kLinearitySigmas of its own
+// noise, σ_L = √((σ1/|G1|)² + (σ2/|G2|)²): with E|ĝ − g|² = σ² a complex Gaussian error
+// passes 5 σ with probability e^−25 (section "Plant identification", "Linearity check").
+inline constexpr double kLinearitySigmas = 5.0;
+double linearity_bound(const Excitation& e, double sigma);
 
 // The plant the host expects (the template design file's), for the firmware's travel check:
 // the static gain b0/a0 and the peak gain over the plan times a margin that covers the stages
@@ -69,7 +75,9 @@ class RunAborted : public std::runtime_error {
 // The board refused the plan (the drive or travel envelope, a bad plan): the board's reason.
 class PlanRefused : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit PlanRefused(const std::string& what, link::Reason why = link::Reason::kNone)
+      : std::runtime_error(what), reason(why) {}
+  link::Reason reason;
 };
 // Ctrl-C: the board was stopped.
 class RunInterrupted : public std::runtime_error {
@@ -77,20 +85,35 @@ class RunInterrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct BoardMeasurement {
-  FrfData data;
-  double board_time_s = 0.0;  // the plan's, as the board announced it
-  std::size_t flagged = 0;    // points whose linearity passes the threshold
-  double loop_rate_hz = 0.0;
+// One point of the linearity check: its index, |G(a2)|/|G(a1)| − 1, σ_L, and the verdict.
+struct LinearityPoint {
+  std::size_t point = 0;
+  double change = 0.0;
+  double sigma = 0.0;
+  bool flagged = false;
 };
 
-// Loads the plan, starts it, reads every point as it completes (the reads are the link
-// watchdog's keepalive), and returns the frf.csv rows. `interrupted` is polled between reads;
-// when it says so the board is stopped and RunInterrupted thrown. Throws PlanRefused,
-// RunAborted, and the session's NoResponse, PortLost, VersionMismatch.
+struct BoardMeasurement {
+  FrfData data;
+  double board_time_s = 0.0;              // the plans', as the board announced them
+  std::vector<LinearityPoint> linearity;  // the points measured at the second amplitude
+  std::string linearity_refusal;          // the board's last refusal of a linearity plan
+  double loop_rate_hz = 0.0;
+  std::size_t flagged() const;
+};
+
+// Runs the plan at the first amplitude, then (amplitude2_v > 0) the linearity check's plan at
+// the second over the leading points the encoder-jump bound and the board's drive and travel
+// checks admit, and returns the frf.csv rows (the fit takes the first amplitude's). `interrupted`
+// is polled between reads; when it says so the board is stopped and RunInterrupted thrown. Throws
+// PlanRefused, RunAborted, and the session's NoResponse, PortLost, VersionMismatch.
 BoardMeasurement measure_on_board(board::BoardSession& session, const Excitation& e,
                                   const PlantGuess& plant, const PointProgress& progress,
                                   const std::function<bool()>& interrupted);
+
+// One line: the points checked, the flagged frequencies, the amplitude the model is valid for
+// (the progress summary and a comment of frf.csv and fit.json).
+std::string linearity_summary(const Excitation& e, const BoardMeasurement& m);
 
 // A received point (and its second amplitude) as an frf.csv row: G = Y/U in m/V, the noise
 // floored at the float32 resolution of the stored values (2^-24 |G|: a measurement without
