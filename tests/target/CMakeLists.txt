@@ -131,8 +131,10 @@ if(TARGET nanoservo_virtual_board)
                        --nolink-image ${NANOSERVO_QEMU_BOARD_NOLINK_IMAGE_${id}}
                        --controller ${qemu_board_work}/paper-50hz/controller.bin
                        --work ${qemu_board_work}/${mcu}-${check})
-      # QEMU takes a processor of its own (and the host side a little of another).
-      set_tests_properties(target.qemu_board.${mcu}.${name} PROPERTIES TIMEOUT 600 PROCESSORS 2
+      # QEMU takes a processor of its own, and the host side a little of another. The checks
+      # count instructions (-icount) and answer within seconds-long timeouts, so two of them may
+      # share the machine: a traced run keeps only some 40 % of two cores busy.
+      set_tests_properties(target.qemu_board.${mcu}.${name} PROPERTIES TIMEOUT 600 PROCESSORS 1
                            FIXTURES_REQUIRED qemu_board_controller)
     endforeach()
     # The same flow through `nanoservo board` (info, load, run, status): board_cli_run.sh.

@@ -1,5 +1,6 @@
 #include "link_client.hpp"
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 #include <iterator>
@@ -12,6 +13,15 @@ namespace nanoservo::qemu_board {
 using Clock = std::chrono::steady_clock;
 
 void LinkClient::feed(std::span<const std::byte> bytes) {
+  // The board streams telemetry from boot, so a client that opens the pty later starts inside a
+  // frame: what comes before the first delimiter is the tail of a frame whose start it never
+  // saw (firmware/link/README.md, "Frames"), not a frame the board sent wrong.
+  if (!synced_) {
+    const auto delimiter = std::find(bytes.begin(), bytes.end(), std::byte{0});
+    if (delimiter == bytes.end()) return;
+    bytes = bytes.subspan(static_cast<std::size_t>(delimiter - bytes.begin()) + 1);
+    synced_ = true;
+  }
   splitter_.feed(
       bytes, [](const telemetry::DecodedFrame&) {},
       [this](const link::Response& r) {

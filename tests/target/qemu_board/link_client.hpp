@@ -49,6 +49,7 @@ class LinkClient {
   board::SerialPort port_;
   link::StreamSplitter splitter_;
   std::uint16_t sequence_ = 1;
+  bool synced_ = false;  // a delimiter seen: the splitter starts at a frame boundary
   std::optional<link::Response> awaited_;
   std::uint16_t awaited_sequence_ = 0;
 };
