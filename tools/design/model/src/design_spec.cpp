@@ -156,13 +156,16 @@ std::vector<int> read_harmonics(TableReader& t, const std::vector<double>& value
   return out;
 }
 
-// Every harmonic below Nyquist, and below half the plant's lowest natural frequency: the loop's
-// crossover cannot usefully go past the stage's resonance, and an internal-model pair costs its
-// phase up to about twice its own frequency (tools/design/README.md, "Multi-mode internal
-// model"). [plant] and [sampling] are read first.
+// Every harmonic below Nyquist, and below 1.5 times the plant's lowest natural frequency: the
+// 20 kHz loop of this stage crosses over near its resonance, and past it the loop has no gain
+// left to place an internal-model pair with (the design refuses such a harmonic after the
+// synthesis, naming it; tools/design/README.md, "Multi-mode internal model"). This is the
+// coarse check that needs no synthesis. [plant] and [sampling] are read first.
+constexpr double kHarmonicLimitOverResonance = 1.5;
+
 void check_harmonic_frequencies(TableReader& t, const DesignSpec& spec) {
   const double fs = spec.sampling.rate_hz;
-  const double limit_hz = 0.5 * plant_natural_frequency_hz(spec.plant);
+  const double limit_hz = kHarmonicLimitOverResonance * plant_natural_frequency_hz(spec.plant);
   for (const int k : spec.reference.harmonics) {
     const double fk = k * spec.reference.frequency_hz;
     if (fk >= 0.5 * fs) {
@@ -173,7 +176,7 @@ void check_harmonic_frequencies(TableReader& t, const DesignSpec& spec) {
     if (k > 1 && fk >= limit_hz) {
       t.fail("harmonics", "harmonic " + std::to_string(k) + " (" + format_number(fk) +
                               " Hz) is beyond the bandwidth the plant allows: it must lie below "
-                              "half the plant's lowest natural frequency, " +
+                              "1.5 times the plant's lowest natural frequency, " +
                               format_number(limit_hz) + " Hz");
     }
   }

@@ -148,6 +148,32 @@ void set_internal_model_blocks(DiscreteDesign& d, const std::vector<double>& ome
   }
 }
 
+// Lemma 2 (13) and G'_A = G_A on a grid that leaves out every internal-model frequency (both
+// sides infinite there). 1 − F is taken as the inverse of the block the firmware runs,
+// IMU = (1 − F)^-1; forming 1 − (A_d − Λ_d)/A_d instead costs eps·|A_d/Λ_d| of rounding
+// (≈1e-9 near a 5 Hz ω0 at 20 kHz), which is arithmetic, not the identity.
+void check_lemma2(DiscreteDesign& d, const std::vector<double>& omegas) {
+  const double t = d.sample_time;
+  d.lemma2_max_rel_residual = 0.0;
+  d.augmented_max_rel_residual = 0.0;
+  const double nyquist = M_PI / t;
+  for (int i = 0; i <= 400; ++i) {
+    const double w = 2.0 * M_PI * 0.1 * std::pow(0.98 * nyquist / (2.0 * M_PI * 0.1), i / 400.0);
+    if (std::any_of(omegas.begin(), omegas.end(),
+                    [&](double wk) { return std::abs(w - wk) < 1e-6 * wk; }))
+      continue;
+    const Complex one_minus_f = 1.0 / frequency_response(d.internal_model, w);
+    const Complex lhs =
+        frequency_response(d.theta2, w) / (one_minus_f + frequency_response(d.theta1, w));
+    const Complex rhs = frequency_response(d.plant_measured, w) / one_minus_f;
+    d.lemma2_max_rel_residual =
+        std::max(d.lemma2_max_rel_residual, std::abs(lhs - rhs) / std::abs(rhs));
+    const Complex ga = frequency_response(d.augmented, w);
+    d.augmented_max_rel_residual =
+        std::max(d.augmented_max_rel_residual, std::abs(ga - rhs) / std::abs(rhs));
+  }
+}
+
 }  // namespace
 
 Zpk continuous_zpk(const StateSpace& system) {
@@ -366,26 +392,25 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
   const Polynomial lambda_d = lambda_d_polynomial(omegas, t);
   d.f = TransferFunction(a_d - lambda_d, a_d, t);
 
-  // Lemma 2 (13) and G'_A = G_A on a grid that leaves out ω0 itself (both sides infinite).
-  // 1 − F is taken as the inverse of the block the firmware runs, IMU = (1 − F)^-1; forming
-  // 1 − (A_d − Λ_d)/A_d instead costs eps·|A_d/Λ_d| of rounding (≈1e-9 near a 5 Hz ω0 at
-  // 20 kHz), which is arithmetic, not the identity.
-  const double nyquist = M_PI / t;
-  for (int i = 0; i <= 400; ++i) {
-    const double w = 2.0 * M_PI * 0.1 * std::pow(0.98 * nyquist / (2.0 * M_PI * 0.1), i / 400.0);
-    if (std::any_of(omegas.begin(), omegas.end(),
-                    [&](double wk) { return std::abs(w - wk) < 1e-6 * wk; }))
-      continue;
-    const Complex one_minus_f = 1.0 / frequency_response(d.internal_model, w);
-    const Complex lhs =
-        frequency_response(d.theta2, w) / (one_minus_f + frequency_response(d.theta1, w));
-    const Complex rhs = frequency_response(d.plant_measured, w) / one_minus_f;
-    d.lemma2_max_rel_residual =
-        std::max(d.lemma2_max_rel_residual, std::abs(lhs - rhs) / std::abs(rhs));
-    const Complex ga = frequency_response(d.augmented, w);
-    d.augmented_max_rel_residual =
-        std::max(d.augmented_max_rel_residual, std::abs(ga - rhs) / std::abs(rhs));
-  }
+  check_lemma2(d, omegas);
+  return d;
+}
+
+DiscreteDesign with_internal_model_factors(const DiscreteDesign& design, const Zpk& factors,
+                                           const std::vector<double>& omegas) {
+  DiscreteDesign d = design;
+  const Zpk inverse_factors{factors.poles, factors.zeros, 1.0 / factors.gain, factors.sample_time};
+  d.internal_model = multiply(d.internal_model, factors);
+  d.augmented = multiply(d.augmented, factors);
+  d.theta1 = multiply(d.theta1, inverse_factors);
+  d.z_theta1 = times_z(d.theta1);
+  // 1 − F_d = 1/IMU: F_d = (A_d·Π_k N_k − Λ_d)/(A_d·Π_k N_k) in z^-1, N_k = 1 + c1 z^-1 + c0 z^-2.
+  const TransferFunction n_of_q = to_transfer_function(factors);  // Π_k N_k(z)/z², in z^-1
+  const Polynomial a_d = d.f.denominator();
+  const Polynomial lambda_d = a_d - d.f.numerator();
+  const Polynomial a_n = a_d * (n_of_q.numerator() / n_of_q.denominator().coefficient(0));
+  d.f = TransferFunction(a_n - lambda_d, a_n, d.sample_time);
+  check_lemma2(d, omegas);
   return d;
 }
 

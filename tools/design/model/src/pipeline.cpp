@@ -1,5 +1,7 @@
 #include "nanoservo/design/model/pipeline.hpp"
 
+#include "nanoservo/design/model/harmonic_modes.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -26,20 +28,6 @@ std::string loop_problem(const LoopFigures& f) {
     return "slowest closed-loop time constant " + fixed(1e3 * f.slowest_time_constant_s) +
            " ms exceeds " + fixed(1e3 * kMaxSlowestTimeConstantS) + " ms (mode at " +
            fixed(f.slowest_pole_real_rad_s) + " rad/s)";
-  }
-  return {};
-}
-
-// tools/design/README.md, "Multi-mode internal model": every harmonic held must lie below half
-// the loop's bandwidth, where the loop still has the gain and phase to keep its internal-model
-// pair; the design is refused otherwise (never silently thinned).
-std::string harmonic_problem(const DesignSpec& spec, const LoopFigures& f) {
-  for (const int k : spec.reference.harmonics) {
-    const double fk = k * spec.reference.frequency_hz;
-    if (k > 1 && !(fk < 0.5 * f.bandwidth_hz)) {
-      return "harmonic " + std::to_string(k) + " (" + fixed(fk) +
-             " Hz) is not below half the loop bandwidth (" + fixed(f.bandwidth_hz) + " Hz)";
-    }
   }
   return {};
 }
@@ -158,7 +146,6 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
     r.loop = analyze_loop(loop_transfer(k.discrete, r.discrete, r.discrete.plant),
                           r.continuous.omega0_rad_s);
     std::string problem = loop_problem(r.loop);
-    if (problem.empty()) problem = harmonic_problem(spec, r.loop);
     if (!problem.empty()) return problem;
     say("discrete loop (" + k.method + "): slowest mode " + fixed(r.loop.slowest_pole_real_rad_s) +
         " rad/s, |S|max " + fixed(r.loop.max_sensitivity) + ", bandwidth " +
@@ -219,6 +206,15 @@ DesignResult run_design(const DesignSpec& spec, const Progress& progress) {
                                          : "paper-shape (requested)"));
   refuse_paper_shape_with_harmonics(spec, where);
   StabilizerResult first = design_stabilizer(spec, r.continuous, r.discrete);
+  if (first.internal_model_factors) {
+    r.discrete = with_internal_model_factors(r.discrete, *first.internal_model_factors,
+                                             harmonic_omegas(spec.reference));
+    if (!(r.discrete.lemma2_max_rel_residual <= 1e-9)) {
+      throw DesignRefused(where + "Lemma 2 residual " + fixed(r.discrete.lemma2_max_rel_residual) +
+                          " exceeds 1e-9 in double precision with the resonant factors");
+    }
+    in = realization_input(spec, r);
+  }
   refuse_harmonic_failure(spec, where, first, first.fallback ? first.fallback_reason : "");
   std::string problem = attempt(first);
   refuse_harmonic_failure(spec, where, first, problem);

@@ -9,6 +9,7 @@
 
 #include "nanoservo/design/hinf/stage_designs.hpp"
 #include "nanoservo/design/model/harmonic_modes.hpp"
+#include "nanoservo/design/model/loop_analysis.hpp"
 
 namespace nanoservo::design::model {
 
@@ -90,19 +91,24 @@ Zpk discrete_zpk(const Zpk& continuous, const hinf::DiscreteStabilizer& discrete
 }  // namespace
 
 // tools/design/README.md, "Multi-mode internal model": the H∞ K of the single model (the same
-// file with harmonics = [1]) times the resonant factors Π_k N_k(z)/z², so that in front of the
-// multi-mode IMU A_d/Λ_d the controller is C_single·Π_k R_k.
+// file with harmonics = [1]), and the resonant factors Π_k N_k(z)/z² that the multi-mode IMU
+// takes on, so that the controller K·IMU is C_single·Π_k R_k.
 StabilizerResult multi_mode_stabilizer(const DesignSpec& spec, const DiscreteDesign& discrete) {
   DesignSpec single = spec;
   single.reference.harmonics = {1};
   StabilizerResult r = design_stabilizer(single, make_continuous_design(single), discrete);
   if (r.fallback) return r;  // refused by the pipeline with the synthesis's reason
   const ResonantFactors f =
-      resonant_factors(spec.reference, discrete.sample_time, kResonantMaxTimeConstantS);
+      resonant_factors(spec.reference, loop_transfer(r.discrete, discrete, discrete.plant),
+                       kResonantMaxTimeConstantS);
+  if (!f.problem.empty()) {
+    r.fallback = true;  // no stabilizer: the pipeline refuses the file with this reason
+    r.fallback_reason = f.problem;
+    return r;
+  }
   r.resonant_harmonics = f.harmonics;
   r.resonant_decay_rad_s = f.decay_rad_s;
-  r.discrete = multiply(r.discrete, f.factors);
-  if (r.paper_mode_discrete) r.paper_mode_discrete = multiply(*r.paper_mode_discrete, f.factors);
+  r.internal_model_factors = f.factors;
   r.method = "hinf-mixed-sensitivity+resonant-modes";
   return r;
 }

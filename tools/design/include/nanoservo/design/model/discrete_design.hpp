@@ -77,6 +77,14 @@ struct DiscreteDesign {
 [[nodiscard]] Zpk discretize_stabilizer(const Zpk& k_continuous, const ContinuousDesign& design,
                                         const DiscreteDesign& discrete);
 
+// tools/design/README.md, "Multi-mode internal model": the internal-model unit takes on the
+// resonant factors Π_k N_k(z)/z² of the extra pairs, IMU = A_d·Π_k N_k/(z^{…}Λ_d), and θ1 =
+// θ̃1/IMU follows it, so that Lemma 2 holds for the new unit as for A_d/Λ_d; F_d, G_A,d and
+// both residuals are recomputed.
+[[nodiscard]] DiscreteDesign with_internal_model_factors(const DiscreteDesign& design,
+                                                         const Zpk& factors,
+                                                         const std::vector<double>& omegas);
+
 [[nodiscard]] DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design,
                                         const AntiwindupDesign& antiwindup);
 

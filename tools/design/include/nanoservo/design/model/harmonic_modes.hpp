@@ -4,9 +4,10 @@
 // the single-model stabilizer the gain of the extra modes.
 //   Λ(s)      = Π_k (s² + (kω0)²)                      (32), one factor per harmonic
 //   Λ_d(z⁻¹)  = Π_k (1 − 2cos(kω0T) z⁻¹ + z⁻²)         zeros exactly at e^{±jkω0T}
-//   R_k(z)    = N_k(z) / (z² − 2cos(kω0T) z + 1),      k ≥ 2, N_k the ZOH-mapped zeros of
-//               s² + 2σ_k s + (kω0)²: |R_k| → 1 away from kω0, and a closed-loop pair near
-//               kω0 decays at about σ_k·Re T(jkω0)
+//   R_k(z)    = N_k(z) / (z² − 2cos(kω0T) z + 1),      k ≥ 2, N_k = D_k + a_k z + b_k with
+//               (a_k, b_k) placing a closed-loop pole exactly at e^{(−σ_k + jkω0)T}: R_k → 1
+//               away from kω0, and the internal-model unit carries Π_k N_k(z)/z²
+#include <string>
 #include <vector>
 
 #include "nanoservo/design/lti/polynomial.hpp"
@@ -30,14 +31,24 @@ namespace nanoservo::design::model {
 inline constexpr double kResonantZeta = 0.1;
 inline constexpr double kResonantDecayPerTau = 2.0;
 
+inline constexpr int kMaxPlacementPasses = 200;
+
 struct ResonantFactors {
   std::vector<int> harmonics;       // the k ≥ 2 the factors serve
   std::vector<double> decay_rad_s;  // σ_k
-  // Π_k N_k(z)/z², gain 1: K_multi = K_single · factors in front of A_d/Λ_d, so that the
-  // controller C = K_multi·A_d/Λ_d is C_single·Π_k R_k exactly (Λ_d's extra factors cancel).
+  // Why the set cannot be held (empty when it can): the placement did not settle, or a
+  // factor's zeros lie on or outside the unit circle.
+  std::string problem;
+  // Π_k N_k(z)/z², gain 1: the internal-model unit is A_d/Λ_d·factors, so that the controller
+  // K_single·IMU is C_single·Π_k R_k exactly (Λ_d's extra factors are the R_k's poles).
   lti::ZeroPoleGain factors;
 };
-[[nodiscard]] ResonantFactors resonant_factors(const ReferenceSpec& reference, double sample_time,
+// loop_without: K_single·A_d/Λ_d·G (the multi-mode A_d/Λ_d, the computation delay and the
+// plant, without any factor). Each N_k = D_k + a_k z + b_k is chosen so that the closed loop has
+// a pole exactly at e^{(−σ_k + jkω0)T} for every k at once: D_k(p) + T_−k(p)(a_k p + b_k) = 0,
+// linear in (a_k, b_k), with T_−k the complementary sensitivity with the other factors.
+[[nodiscard]] ResonantFactors resonant_factors(const ReferenceSpec& reference,
+                                               const lti::ZeroPoleGain& loop_without,
                                                double max_time_constant_s);
 
 }  // namespace nanoservo::design::model

@@ -52,6 +52,9 @@ struct StabilizerResult {
   // single-model K, and each factor's decay σ_k (harmonic_modes.hpp). Empty for one mode.
   std::vector<int> resonant_harmonics;
   std::vector<double> resonant_decay_rad_s;
+  // Π_k N_k(z)/z², which the internal-model unit takes on (with_internal_model_factors,
+  // discrete_design.hpp); unset for one mode.
+  std::optional<Zpk> internal_model_factors;
 };
 
 // The time constant the resonant factors are sized for: the shipped loop's bound
