@@ -55,7 +55,7 @@ endforeach()
 # [reference] harmonics: a duplicate and a harmonic beyond the bandwidth the plant allows.
 string(REPLACE "offset_m = 50.0e-6" "offset_m = 50.0e-6\nharmonics = [1, 3, 3]" dup "${text}")
 file(WRITE "${WORK}/dup.toml" "${dup}")
-string(REPLACE "offset_m = 50.0e-6" "offset_m = 50.0e-6\nharmonics = [1, 5]" fast "${text}")
+string(REPLACE "offset_m = 50.0e-6" "offset_m = 50.0e-6\nharmonics = [1, 13]" fast "${text}")
 file(WRITE "${WORK}/fast.toml" "${fast}")
 foreach(case "dup:harmonic 3 is listed twice" "fast:is beyond the bandwidth the plant allows")
   string(FIND "${case}" ":" colon)

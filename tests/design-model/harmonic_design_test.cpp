@@ -4,7 +4,9 @@
 // sets. Figures are pinned in tests/testing/include/nanoservo/testing/pinned_figures.hpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <string>
 
@@ -26,14 +28,31 @@ std::string design_text(const std::string& file) {
 // the pinned loop figures (|S(kf)| is exactly 0 at every harmonic held: the loop has its pole
 // on the unit circle there).
 void expect_verified_harmonic_design(const pinned::LoopFigures& pin,
-                                     const pinned::LowerMargin& lower) {
+                                     const pinned::LowerMargin& lower,
+                                     const std::vector<int>& harmonics) {
   const DesignResult r =
       run_design(parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/" + pin.design_file));
-  ASSERT_EQ(r.spec.reference.harmonics, (std::vector<int>{1, 3}));
+  ASSERT_EQ(r.spec.reference.harmonics, harmonics);
   EXPECT_TRUE(r.loop.stable);
   EXPECT_LE(r.loop.slowest_time_constant_s, kMaxSlowestTimeConstantS);
   EXPECT_LT(r.loop.s_at_reference, 1e-9);
-  EXPECT_LT(r.loop.s_at_3f, 1e-9);
+  for (const int k : harmonics) {
+    ASSERT_LE(static_cast<std::size_t>(k), r.loop.s_at_multiples.size());
+    EXPECT_LT(r.loop.s_at_multiples[k - 1], 1e-9) << "|S| at harmonic " << k;
+  }
+  // Each extra pair is a closed-loop pole exactly where the placement put it,
+  // e^{(−σ_k + jkω0)T} (the eigenvalues of the loop's state-space model agree to about 1e-9).
+  ASSERT_EQ(r.stabilizer.resonant_harmonics.size(), harmonics.size() - 1);
+  const double t = 1.0 / r.spec.sampling.rate_hz;
+  for (std::size_t i = 0; i < r.stabilizer.resonant_harmonics.size(); ++i) {
+    const double wk =
+        2.0 * M_PI * r.spec.reference.frequency_hz * r.stabilizer.resonant_harmonics[i];
+    const lti::Complex target =
+        std::exp(lti::Complex(-r.stabilizer.resonant_decay_rad_s[i], wk) * t);
+    double nearest = 1.0;
+    for (const lti::Complex& p : r.loop.poles_z) nearest = std::min(nearest, std::abs(p - target));
+    EXPECT_LT(nearest, 1e-7) << "pair at harmonic " << r.stabilizer.resonant_harmonics[i];
+  }
   EXPECT_LE(r.lemma1_residual, 1e-9);
   EXPECT_LE(r.discrete.lemma2_max_rel_residual, 1e-9);
   EXPECT_TRUE(r.antiwindup.popov.satisfied_numerically);
@@ -43,8 +62,8 @@ void expect_verified_harmonic_design(const pinned::LoopFigures& pin,
   EXPECT_TRUE(r.realization.verify_q31.stable);
   for (const auto* v : {&r.realization.verify_f32, &r.realization.verify_q31}) {
     const double target = v == &r.realization.verify_f32 ? 1e-3 : 1e-4;  // Hz
-    ASSERT_EQ(v->harmonic_error_hz.size(), 2U);
-    for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(v->harmonic_error_hz.size(), harmonics.size());
+    for (std::size_t i = 0; i < harmonics.size(); ++i) {
       std::printf("%s harmonic %d: realized %.9f Hz, error %.3e mHz\n", pin.design_file,
                   r.spec.reference.harmonics[i], v->harmonic_hz[i], 1e3 * v->harmonic_error_hz[i]);
       EXPECT_LE(std::abs(v->harmonic_error_hz[i]), target);
@@ -69,12 +88,13 @@ void expect_verified_harmonic_design(const pinned::LoopFigures& pin,
 }
 
 TEST(HarmonicDesign, Paper50HzHarmonicIsVerifiedWithEveryModeOnItsFrequency) {
-  expect_verified_harmonic_design(pinned::kPaper50HzHarmonic,
-                                  pinned::kPaper50HzHarmonicLowerMargin);
+  expect_verified_harmonic_design(pinned::kPaper50HzHarmonic, pinned::kPaper50HzHarmonicLowerMargin,
+                                  {1, 3, 5, 7, 9});
 }
 
 TEST(HarmonicDesign, Paper5HzHarmonicIsVerifiedWithEveryModeOnItsFrequency) {
-  expect_verified_harmonic_design(pinned::kPaper5HzHarmonic, pinned::kPaper5HzHarmonicLowerMargin);
+  expect_verified_harmonic_design(pinned::kPaper5HzHarmonic, pinned::kPaper5HzHarmonicLowerMargin,
+                                  {1, 3});
 }
 
 // The paper-50hz loop is conditionally stable: its phase crosses −180° at 76.7 Hz with
@@ -93,7 +113,7 @@ TEST(HarmonicDesign, Paper50HzLowerGainMargin) {
 // Each bad set is refused by the parser with one message naming [reference] harmonics.
 TEST(HarmonicDesign, BadHarmonicSetsAreRefusedWithTheKey) {
   const std::string text = design_text("paper-50hz-harmonic.toml");
-  const std::string key = "harmonics = [1, 3]";
+  const std::string key = "harmonics = [1, 3, 5, 7, 9]";
   ASSERT_NE(text.find(key), std::string::npos);
   const struct {
     const char* set;
@@ -104,7 +124,7 @@ TEST(HarmonicDesign, BadHarmonicSetsAreRefusedWithTheKey) {
       {"[1, 2.5]", "every entry must be an integer from 1 to 1000, got 2.5"},
       {"[3]", "must include 1"},
       {"[1, 200]", "is at or above the Nyquist frequency"},
-      {"[1, 5]", "is beyond the bandwidth the plant allows"},
+      {"[1, 13]", "is beyond the bandwidth the plant allows"},
   };
   for (const auto& c : cases) {
     std::string bad = text;
@@ -118,6 +138,26 @@ TEST(HarmonicDesign, BadHarmonicSetsAreRefusedWithTheKey) {
       EXPECT_NE(what.find(c.message), std::string::npos) << what;
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
+  }
+}
+
+// A set the parser lets through can still be beyond what the loop holds: with 11f (550 Hz) added
+// to paper-50hz-harmonic's set, placing the pairs needs a resonant factor with zeros outside the
+// unit circle, and θ1 = θ̃1/IMU would be unstable. The design is refused naming the harmonic.
+TEST(HarmonicDesign, ASetTheLoopCannotHoldIsRefusedNamingTheHarmonic) {
+  std::string text = design_text("paper-50hz-harmonic.toml");
+  const std::string key = "harmonics = [1, 3, 5, 7, 9]";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "harmonics = [1, 3, 5, 7, 9, 11]");
+  try {
+    (void)run_design(parse_design_text(text, "wide.toml"));
+    ADD_FAILURE() << "[1, 3, 5, 7, 9, 11] was accepted";
+  } catch (const DesignRefused& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("wide.toml: harmonic internal model: harmonic "), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("cannot be held"), std::string::npos) << what;
+    EXPECT_NE(what.find("outside the unit circle"), std::string::npos) << what;
   }
 }
 

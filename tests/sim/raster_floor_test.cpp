@@ -1,7 +1,7 @@
 // What sets raster-10hz's scan e_m (sim/README.md, "Triangle and raster references"): the
 // triangle's odd harmonics that the internal model does not hold and the loop only attenuates by
-// |S(kf)|, not the hysteresis. The window holds ten whole periods, so the DFT of e at kf over it
-// separates the harmonics exactly (Parseval).
+// |S(kf)|, not the hysteresis; and what the harmonic internal model leaves of it. The window holds
+// ten whole periods, so the DFT of e at kf over it separates the harmonics exactly (Parseval).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,21 +56,35 @@ TEST(RasterFloor, TenHertzScanErrorIsTheOddHarmonicsTheLoopDoesNotHold) {
   EXPECT_NEAR(linear.f32.scan_e_m_nm, o->f32.scan_e_m_nm, 0.05 * o->f32.scan_e_m_nm);
 }
 
-// With the internal model at f and 3f (the most the loop holds: tools/designs/
-// raster-10hz-harmonic.toml) both are gone, and what is left is 5f ... 13f: their amplitudes add
-// up to 95.7 % of the scan e_m (36.0, 32.0, 19.9, 9.8 and 3.8 nm against 106.1 nm), so holding
-// 5f and 7f as well is what 40 nm would take.
-TEST(RasterFloor, TenHertzHarmonicModelLeavesFiveToThirteenF) {
+// With the internal model at f and its odd harmonics to 9f (tools/designs/
+// raster-10hz-harmonic.toml) those five are gone (below 0.1 nm each of up to 34.6 um) and the
+// scan e_m meets its 40 nm bound (0.05 % of the range) in both formats. What is left is the
+// harmonics from 11f on, the first the set does not hold: 11f ... 59f carry 83 % of e's power
+// (8.1 nm at 11f, 4.0 nm at 13f).
+TEST(RasterFloor, TenHertzHarmonicModelMeetsTheScanBoundAndLeavesElevenFOn) {
   const Scenario s = load_scenario("raster-10hz-harmonic");
   const std::optional<testing::Outcome> o = testing::run_both(s, "robust", "", "", true);
   if (!o) NANOSERVO_SKIP_OR_FAIL() << "no generated raster_10hz_harmonic in this build";
   const double t0 = s.t0_s, t1 = s.t0_s + s.tf_s, f = s.reference.frequency_hz;
-  EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, f), 0.1);
-  EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, 3.0 * f), 0.1);
-  double left_nm = 0.0;
-  for (int k = 5; k <= 13; k += 2) left_nm += harmonic_nm(o->f32_trace, t0, t1, k * f);
-  EXPECT_GT(left_nm, 0.9 * o->f32.scan_e_m_nm);
-  EXPECT_GT(o->f32.scan_e_m_nm, 40.0);
+  for (int k = 1; k <= 9; k += 2) {
+    EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, k * f), 0.1) << k << "f";
+  }
+  double mean_square_nm2 = 0.0;
+  int n = 0;
+  for (const TraceRow& row : o->f32_trace) {
+    if (row.t < t0 || row.t >= t1) continue;
+    mean_square_nm2 += row.e * row.e * 1e6;
+    ++n;
+  }
+  mean_square_nm2 /= n;
+  double left_nm2 = 0.0;
+  for (int k = 11; k < 60; k += 2) {
+    const double e = harmonic_nm(o->f32_trace, t0, t1, k * f);
+    left_nm2 += 0.5 * e * e;
+  }
+  EXPECT_GT(left_nm2 / mean_square_nm2, 0.75);
+  EXPECT_LE(o->f32.scan_e_m_nm, 40.0);
+  EXPECT_LE(o->q31.scan_e_m_nm, 40.0);
 }
 
 }  // namespace

@@ -216,20 +216,21 @@ void check_q31_below_cmsis_style(const json& report) {
 }
 
 // The multi-mode designs' robust step (tools/design/README.md, "Multi-mode internal model"):
-// one to three internal-model pairs (float32 on the M4F, Q31 on both cores), constant time, each
-// saturated case saturated, and on the M4F float32 step the three-pair design within 10 % of the
-// 50 µs period at 170 MHz.
+// one, three and five internal-model pairs (float32 on the M4F, Q31 on both cores), constant
+// time, each saturated case saturated, and on the M4F float32 step the three-pair design
+// ({1, 2, 3}) within 10 % of the 50 µs period at 170 MHz.
 void check_harmonic_steps(const json& report) {
   for (const std::string target : {"cortex-m4f", "cortex-m3"}) {
     for (const std::string numeric : {"f32", "q31"}) {
       if (target == "cortex-m3" && numeric == "f32") continue;
-      int pairs = 0;
+      int rows = 0;
       for (const json& r : report["harmonic_steps"]) {
         if (r["target"] != target || r["numeric"] != numeric) continue;
-        ++pairs;
+        const int pairs = 2 * rows + 1;
+        ++rows;
         const std::string what = target + " " + numeric + " " +
                                  std::to_string(r["internal_model_pairs"].get<int>()) + " pairs";
-        expect(r["internal_model_pairs"].get<int>() == pairs, what + ": rows in order 1, 2, 3");
+        expect(r["internal_model_pairs"].get<int>() == pairs, what + ": rows in order 1, 3, 5");
         expect(r["saturated_case_saturated"].get<bool>(), what + ": saturated case saturated");
         expect(r["unsaturated_case_unsaturated"].get<bool>(), what + ": unsaturated case inside");
         expect(r["constant_instruction_count"].get<bool>(), what + ": constant time");
@@ -238,7 +239,7 @@ void check_harmonic_steps(const json& report) {
                  what + ": within 10 % of the 50 us period at 170 MHz");
         }
       }
-      expect(pairs == 3, target + " " + numeric + ": rows for 1, 2 and 3 pairs");
+      expect(rows == 3, target + " " + numeric + ": rows for 1, 3 and 5 pairs");
     }
   }
 }

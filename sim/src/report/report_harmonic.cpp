@@ -27,9 +27,9 @@ struct Row {
 std::string harmonic_markdown(const RunTable& runs) {
   std::ostringstream md;
   md << "\n## Table I with the harmonic internal model (robust AW, paper stage)\n\n"
-     << "The internal model holds the reference and its third harmonic, Λ = (s² + ω0²)(s² + "
-        "9ω0²) (tools/designs/paper-*-harmonic.toml; tools/design/README.md, \"Multi-mode "
-        "internal model\").\n\n"
+     << "The internal model holds the reference and its odd harmonics, Λ = Π_k (s² + (kω0)²): "
+        "k = 1, 3, 5, 7, 9 at 50 Hz and k = 1, 3 at 5 Hz (tools/designs/paper-*-harmonic.toml; "
+        "tools/design/README.md, \"Multi-mode internal model\").\n\n"
      << "| f | paper e_m / L2 | single model f32 e_m / L2 | q31 | harmonic f32 e_m / L2 | q31 | "
         "harmonic targets f32 / q31 |\n|---|---|---|---|---|---|---|\n";
   const Row rows[] = {{"50 Hz", "table1-50hz", "table1-50hz-harmonic", "231.8 / 141.1 nm"},
@@ -46,12 +46,12 @@ std::string harmonic_markdown(const RunTable& runs) {
        << pair(r.harmonic, "q31") << " | " << verdict_cell(runs, hf) << " / "
        << verdict_cell(runs, hq) << " |\n";
   }
-  md << "\nAt 50 Hz the third harmonic's error goes, and what is left is the hysteresis's 5th, "
-        "7th and 9th harmonics at 250–450 Hz, where no loop on this stage has gain: the 5th "
-        "lies beyond half the 421 Hz resonance, the bandwidth the plant allows, and holding it "
-        "as well raises the 7th and 9th more than it removes (sim/README.md, \"Known "
-        "shortfalls\"). At 5 Hz the harmonics are far below the bandwidth and the floor is the "
-        "encoder.\n";
+  md << "\nAt 50 Hz the hysteresis's 3rd to 9th harmonics go (150–450 Hz, the 9th above the "
+        "421 Hz resonance: each pair is placed with the loop's phase there), and what is left is "
+        "the 11th and 13th. At 5 Hz the harmonics are below 0.5 nm each and the floor is the "
+        "encoder and the clip at σ1 at the reference minimum: over noise seeds the two models "
+        "are the same within the spread (test HarmonicTargets."
+        "TableOneAt5HzIsNoWorseThanTheSingleModelWithinTheNoise).\n";
   return md.str();
 }
 

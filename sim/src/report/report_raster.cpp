@@ -31,8 +31,9 @@ std::string raster_markdown(const RunTable& runs) {
         "L2 are e_m and L2[e] over the central scan_fraction of each scan line, the part a "
         "microscope images (sim/README.md, \"Triangle and raster references\"); the window as "
         "for the other scenarios. raster-NNhz runs the single internal model at the scan "
-        "frequency, raster-NNhz-harmonic the same controller with the internal model at f and "
-        "3f. Published repetitive control reaches about 2 % of the range at 25 Hz.\n\n"
+        "frequency, raster-NNhz-harmonic the same loop with the internal model at f and its odd "
+        "harmonics to 9f. Published repetitive control reaches about 2 % of the range at "
+        "25 Hz.\n\n"
         "| scenario | controller | stage | f32 scan e_m | f32 scan L2 | f32 e_m / range | "
         "Q31 scan e_m | Q31 scan L2 | Q31 e_m / range | target |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";

@@ -426,10 +426,10 @@ __attribute__((noinline)) void run_harmonic_cases() {
   for (const bool saturate : {false, true}) {
 #if NANOSERVO_BENCH_HARMONIC_TABLES
     namespace g = nanoservo::generated;
-    HarmonicStep<g::paper_50hz_harmonic::kControllerF32,
-                 g::paper_50hz_harmonic::kControllerQ31>::run("robust-m2", saturate);
     HarmonicStep<g::paper_50hz_harmonic_123::kControllerF32,
                  g::paper_50hz_harmonic_123::kControllerQ31>::run("robust-m3", saturate);
+    HarmonicStep<g::paper_50hz_harmonic::kControllerF32,
+                 g::paper_50hz_harmonic::kControllerQ31>::run("robust-m5", saturate);
 #else
     static_cast<void>(saturate);
 #endif

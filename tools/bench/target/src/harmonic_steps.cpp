@@ -24,9 +24,10 @@ nlohmann::json harmonic_steps(const std::vector<ImageResult>& images, double loo
   for (const auto& image : images) {
     for (const std::string numeric : {"f32", "q31"}) {
       // The image runs the multi-mode designs in float32 on the FPU core only.
-      if (step_case(image, numeric, "robust-m2", false) == nullptr) continue;
+      if (step_case(image, numeric, "robust-m3", false) == nullptr) continue;
       std::uint64_t previous = 0;
-      for (const int modes : {1, 2, 3}) {
+      int previous_modes = 0;
+      for (const int modes : {1, 3, 5}) {
         const std::string aw = modes == 1 ? "robust" : "robust-m" + std::to_string(modes);
         const CaseResult* unsat = step_case(image, numeric, aw, false);
         const CaseResult* sat = step_case(image, numeric, aw, true);
@@ -44,22 +45,30 @@ nlohmann::json harmonic_steps(const std::vector<ImageResult>& images, double loo
              {"added_instructions", modes == 1 ? 0
                                                : static_cast<long long>(unsat->instructions) -
                                                      static_cast<long long>(previous)},
+             {"instructions_per_added_pair",
+              modes == 1 ? 0.0
+                         : (static_cast<double>(unsat->instructions) -
+                            static_cast<double>(previous)) /
+                               (modes - previous_modes)},
              {"est_cycles_per_step", cycles},
              {"budget_pct_at_170mhz", 100.0 * static_cast<double>(cycles) / budget_cycles}});
         previous = unsat->instructions;
+        previous_modes = modes;
       }
     }
   }
   if (rows.empty()) return rows;
-  table << "\nrobust step per internal-model pairs (1: the benchmarked design; 2: "
-           "paper-50hz-harmonic {1, 3}; 3: paper-50hz-harmonic-123):\n";
+  table << "\nrobust step per internal-model pairs (1: the benchmarked design; 3: "
+           "paper-50hz-harmonic-123 {1, 2, 3}; 5: paper-50hz-harmonic {1, 3, 5, 7, 9}):\n";
   for (const auto& row : rows) {
     table << "  " << std::left << std::setw(11) << row["target"].get<std::string>() << std::setw(5)
           << row["numeric"].get<std::string>() << std::right
           << row["internal_model_pairs"].get<int>() << " pairs " << std::setw(6)
           << row["instructions_per_step"].get<std::uint64_t>() << " instructions ("
           << row["instructions_per_step_saturated"].get<std::uint64_t>() << " saturated, +"
-          << row["added_instructions"].get<long long>() << "), "
+          << row["added_instructions"].get<long long>() << ", "
+          << std::setprecision(3) << row["instructions_per_added_pair"].get<double>()
+          << " per added pair), "
           << row["est_cycles_per_step"].get<std::uint64_t>() << " cycles, " << std::fixed
           << std::setprecision(2) << row["budget_pct_at_170mhz"].get<double>()
           << " % of the period at 170 MHz\n";

@@ -85,17 +85,17 @@ inline constexpr AwComparison kAwStress = {
 
 // The raster scenarios' scan indices, paper stage (sim/README.md, "Triangle and raster
 // references"): {scan e_m, scan L2[e], sat[u]_m} over the central 80 % of each scan line, with
-// the single internal model at the scan frequency, and (Harmonic) the same controllers with the
-// internal model at f and 3f. raster-10hz's must-show is scan e_m <= 40 nm (its [targets]); the
-// loops reach what is pinned here (sim/README.md, "Known shortfalls").
+// the single internal model at the scan frequency, and (Harmonic) the same loops with the
+// internal model at f and its odd harmonics to 9f. The scan e_m bound of raster-10hz, 40 nm, is
+// met by raster-10hz-harmonic and missed by the single model (sim/README.md, "Known
+// shortfalls"; RasterFloor.*).
 inline constexpr BothFormats kRaster10HzScan = {{132.637, 48.8106, 0}, {138.283, 48.8804, 0}};
 inline constexpr BothFormats kRaster25HzScan = {{454.773, 171.371, 0}, {454.241, 171.417, 0}};
-inline constexpr BothFormats kRaster10HzHarmonicScan = {{106.061, 33.1716, 0},
-                                                        {107.759, 33.2726, 0}};
-inline constexpr BothFormats kRaster25HzHarmonicScan = {{430.303, 151.499, 0},
-                                                        {384.787, 148.779, 0}};
-inline constexpr BothFormats kRaster50HzHarmonicScan = {{1315.39, 557.071, 0},
-                                                        {1314.67, 557.095, 0}};
+inline constexpr BothFormats kRaster10HzHarmonicScan = {{24.8539, 7.09489, 0},
+                                                        {24.3425, 6.95364, 0}};
+inline constexpr BothFormats kRaster25HzHarmonicScan = {{93.0744, 38.9815, 0},
+                                                        {93.5938, 38.9913, 0}};
+inline constexpr BothFormats kRaster50HzHarmonicScan = {{214.42, 116.097, 0}, {214.524, 116.1, 0}};
 inline constexpr BothFormats kRaster50HzScan = {{1664.72, 525.827, 0}, {1664.72, 525.81, 0}};
 // The adaptive internal-model mode (tools/design/README.md, "Adaptive internal-model control"),
 // paper stage: Tables I and II, and the model gain ĝ each run ends at (f32, q31). Acceptance:
@@ -156,13 +156,14 @@ inline constexpr LoopFigures kPaper50HzRobust = {
 inline constexpr LoopFigures kPaper5HzRobust = {
     "paper-5hz-robust.toml", -158.711, 1.72652, 0.000133784, 0.000794704, 200, 0.8, 1.2};
 
-// The multi-mode internal model {1, 3} (tools/design/README.md, "Multi-mode internal model").
+// The multi-mode internal models, {1, 3, 5, 7, 9} at 50 Hz and {1, 3} at 5 Hz
+// (tools/design/README.md, "Multi-mode internal model").
 // |S(3f)| is 0 in exact arithmetic and is held below a bound instead (HarmonicDesign.*), so
 // expect_pinned's |S(3f)| entry is not used for these two.
 inline constexpr LoopFigures kPaper50HzHarmonic = {
-    "paper-50hz-harmonic.toml", -79.4367, 2.23633, 0.108548, 0, 70, 0.94, 1.2};
+    "paper-50hz-harmonic.toml", -79.7529, 3.30295, 0.125397, 0, 45, 0.96, 1.2};
 inline constexpr LoopFigures kPaper5HzHarmonic = {
-    "paper-5hz-harmonic.toml", -66.6163, 2.29307, 2.49589e-05, 0, 70, 0.94, 1.2};
+    "paper-5hz-harmonic.toml", -100, 2.29128, 1.7368e-05, 0, 70, 0.94, 1.2};
 
 // Lower gain margin (design.json closed_loop.lower_gain_margin_db, _hz): the gain reduction at
 // which the conditionally stable loop loses stability, dB and Hz.
@@ -172,17 +173,17 @@ struct LowerMargin {
   double hz;
 };
 inline constexpr LowerMargin kPaper50HzLowerMargin = {"paper-50hz.toml", -22.7112, 76.7368};
-inline constexpr LowerMargin kPaper50HzHarmonicLowerMargin = {"paper-50hz-harmonic.toml", -11.0177,
-                                                              191.608};
-inline constexpr LowerMargin kPaper5HzHarmonicLowerMargin = {"paper-5hz-harmonic.toml", -12.9484,
-                                                             157.79};
+inline constexpr LowerMargin kPaper50HzHarmonicLowerMargin = {"paper-50hz-harmonic.toml", -5.61104,
+                                                              360.858};
+inline constexpr LowerMargin kPaper5HzHarmonicLowerMargin = {"paper-5hz-harmonic.toml", -12.846,
+                                                             157.964};
 
-// Table I with the multi-mode internal model, paper stage, robust AW. Acceptance: 5 Hz e_m <=
-// 60 nm, L2 <= 30 nm and no index above table1-5hz's; 50 Hz below table1-50hz on both indices
-// (its 100 / 50 nm target is a known shortfall, sim/README.md) (HarmonicTargets.*).
-inline constexpr BothFormats kTableOneAt50HzHarmonic = {{210.985, 95.9463, 0},
-                                                        {210.742, 95.9459, 0}};
-inline constexpr BothFormats kTableOneAt5HzHarmonic = {{19.1615, 1.94143, 0.00434156},
-                                                       {15.4986, 1.92976, 0.00637699}};
+// Table I with the multi-mode internal model, paper stage, robust AW, noise seed 1. Acceptance:
+// 5 Hz e_m <= 60 nm, L2 <= 30 nm and no index above table1-5hz's beyond the spread over noise
+// seeds; 50 Hz e_m <= 100 nm and L2 <= 50 nm (HarmonicTargets.*).
+inline constexpr BothFormats kTableOneAt50HzHarmonic = {{13.1219, 5.57054, 0},
+                                                        {14.3985, 5.58019, 0}};
+inline constexpr BothFormats kTableOneAt5HzHarmonic = {{19.3336, 1.94828, 0.0077285},
+                                                       {20.2284, 2.07918, 0.00367132}};
 
 }  // namespace nanoservo::pinned

@@ -1,7 +1,7 @@
 #pragma once
 // The robust step per number of internal-model pairs (tools/design/README.md, "Multi-mode
 // internal model" and "MCU cost"): the single-model case "robust" and the multi-mode cases
-// "robust-m2", "robust-m3" of the bench image, with the cost of each added pair and the share of
+// "robust-m3", "robust-m5" of the bench image, with the cost of each added pair and the share of
 // the loop period at 170 MHz.
 #include <nlohmann/json.hpp>
 #include <ostream>
