@@ -48,8 +48,8 @@ struct StabilizerResult {
   // τ ≤ 20 ms (hinf::design_stage_stabilizer).
   double rho_used = 0.0;
   int rho_doublings = 0;
-  // [reference] harmonics beyond 1: the harmonics whose resonant factor multiplies the
-  // single-model K, and each factor's decay σ_k (harmonic_modes.hpp). Empty for one mode.
+  // [reference] harmonics beyond 1: the harmonics whose closed-loop pair the resonant factors
+  // place, and each pair's decay σ_k (harmonic_modes.hpp). Empty for one mode.
   std::vector<int> resonant_harmonics;
   std::vector<double> resonant_decay_rad_s;
   // Π_k N_k(z)/z², which the internal-model unit takes on (with_internal_model_factors,
