@@ -1,6 +1,7 @@
 // Pinned.*: the figures of README.md's design table for the four shipped design files, held
-// to tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them). The acceptance bounds
-// are in pipeline_test.cpp; these catch a change of a few per cent that those let through.
+// to tests/testing/include/nanoservo/testing/pinned_figures.hpp (which says how to update them).
+// The acceptance bounds are in pipeline_test.cpp; these catch a change of a few per cent that those
+// let through.
 #include <gtest/gtest.h>
 
 #include <cmath>

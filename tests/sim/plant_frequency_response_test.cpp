@@ -46,8 +46,8 @@ std::complex<double> zoh_reference(const nanoservo::stage::StageCoefficients& g,
 }
 
 Complex simulated_response(int sub_steps, double omega) {
-  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, sub_steps), BoucWenParameters{},
-                      StageState{});
+  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, sub_steps),
+                      BoucWenParameters{}, StageState{});
   // Slowest plant mode: zeta wn = 388 rad/s; 4000 samples (0.2 s) leave e^-78 of the transient.
   constexpr int kSettle = 4000;
   constexpr int kFit = 4000;
@@ -111,7 +111,8 @@ TEST(PlantFrequencyResponse, MatchesZohOfIdentifiedModelUpTo5kHz) {
   std::printf("plant FR error up to 5 kHz: %.3e dB, %.3e deg\n", worst.db, worst.deg);
 }
 
-// The same sweep held to the numerics (tests/testing/include/nanoservo/testing/pinned_figures.hpp derives the bounds).
+// The same sweep held to the numerics (tests/testing/include/nanoservo/testing/pinned_figures.hpp
+// derives the bounds).
 TEST(Pinned, PlantFrequencyResponseErrorUpTo5kHz) {
   const ResponseError worst = sweep([](int, double, const ResponseError&) {});
   std::printf("plant FR error up to 5 kHz: %.3e dB, %.3e deg (pinned below %.0e dB, %.0e deg)\n",
@@ -122,10 +123,12 @@ TEST(Pinned, PlantFrequencyResponseErrorUpTo5kHz) {
 
 TEST(PlantFrequencyResponse, StaticGainIsIdentified) {
   // DC: 14.574 um/V; a constant 1 V settles to b0/a0 to the rounding of 20000 steps.
-  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, 4), BoucWenParameters{},
-                      StageState{});
+  DiscreteStage stage(discretize(nanoservo::stage::kIdentifiedPhysics, kSampleTime, 4),
+                      BoucWenParameters{}, StageState{});
   for (int n = 0; n < 20000; ++n) stage.step(1.0);
-  EXPECT_NEAR(stage.position_m() / (nanoservo::stage::kIdentifiedStage.b0 / nanoservo::stage::kIdentifiedStage.a0), 1.0, 1e-9);
+  EXPECT_NEAR(stage.position_m() /
+                  (nanoservo::stage::kIdentifiedStage.b0 / nanoservo::stage::kIdentifiedStage.a0),
+              1.0, 1e-9);
 }
 
 }  // namespace

@@ -46,10 +46,10 @@ nlohmann::json harmonic_steps(const std::vector<ImageResult>& images, double loo
                                                : static_cast<long long>(unsat->instructions) -
                                                      static_cast<long long>(previous)},
              {"instructions_per_added_pair",
-              modes == 1 ? 0.0
-                         : (static_cast<double>(unsat->instructions) -
-                            static_cast<double>(previous)) /
-                               (modes - previous_modes)},
+              modes == 1
+                  ? 0.0
+                  : (static_cast<double>(unsat->instructions) - static_cast<double>(previous)) /
+                        (modes - previous_modes)},
              {"est_cycles_per_step", cycles},
              {"budget_pct_at_170mhz", 100.0 * static_cast<double>(cycles) / budget_cycles}});
         previous = unsat->instructions;
@@ -66,9 +66,8 @@ nlohmann::json harmonic_steps(const std::vector<ImageResult>& images, double loo
           << row["internal_model_pairs"].get<int>() << " pairs " << std::setw(6)
           << row["instructions_per_step"].get<std::uint64_t>() << " instructions ("
           << row["instructions_per_step_saturated"].get<std::uint64_t>() << " saturated, +"
-          << row["added_instructions"].get<long long>() << ", "
-          << std::setprecision(3) << row["instructions_per_added_pair"].get<double>()
-          << " per added pair), "
+          << row["added_instructions"].get<long long>() << ", " << std::setprecision(3)
+          << row["instructions_per_added_pair"].get<double>() << " per added pair), "
           << row["est_cycles_per_step"].get<std::uint64_t>() << " cycles, " << std::fixed
           << std::setprecision(2) << row["budget_pct_at_170mhz"].get<double>()
           << " % of the period at 170 MHz\n";
