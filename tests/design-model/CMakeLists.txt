@@ -19,12 +19,12 @@ target_compile_definitions(design_model_test PRIVATE
   NANOSERVO_DESIGNS_DIR="${PROJECT_SOURCE_DIR}/tools/designs")
 gtest_discover_tests(design_model_test TEST_PREFIX "design.")
 
-# The checked-in generated headers must be exactly what the tool writes today.
+# The checked-in generated headers must be exactly what the tool writes today, for every design
+# file: a new one gets its test, and a row in the table of all of them, by being there.
 # Design file tools/designs/<name>.toml -> header <name with '-' as '_'>.hpp.
-foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust paper-50hz-paper-shape
-               paper-50hz-optimized paper-50hz-harmonic paper-5hz-harmonic
-               paper-50hz-harmonic-123 raster-10hz raster-25hz raster-10hz-harmonic
-               raster-25hz-harmonic)
+file(GLOB design_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/designs/*.toml)
+foreach(design_file IN LISTS design_files)
+  get_filename_component(design ${design_file} NAME_WE)
   string(REPLACE "-" "_" symbol ${design})
   add_test(NAME design.generated.${symbol}_header_is_current
     COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
@@ -33,6 +33,12 @@ foreach(design paper-50hz paper-5hz paper-50hz-robust paper-5hz-robust paper-50h
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regenerated-${design}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_and_diff.cmake)
 endforeach()
+add_test(NAME design.generated.all_controllers_header_is_current
+  COMMAND ${CMAKE_COMMAND} -DNANOSERVO=$<TARGET_FILE:nanoservo>
+          -DDESIGNS=${PROJECT_SOURCE_DIR}/tools/designs
+          -DCHECKED_IN=${PROJECT_SOURCE_DIR}/firmware/generated/nanoservo/generated/all_controllers.hpp
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regenerated-all-controllers
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_and_diff.cmake)
 
 # A design file's [adaptive] table reaches design.json, the header and the blob.
 add_test(NAME design.generated.adaptive_table_reaches_the_blob

@@ -1,8 +1,8 @@
 #pragma once
 // Where the controller coefficients come from: the generated headers checked in under
-// firmware/generated (paper_50hz, paper_5hz, paper_50hz_robust, and paper_50hz_paper_shape for
-// comparison runs), or DIR/controller.bin written by `nanoservo design --out DIR`, decoded and
-// validated by the firmware's blob loader.
+// firmware/generated, one per design file of tools/designs and found by its name (paper_50hz,
+// paper_5hz, ...) in the table of all of them (all_controllers.hpp), or DIR/controller.bin
+// written by `nanoservo design --out DIR`, decoded and validated by the firmware's blob loader.
 #include <filesystem>
 #include <string>
 

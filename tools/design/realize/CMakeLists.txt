@@ -8,7 +8,8 @@ add_library(nanoservo_realize STATIC
   src/loop_simulation.cpp
   src/block_scaling.cpp
   src/controller_realization.cpp
-  src/codegen.cpp)
+  src/codegen.cpp
+  src/controller_table.cpp)
 # The firmware headers are public (the tables are firmware types). This is host code: it gets the
 # host warning set, not the firmware's (-Wnull-dereference misfires on libstdc++ containers).
 target_link_libraries(nanoservo_realize
