@@ -76,6 +76,30 @@ foreach(case "dup:harmonic 3 is listed twice" "fast:is beyond the bandwidth the 
     message(FATAL_ERROR "${name}: the output directory was created")
   endif()
 endforeach()
+# --controller-table: a design file whose [design] name is not its file name (the table would
+# include a header that is not checked in), and a directory without design files.
+file(MAKE_DIRECTORY "${WORK}/renamed" "${WORK}/empty")
+file(WRITE "${WORK}/renamed/renamed.toml" "${text}")
+foreach(case "renamed:renamed.toml: [design] name 'paper-50hz' is not the file's name"
+             "empty:no design file (*.toml)")
+  string(FIND "${case}" ":" colon)
+  string(SUBSTRING "${case}" 0 ${colon} name)
+  math(EXPR rest "${colon} + 1")
+  string(SUBSTRING "${case}" ${rest} -1 expected)
+  execute_process(COMMAND "${NANOSERVO}" design --controller-table "${WORK}/${name}"
+                          --out "${WORK}/out-table-${name}"
+                  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 2)
+    message(FATAL_ERROR "--controller-table ${name}: exit status ${status}, expected 2\n${err}")
+  endif()
+  string(FIND "${err}" "${expected}" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "--controller-table ${name}: message does not say '${expected}':\n${err}")
+  endif()
+  if(EXISTS "${WORK}/out-table-${name}")
+    message(FATAL_ERROR "--controller-table ${name}: the output directory was created")
+  endif()
+endforeach()
 file(GLOB leftovers "${WORK}/.nanoservo-staging-*")
 if(leftovers)
   message(FATAL_ERROR "staging directories left behind: ${leftovers}")

@@ -23,7 +23,8 @@ add_executable(sim_tests
   harmonic_targets_test.cpp
   triangle_reference_test.cpp
   raster_floor_test.cpp
-  adaptive_model_test.cpp)
+  adaptive_model_test.cpp
+  builtin_controller_test.cpp)
 target_link_libraries(sim_tests PRIVATE nanoservo_sim_runner nanoservo_sim_report nanoservo_testing
                       nanoservo_host_flags GTest::gtest_main)
 # required_tools.hpp: skip or fail a test that needs a generated controller this build lacks
