@@ -141,6 +141,34 @@ TEST(HarmonicDesign, BadHarmonicSetsAreRefusedWithTheKey) {
   }
 }
 
+// The numerics proofs for the other shipped multi-mode files (the two above are pinned as
+// well): every pole of the internal model on its frequency in both formats, Lemma 2, the
+// quantized loops, Popov, and each placed pair where the placement put it.
+TEST(HarmonicDesign, EveryOtherShippedHarmonicDesignCarriesTheNumericsProofs) {
+  for (const char* file :
+       {"paper-50hz-harmonic-123.toml", "raster-10hz-harmonic.toml", "raster-25hz-harmonic.toml"}) {
+    const DesignResult r =
+        run_design(parse_design_file(std::string(NANOSERVO_DESIGNS_DIR) + "/" + file));
+    const std::vector<int>& harmonics = r.spec.reference.harmonics;
+    ASSERT_GE(harmonics.size(), 3U) << file;
+    EXPECT_TRUE(r.loop.stable) << file;
+    EXPECT_LE(r.discrete.lemma2_max_rel_residual, 1e-9) << file;
+    EXPECT_TRUE(r.antiwindup.popov.satisfied_numerically) << file;
+    EXPECT_TRUE(r.antiwindup.popov.satisfied_analytically) << file;
+    EXPECT_TRUE(r.realization.accepted) << file;
+    EXPECT_TRUE(r.realization.verify_f32.stable) << file;
+    EXPECT_TRUE(r.realization.verify_q31.stable) << file;
+    for (const auto* v : {&r.realization.verify_f32, &r.realization.verify_q31}) {
+      const double target = v == &r.realization.verify_f32 ? 1e-3 : 1e-4;  // Hz
+      ASSERT_EQ(v->harmonic_error_hz.size(), harmonics.size()) << file;
+      for (const double error_hz : v->harmonic_error_hz) {
+        EXPECT_LE(std::abs(error_hz), target) << file;
+      }
+    }
+    for (const int k : harmonics) EXPECT_LT(r.loop.s_at_multiples[k - 1], 1e-9) << file << k;
+  }
+}
+
 // A set the parser lets through can still be beyond what the loop holds: with 11f (550 Hz) added
 // to paper-50hz-harmonic's set, placing the pairs needs a resonant factor with zeros outside the
 // unit circle, and θ1 = θ̃1/IMU would be unstable. The design is refused naming the harmonic.
