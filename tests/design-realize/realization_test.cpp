@@ -128,6 +128,29 @@ TEST(RealizeController, RejectsThetaThatIsNotStrictlyProper) {
   EXPECT_THROW(realize_controller(in), std::invalid_argument);
 }
 
+// realize plans every block against the firmware's own cascade limit
+// (numeric/section_coefficients.hpp kMaxSections), not a copy of it: K with kMaxSections more
+// pairs of real poles and zeros (distinct, so none cancels) than the paper's is refused naming
+// that limit, before any loop is run.
+TEST(RealizeController, RefusesABlockBeyondTheFirmwaresSections) {
+  RealizationInput in = testing::paper_loop(50.0, 2e4).input;
+  for (std::size_t i = 0; i < 2 * kMaxSections; ++i) {
+    const double p = -0.5 + 0.03 * static_cast<double>(i);
+    in.blocks.k.poles.emplace_back(p, 0.0);
+    in.blocks.k.zeros.emplace_back(p + 0.011, 0.0);
+  }
+  try {
+    static_cast<void>(realize_controller(in));
+    ADD_FAILURE() << "a K beyond kMaxSections was realized";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("block k: "), std::string::npos) << what;
+    EXPECT_NE(what.find("more than the " + std::to_string(kMaxSections) + " the firmware holds"),
+              std::string::npos)
+        << what;
+  }
+}
+
 }  // namespace
 }  // namespace nanoservo::design::realize
 

@@ -119,5 +119,19 @@ TEST(RealizeSectionPlan, RejectsBadModels) {
   EXPECT_THROW(plan_sections(clean_zpk(z, "k"), 8), std::invalid_argument);
 }
 
+// The limit is the argument, exactly: a block of 2n real poles is n sections, one more pole is
+// n + 1 (realize passes the firmware's kMaxSections; test
+// RealizeController.RefusesABlockBeyondTheFirmwaresSections).
+TEST(RealizeSectionPlan, FillsExactlyTheSectionsItIsGiven) {
+  constexpr int kSections = 16;
+  lti::ZeroPoleGain z;
+  z.gain = 1.0;
+  z.sample_time = 5e-5;
+  for (int i = 0; i < 2 * kSections; ++i) z.poles.push_back(Complex(0.02 * i - 0.3, 0.0));
+  EXPECT_EQ(plan_sections(clean_zpk(z, "k"), kSections).sections.size(), std::size_t{kSections});
+  z.poles.push_back(Complex(0.45, 0.0));
+  EXPECT_THROW(plan_sections(clean_zpk(z, "k"), kSections), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nanoservo::design::realize

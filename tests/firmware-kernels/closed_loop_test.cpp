@@ -328,7 +328,7 @@ TEST(Configure, RejectsBadBlocksAndKeepsThePreviousController) {
   bad.sigma1_v = 6.0F;
   EXPECT_EQ(c.configure(bad), ConfigureStatus::kBadSaturationBounds);
   bad = good;
-  bad.k.section_count = 9;
+  bad.k.section_count = kMaxSections + 1;
   EXPECT_EQ(c.configure(bad), ConfigureStatus::kBadK);
   EXPECT_EQ(c.signals().u_m, before.u_m);
   TrackingController<Q31> q;

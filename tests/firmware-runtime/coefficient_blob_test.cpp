@@ -93,8 +93,8 @@ TEST(CoefficientBlob, MaxSizeBlobFitsKMaxBlobBytes) {
   }
   const auto bytes = serialize({&f32, &q31});
   EXPECT_EQ(bytes.size(), blob::kMaxBlobBytes);
-  // README.md's figure: 16 + 4 + (5 + 8·5·21 + 24 + 32) + (5 + 8·5·26 + 24 + 32).
-  EXPECT_EQ(blob::kMaxBlobBytes, 2022U);
+  // README.md's figure: 16 + 4 + (5 + 16·5·21 + 24 + 32) + (5 + 16·5·26 + 24 + 32).
+  EXPECT_EQ(blob::kMaxBlobBytes, 3902U);
   std::array<std::byte, blob::kMaxBlobBytes - 1> small{};
   EXPECT_EQ(blob::serialize_coefficient_blob({&f32, &q31}, small).error,
             BlobError::kOutputTooSmall);
@@ -143,7 +143,8 @@ TEST(CoefficientBlob, EveryValidationRuleRejectsWithItsOwnCode) {
       {"contents mask zero", kPayload, 0x00, BlobError::kBadContentsMask},
       {"contents mask unknown bit", kPayload, 0x05, BlobError::kBadContentsMask},
       {"reserved byte", kPayload + 2, 0x01, BlobError::kReservedNotZero},
-      {"section count 9", kFirstF32Block, 9, BlobError::kTooManySections},
+      {"section count kMaxSections + 1", kFirstF32Block, kMaxSections + 1,
+       BlobError::kTooManySections},
       {"section kind 3", k0, 3, BlobError::kBadSectionKind},
       {"section kind 255", k0, 255, BlobError::kBadSectionKind},
       {"infinite coefficient", k0 + 4, 0x7F, BlobError::kNonFiniteFloat},

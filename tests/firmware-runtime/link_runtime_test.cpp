@@ -151,7 +151,7 @@ TEST(LinkRuntime, InterruptedUploadKeepsThePreviousController) {
   too_large.total_bytes = static_cast<std::uint32_t>(blob::kMaxBlobBytes + 1);
   const link::Response large = host.send(CommandId::kLoadBegin, too_large);
   expect_refused(large, Status::kRefused, Reason::kUploadTooLarge);
-  EXPECT_EQ(link::describe(large), "refused: blob of 2023 bytes exceeds the limit of 2022 bytes");
+  EXPECT_EQ(link::describe(large), "refused: blob of 3903 bytes exceeds the limit of 3902 bytes");
   begin("overrun");
   ASSERT_EQ(host.send(CommandId::kLoadChunk, test::chunk_payload(0, half)).header.status,
             Status::kOk);

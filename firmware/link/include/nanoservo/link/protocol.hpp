@@ -30,6 +30,7 @@ inline constexpr std::size_t kMaxResponseFrameBytes =
 // itself is at most the largest valid coefficient blob.
 inline constexpr std::size_t kMaxChunkBytes = 200;
 inline constexpr std::size_t kMaxBlobBytes = blob::kMaxBlobBytes;
+static_assert(kMaxBlobBytes <= 0xFFFF, "hello states the largest blob as a u16");
 inline constexpr std::size_t kMaxNameBytes = 32;
 
 // Link watchdog default: 500 ms (README.md, "Watchdog").

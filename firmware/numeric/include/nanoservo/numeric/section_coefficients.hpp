@@ -4,8 +4,12 @@
 // kCoefficientLayoutVersion): change it only together with the design tool, the code generator,
 // the coefficient blob and the kernels.
 //
-// A cascade has at most kMaxSections sections. Each section has one of
-// three structures, chosen by the design tool per section
+// A cascade has at most kMaxSections sections: 16, so that a multi-mode internal-model design
+// (tools/design/README.md, "Multi-mode internal model": each further pair adds one K, one
+// internal-model and one θ1 section) ships up to about seven pairs, while the largest blob
+// (blob/README.md, 3902 bytes) still fits a NUCLEO store slot (4072 bytes). Only section_count
+// sections are stored and executed, so a design's blob and instruction count do not depend on
+// it. Each section has one of three structures, chosen by the design tool per section
 // (tools/design/README.md, "Word length"):
 //
 //   kBiquad  H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)
@@ -28,7 +32,7 @@
 
 namespace nanoservo {
 
-inline constexpr std::size_t kMaxSections = 8;
+inline constexpr std::size_t kMaxSections = 16;
 inline constexpr std::size_t kSectionCoefficients = 5;
 
 enum class SectionKind : std::uint8_t { kBiquad = 0, kDelta1 = 1, kDelta2 = 2 };
