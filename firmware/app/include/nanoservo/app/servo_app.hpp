@@ -169,7 +169,7 @@ class ServoApp {
   // kBadCoefficientBlob and leaves the running coefficients untouched.
   AppStatus load_coefficients(std::span<const std::byte> bytes) {
     staging_ = blob::CoefficientSet{};
-    last_blob_result_ = blob::decode_coefficient_blob(bytes, &staging_);
+    last_blob_result_ = blob::decode_coefficient_blob(bytes, staging_);
     if (!last_blob_result_.ok()) return reject(AppStatus::kBlobRejected);
     if (!(kQ31 ? staging_.has_q31 : staging_.has_f32)) return reject(AppStatus::kFormatMissing);
     const Coefficients& coefficients = controller_coefficients(staging_);

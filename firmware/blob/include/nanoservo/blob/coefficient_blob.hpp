@@ -394,11 +394,11 @@ constexpr std::uint32_t blob_crc(std::span<const std::byte> header_first12,
 
 }  // namespace detail
 
-// Validates `bytes` completely. On success, and only then if `out` is not null, `*out` holds the
-// decoded controllers. On failure `*out` may hold partial data: decode into a staging object
-// (CoefficientStore does), never into the coefficients the controller is running.
+// Validates `bytes` completely. On success, and only then, `out` holds the decoded controllers.
+// On failure `out` may hold partial data: decode into a staging object (CoefficientStore does),
+// never into the coefficients the controller is running.
 constexpr BlobResult decode_coefficient_blob(std::span<const std::byte> bytes,
-                                             CoefficientSet* out) {
+                                             CoefficientSet& out) {
   BlobResult result;
   auto fail = [&result](BlobError error, std::size_t offset) {
     result.error = error;
@@ -428,9 +428,7 @@ constexpr BlobResult decode_coefficient_blob(std::span<const std::byte> bytes,
   for (std::size_t i = 0; i < 3; ++i) {
     if (reserved[i] != 0) return fail(BlobError::kReservedNotZero, kBlobHeaderBytes + 1 + i);
   }
-  // Decoding needs somewhere to put the fields even when the caller only validates.
-  CoefficientSet scratch_storage{};
-  CoefficientSet& target = out != nullptr ? *out : scratch_storage;
+  CoefficientSet& target = out;
   target.has_f32 = (contents & kContainsF32) != 0;
   target.has_q31 = (contents & kContainsQ31) != 0;
   if (target.has_f32) {
@@ -447,6 +445,17 @@ constexpr BlobResult decode_coefficient_blob(std::span<const std::byte> bytes,
   if (in.remaining() != 0) return fail(BlobError::kTrailingBytes, in.offset());
   result.size = in.offset();
   return result;
+}
+
+// The same with `out` null: validation only. The fields need somewhere to go, a CoefficientSet
+// (4.6 KB with 16 sections a cascade) in this frame; the firmware's loads take the form above,
+// so the main loop's stack does not carry it (hal/boards/README.md, "NUCLEO-G474RE: size and
+// stack").
+constexpr BlobResult decode_coefficient_blob(std::span<const std::byte> bytes,
+                                             CoefficientSet* out) {
+  if (out != nullptr) return decode_coefficient_blob(bytes, *out);
+  CoefficientSet scratch{};
+  return decode_coefficient_blob(bytes, scratch);
 }
 
 // The controllers to serialize; either may be null, not both.
@@ -505,7 +514,7 @@ class CoefficientStore {
  public:
   BlobResult load(std::span<const std::byte> bytes) {
     staging_ = CoefficientSet{};
-    const BlobResult result = decode_coefficient_blob(bytes, &staging_);
+    const BlobResult result = decode_coefficient_blob(bytes, staging_);
     if (result.ok()) {
       active_ = staging_;
       ++generation_;
