@@ -79,7 +79,9 @@ target_compile_options(nanoservo_pil_${NANOSERVO_MCU} PRIVATE -O2)
 # with the stage file's blob), for target.qemu_board.*.isr_untouched_by_the_link.
 foreach(variant qemu_board qemu_board_nolink)
   set(image nanoservo_${variant}_${NANOSERVO_MCU})
-  nanoservo_add_mps2_image(${image} SOURCES qemu_board/qemu_board_main.cpp)
+  # qemu_board_app.cpp first: its copies of the tick's functions are the ones linked.
+  nanoservo_add_mps2_image(${image} SOURCES qemu_board/qemu_board_app.cpp
+                                            qemu_board/qemu_board_main.cpp)
   target_include_directories(${image} PRIVATE qemu_board)
   target_link_libraries(${image} PRIVATE nanoservo_closed_loop nanoservo_link)
   target_compile_options(${image} PRIVATE -O2)

@@ -36,6 +36,7 @@
 #include "nanoservo/closed_loop/wire_format.hpp"
 #include "nanoservo/link/board_runtime.hpp"
 #include "nanoservo/link/controller_store.hpp"
+#include "qemu_board_app.hpp"
 #include "semihosting_input.hpp"
 #include "stage_board.hpp"
 
@@ -67,15 +68,13 @@ namespace closed_loop = nanoservo::closed_loop;
 namespace link = nanoservo::link;
 
 #if NANOSERVO_QEMU_BOARD_Q31
-using Format = nanoservo::Q31;
 constexpr const char* kFirmwareId = "nanoservo qemu mps2-an385";
 #else
-using Format = nanoservo::F32;
 constexpr const char* kFirmwareId = "nanoservo qemu mps2-an386";
 #endif
 constexpr std::uint32_t kLinkBaud = 115'200;
 
-using App = nanoservo::app::ServoApp<mps2::StageBoard, Format>;
+using App = mps2::QemuBoardApp;
 using Runtime = link::BoardRuntime<App, mps2::LinkUart, link::NullStore>;
 
 std::byte file_bytes[closed_loop::kMaxEncodedBytes];
@@ -119,7 +118,7 @@ extern "C" void SysTick_Handler() {
          0U) {
   }
   servo_tick_begin();
-  servo->on_tick();
+  mps2::run_on_tick(*servo);
   servo_tick_end();
   board->stage().end_tick();
   board->stage().begin_tick();
