@@ -8,27 +8,49 @@
 
 #include "board_session.hpp"
 #include "checks.hpp"
+#include "nanoservo/supervisor/fault_codes.hpp"
 #include "trace_session.hpp"
 
 namespace nanoservo::qemu_board {
 namespace {
 
-// The worst call is the load-commit: up to 60 090 instructions on mps2-an386 and 76 416 on
+// The worst call is the load-commit: up to 65 750 instructions on mps2-an386 and 87 737 on
 // mps2-an385 for the 941-byte paper-50hz blob (its CRC-32, the blob's own CRC and field-by-field
 // validation, the controller's configure, the record for the store); every other call took at
-// most 18 447 (a configure on mps2-an385: float conversions in soft-float) and 14 854 (a
+// most 18 728 (a configure on mps2-an385: float conversions in soft-float) and 15 902 (a
 // response with four telemetry frames of every channel). A commit's work grows at most
-// linearly with the blob, so the largest blob the link accepts (2 022 bytes) costs at most
-// 76 416 x 2022 / 941 = 164 201: the bound is 170 000. At one instruction per cycle on the
-// 170 MHz G474 that is 1 ms of main-loop time (the ISR preempts it), far inside the
-// host's 100 ms keep-alive period and the 500 ms watchdog.
-constexpr std::uint64_t kBoundInstructions = 170'000;
+// linearly with the blob, so the largest blob the link accepts (link::kMaxBlobBytes, 3 902
+// bytes) costs at most 87 737 x 3902 / 941 = 363 815: the bound is 370 000. At one instruction
+// per cycle on the 170 MHz G474 that is 2.2 ms of main-loop time (the ISR preempts it), far
+// inside the host's 100 ms keep-alive period and the 500 ms watchdog.
+constexpr std::uint64_t kCommitInstructions = 87'737;
+constexpr std::uint64_t kCommitBlobBytes = 941;
+constexpr std::uint64_t kBoundInstructions = 370'000;
+static_assert(kBoundInstructions >= kCommitInstructions * link::kMaxBlobBytes / kCommitBlobBytes,
+              "the bound must cover the commit of the largest blob the link accepts");
 
 constexpr auto kNoPayload = std::span<const std::byte>{};
 
 void phase(TraceCounter& trace, const char* name) {
   trace.settle(200'000);  // the last phase's calls have left QEMU's log buffer
   trace.set_phase(name);
+}
+
+// In this image every service() call runs with interrupts masked (qemu_board_main.cpp,
+// `measure`), and the load-commit takes longer than a control period (50 000 instructions at
+// -icount shift=0): the tick it holds back runs late, and when the commit ends within on_tick's
+// length of the next SysTick wrap, on_tick counts that wrap as an overrun and the supervisor
+// latches kDeadlineOverrun. A board's main loop is never masked (the smoke and board_run checks
+// arm after a load), so that fault, and only that one, is the measurement's and is cleared.
+bool clear_measurement_overrun(LinkClient& client) {
+  const auto s = status(client);
+  if (!check(s.has_value(), "status after the load")) return false;
+  if (s->latched_fault != static_cast<std::uint8_t>(supervisor::FaultCode::kDeadlineOverrun)) {
+    return true;
+  }
+  const auto cleared = client.request(link::CommandId::kClearFault, kNoPayload, kAnswerTimeout);
+  return check(cleared && cleared->header.status == link::Status::kOk,
+               "clear the overrun of the masked load-commit");
 }
 
 bool drive(LinkClient& client, TraceCounter& trace, const Options& o) {
@@ -52,6 +74,7 @@ bool drive(LinkClient& client, TraceCounter& trace, const Options& o) {
   const auto committed = ok_payload<link::CommitInfo>(
       upload(client, blob, "paper-50hz", [&](const char* step) { phase(trace, step); }));
   ok = check(committed.has_value(), "load paper-50hz") && ok;
+  ok = clear_measurement_overrun(client) && ok;
   phase(trace, "arm");
   const auto armed = client.request(link::CommandId::kArm, kNoPayload, kAnswerTimeout);
   ok = check(armed && armed->header.status == link::Status::kOk, "arm") && ok;
