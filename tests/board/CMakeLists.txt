@@ -37,6 +37,12 @@ add_test(NAME board.run.table1_50hz_matches_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_run_matches_sim.sh $<TARGET_FILE:nanoservo>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-matches-sim)
 set_tests_properties(board.run.table1_50hz_matches_sim PROPERTIES TIMEOUT 120 PROCESSORS 1)
+# The same on a raster scan: the harmonic internal model and the rounded triangle over the link.
+add_test(NAME board.run.raster_10hz_harmonic_matches_sim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board_run_matches_sim.sh $<TARGET_FILE:nanoservo>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run-matches-sim-raster
+                 raster-10hz-harmonic raster-10hz-harmonic)
+set_tests_properties(board.run.raster_10hz_harmonic_matches_sim PROPERTIES TIMEOUT 120 PROCESSORS 1)
 
 # Ctrl-C during `board run` stops the board before the program leaves, and writes nothing.
 add_test(NAME board.run.interrupt_stops_the_board

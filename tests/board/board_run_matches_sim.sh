@@ -29,9 +29,14 @@
 # Check 1 fails for an origin one 1 ms batch off (|Δr| up to 15.6 um: arm and the status that
 # marks the origin sent in two writes) and for a board that ran before (the stage's hysteresis
 # remembers; rest at the measured position starts the ramp elsewhere): hence a fresh board.
-# Usage: board_run_matches_sim.sh NANOSERVO SOURCE_DIR WORK_DIR
+# The same check runs on raster-10hz-harmonic (raster-10hz-harmonic.toml): a triangle with rounded
+# turn-arounds, whose shape the configure request carries (firmware/link/README.md, offset 72);
+# check 1 fails for a board that runs another turnaround_fraction (a sharp triangle differs from
+# the rounded one by micrometres at each turn).
+# Usage: board_run_matches_sim.sh NANOSERVO SOURCE_DIR WORK_DIR [SCENARIO DESIGN]
+#   (default table1-50hz and paper-50hz; both scenarios run 2 s with the window 1 s + 1 s)
 set -u
-nanoservo=$1 source=$2 work=$3
+nanoservo=$1 source=$2 work=$3 scenario=${4:-table1-50hz} design=${5:-paper-50hz}
 rm -rf "$work"
 mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/virtual_board_session.sh"
@@ -42,12 +47,12 @@ fail() {
 }
 value() { sed -n "s/^  \"$2\": \([^,]*\),\{0,1\}\$/\1/p" "$1"; }
 
-"$nanoservo" design "$source/tools/designs/paper-50hz.toml" --out "$work/design" --no-plots \
+"$nanoservo" design "$source/tools/designs/$design.toml" --out "$work/design" --no-plots \
   --quiet >/dev/null || fail "design"
-"$nanoservo" sim --scenario table1-50hz --controller "$work/design" --out "$work/sim" \
+"$nanoservo" sim --scenario "$scenario" --controller "$work/design" --out "$work/sim" \
   --no-plots >/dev/null || fail "sim"
-sed 's/^seed = 1$/seed = 2/' "$source/sim/scenarios/table1-50hz.toml" >"$work/seed2.toml"
-grep -q '^seed = 2$' "$work/seed2.toml" || fail "no 'seed = 1' in table1-50hz.toml"
+sed 's/^seed = 1$/seed = 2/' "$source/sim/scenarios/$scenario.toml" >"$work/seed2.toml"
+grep -q '^seed = 2$' "$work/seed2.toml" || fail "no 'seed = 1' in $scenario.toml"
 "$nanoservo" sim --scenario "$work/seed2.toml" --controller "$work/design" --out "$work/sim2" \
   --no-plots >/dev/null || fail "sim seed 2"
 
@@ -56,7 +61,7 @@ port=$vb_link
 "$nanoservo" board --port "$port" load "$work/design" >"$work/load.out" 2>"$work/load.err" ||
   fail "load: $(cat "$work/load.err")"
 grep -q "^loaded" "$work/load.out" || fail "load: $(cat "$work/load.out")"
-"$nanoservo" board --port "$port" run --scenario table1-50hz --out "$work/board" --no-plots \
+"$nanoservo" board --port "$port" run --scenario "$scenario" --out "$work/board" --no-plots \
   >"$work/run.out" 2>"$work/run.err" || fail "run: $(cat "$work/run.err")"
 stop_virtual_board
 

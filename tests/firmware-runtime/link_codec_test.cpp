@@ -220,8 +220,13 @@ TEST(LinkCodec, MessagesRoundTripFieldByField) {
   c.injection_shape = 2;
   c.injection_start_s = 0.25F;
   c.watchdog_ms = 0;
+  c.turnaround_fraction = 0.2F;
   const std::vector<std::byte> configure_bytes = test::payload_of(c);
   EXPECT_EQ(configure_bytes.size(), link::kConfigureRequestBytes);
+  EXPECT_EQ(round_trip(c).turnaround_fraction, 0.2F);
+  // The last field, at offset 72 (firmware/link/README.md): 0.2F is 0x3E4CCCCD, little endian.
+  EXPECT_EQ(configure_bytes[72], std::byte{0xCD});
+  EXPECT_EQ(configure_bytes[75], std::byte{0x3E});
   EXPECT_EQ(configure_bytes[link::kFieldInjectionShape], std::byte{2});
   EXPECT_EQ(configure_bytes[link::kFieldAntiwindup], std::byte{2});
   EXPECT_EQ(test::payload_of(round_trip(c)), configure_bytes);

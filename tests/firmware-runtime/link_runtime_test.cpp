@@ -479,7 +479,7 @@ TEST(LinkRuntime, EveryRefusalSaysWhy) {
   const std::vector<std::byte> one(1, std::byte{1});
   const link::Response length = host.send(CommandId::kConfigure, one);
   expect_refused(length, Status::kBadRequest, Reason::kBadPayloadLength);
-  EXPECT_EQ(link::describe(length), "bad request: payload of 1 bytes, expected 72");
+  EXPECT_EQ(link::describe(length), "bad request: payload of 1 bytes, expected 76");
   expect_refused(host.send(CommandId::kHello, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kArm, one), Status::kBadRequest, Reason::kBadPayloadLength);
   expect_refused(host.send(CommandId::kTelemetry, link::TelemetryRequest{1, 0, 1}),

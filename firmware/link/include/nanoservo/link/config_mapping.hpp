@@ -37,6 +37,7 @@ constexpr FieldCheck check_fields(const ConfigureRequest& c) {
 inline app::ServoConfig apply_request(const ConfigureRequest& c, app::ServoConfig config) {
   reference::ReferenceConfig& r = config.reference;
   r.waveform = static_cast<reference::Waveform>(c.waveform);
+  r.turnaround_fraction = c.turnaround_fraction;
   r.amplitude_um = c.amplitude_um;
   r.offset_um = c.offset_um;
   r.rest_um = c.rest_um;
@@ -68,6 +69,7 @@ inline ConfigureRequest request_from(const app::ServoConfig& config, std::uint32
   const reference::InjectionConfig& i = config.injection;
   ConfigureRequest c;
   c.waveform = static_cast<std::uint8_t>(r.waveform);
+  c.turnaround_fraction = r.turnaround_fraction;
   c.amplitude_um = r.amplitude_um;
   c.offset_um = r.offset_um;
   c.rest_um = r.rest_um;

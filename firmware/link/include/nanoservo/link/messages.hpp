@@ -216,6 +216,8 @@ struct ConfigureRequest {
   float injection_width_s = 0.0F;
   float injection_start_s = 0.0F;
   std::uint32_t watchdog_ms = kDefaultWatchdogMs;  // 0: off
+  // The triangle's rounded share of each scan line (reference::ReferenceConfig), in [0, 1].
+  float turnaround_fraction = 0.0F;
 };
 
 constexpr void encode(ByteWriter& w, const ConfigureRequest& c) {
@@ -238,6 +240,7 @@ constexpr void encode(ByteWriter& w, const ConfigureRequest& c) {
     w.f32(v);
   }
   w.u32(c.watchdog_ms);
+  w.f32(c.turnaround_fraction);
 }
 
 constexpr bool decode(ByteReader& r, ConfigureRequest& c) {
@@ -260,6 +263,7 @@ constexpr bool decode(ByteReader& r, ConfigureRequest& c) {
     *v = r.f32();
   }
   c.watchdog_ms = r.u32();
+  c.turnaround_fraction = r.f32();
   return !r.truncated() && r.remaining() == 0;
 }
 
@@ -269,7 +273,7 @@ inline constexpr std::uint32_t kFieldRestAtMeasured = 25;
 inline constexpr std::uint32_t kFieldAntiwindup = 26;
 inline constexpr std::uint32_t kFieldInjectionShape = 51;
 inline constexpr std::uint32_t kFieldWatchdog = 68;
-inline constexpr std::size_t kConfigureRequestBytes = 72;
+inline constexpr std::size_t kConfigureRequestBytes = 76;
 
 // telemetry -> request payload.
 struct TelemetryRequest {
