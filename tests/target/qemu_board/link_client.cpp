@@ -32,6 +32,11 @@ void LinkClient::feed(std::span<const std::byte> bytes) {
 std::optional<link::Response> LinkClient::request(link::CommandId id,
                                                   std::span<const std::byte> payload,
                                                   std::chrono::milliseconds timeout) {
+  // The first command waits until the board has been heard (its telemetry streams from boot, so
+  // a delimiter arrives within a frame's time once the image runs its link), bounded by the same
+  // timeout: nothing is written to an image that is still booting.
+  const Clock::time_point heard_by = Clock::now() + timeout;
+  while (!synced_ && Clock::now() < heard_by) drain(std::chrono::milliseconds(20));
   std::array<std::byte, link::kMaxCommandLineBytes> line{};
   awaited_sequence_ = sequence_++;
   awaited_.reset();

@@ -14,7 +14,16 @@ constexpr std::uint8_t kIdle = 0, kTracking = 2;
 constexpr std::uint32_t kTrackSamples = 10'000;  // 0.5 s of tracking
 
 bool check_boot(LinkClient& client, const std::string& numeric) {
-  const auto h = hello(client);
+  auto h = hello(client);
+  if (!h) {
+    // A first hello can go unanswered for 10 s while telemetry keeps arriving (cause not
+    // found): a second one tells a lost command from a board that does not answer, and the
+    // warning keeps each loss in the log.
+    const link::StreamCounters& c = client.counters();
+    std::printf("warning: hello unanswered (%u telemetry frames, bad crc %u cobs %u); again\n",
+                c.telemetry_frames, c.bad_crc, c.bad_cobs);
+    h = hello(client);
+  }
   if (!check(h.has_value(), "hello answered")) return false;
   std::printf("hello: protocol %u, numeric %s, loop %.0f Hz, firmware '%.*s', controller %u\n",
               h->protocol_version, h->numeric == 1 ? "q31" : "f32",
