@@ -27,29 +27,40 @@ double harmonic_nm(const std::vector<TraceRow>& trace, double t0, double t1, dou
   return 2.0 * std::abs(sum) / n * 1e3;
 }
 
+// Mean square of e over the window, nm², and the power of its odd harmonics from k0·f up to
+// 59f (each |E_k|²/2), nm².
+double mean_square_nm2(const std::vector<TraceRow>& trace, double t0, double t1) {
+  double sum = 0.0;
+  int n = 0;
+  for (const TraceRow& row : trace) {
+    if (row.t < t0 || row.t >= t1) continue;
+    sum += row.e * row.e * 1e6;
+    ++n;
+  }
+  return sum / n;
+}
+
+double odd_harmonics_power_nm2(const std::vector<TraceRow>& trace, double t0, double t1, double hz,
+                               int k0) {
+  double power = 0.0;
+  for (int k = k0; k < 60; k += 2) {
+    const double e = harmonic_nm(trace, t0, t1, k * hz);
+    power += 0.5 * e * e;
+  }
+  return power;
+}
+
 TEST(RasterFloor, TenHertzScanErrorIsTheOddHarmonicsTheLoopDoesNotHold) {
   const Scenario s = load_scenario("raster-10hz");
   const std::optional<testing::Outcome> o = testing::run_both(s, "robust", "", "", true);
   if (!o) NANOSERVO_SKIP_OR_FAIL() << "no generated raster_10hz in this build";
   const std::vector<TraceRow>& trace = o->f32_trace;
   const double t0 = s.t0_s, t1 = s.t0_s + s.tf_s, f = s.reference.frequency_hz;
-  double mean_square_nm2 = 0.0;
-  int n = 0;
-  for (const TraceRow& row : trace) {
-    if (row.t < t0 || row.t >= t1) continue;
-    mean_square_nm2 += row.e * row.e * 1e6;
-    ++n;
-  }
-  mean_square_nm2 /= n;
-  double odd_nm2 = 0.0;
-  for (int k = 3; k < 60; k += 2) {
-    const double e = harmonic_nm(trace, t0, t1, k * f);
-    odd_nm2 += 0.5 * e * e;
-  }
+  const double odd_nm2 = odd_harmonics_power_nm2(trace, t0, t1, f, 3);
   // The internal model holds f (below 0.1 nm of 34.6 um); 3f ... 59f carry the error's power:
   // 99.8 % measured.
   EXPECT_LT(harmonic_nm(trace, t0, t1, f), 0.1);
-  EXPECT_GT(odd_nm2 / mean_square_nm2, 0.99);
+  EXPECT_GT(odd_nm2 / mean_square_nm2(trace, t0, t1), 0.99);
   // The hysteresis adds little: the linear stage's scan e_m is within 5 % (129.6 nm against
   // 132.6 nm).
   RUN_OR_SKIP(linear, s, "robust", "linear");
@@ -69,20 +80,8 @@ TEST(RasterFloor, TenHertzHarmonicModelMeetsTheScanBoundAndLeavesElevenFOn) {
   for (int k = 1; k <= 9; k += 2) {
     EXPECT_LT(harmonic_nm(o->f32_trace, t0, t1, k * f), 0.1) << k << "f";
   }
-  double mean_square_nm2 = 0.0;
-  int n = 0;
-  for (const TraceRow& row : o->f32_trace) {
-    if (row.t < t0 || row.t >= t1) continue;
-    mean_square_nm2 += row.e * row.e * 1e6;
-    ++n;
-  }
-  mean_square_nm2 /= n;
-  double left_nm2 = 0.0;
-  for (int k = 11; k < 60; k += 2) {
-    const double e = harmonic_nm(o->f32_trace, t0, t1, k * f);
-    left_nm2 += 0.5 * e * e;
-  }
-  EXPECT_GT(left_nm2 / mean_square_nm2, 0.75);
+  const double left_nm2 = odd_harmonics_power_nm2(o->f32_trace, t0, t1, f, 11);
+  EXPECT_GT(left_nm2 / mean_square_nm2(o->f32_trace, t0, t1), 0.75);
   EXPECT_LE(o->f32.scan_e_m_nm, 40.0);
   EXPECT_LE(o->q31.scan_e_m_nm, 40.0);
 }

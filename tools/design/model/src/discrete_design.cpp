@@ -257,6 +257,10 @@ Zpk multiply(const Zpk& a, const Zpk& b) {
   return out;
 }
 
+Zpk reciprocal(const Zpk& h) {
+  return Zpk{h.poles, h.zeros, 1.0 / h.gain, h.sample_time};
+}
+
 Zpk delay(double sample_time) {
   Zpk d;
   d.poles = {Complex(0.0, 0.0)};
@@ -363,12 +367,7 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
 
   // θ̃1_d = ZOH(37); θ1_d = θ̃1_d Λ_d/A_d = θ̃1_d / IMU.
   d.theta1_tilde = zoh_zpk(antiwindup.theta1_tilde, t);
-  Zpk inverse_imu;
-  inverse_imu.zeros = d.internal_model.poles;
-  inverse_imu.poles = d.internal_model.zeros;
-  inverse_imu.gain = 1.0;
-  inverse_imu.sample_time = t;
-  d.theta1 = multiply(d.theta1_tilde, inverse_imu);
+  d.theta1 = multiply(d.theta1_tilde, reciprocal(d.internal_model));
 
   // θ2_d = G_m (1 + θ̃1_d): the zeros of den + num of θ̃1_d.
   const Polynomial den = polynomial_from_roots(d.theta1_tilde.poles);
@@ -399,10 +398,9 @@ DiscreteDesign discretize(const DesignSpec& spec, const ContinuousDesign& design
 DiscreteDesign with_internal_model_factors(const DiscreteDesign& design, const Zpk& factors,
                                            const std::vector<double>& omegas) {
   DiscreteDesign d = design;
-  const Zpk inverse_factors{factors.poles, factors.zeros, 1.0 / factors.gain, factors.sample_time};
   d.internal_model = multiply(d.internal_model, factors);
   d.augmented = multiply(d.augmented, factors);
-  d.theta1 = multiply(d.theta1, inverse_factors);
+  d.theta1 = multiply(d.theta1, reciprocal(factors));
   d.z_theta1 = times_z(d.theta1);
   // 1 − F_d = 1/IMU: F_d = (A_d·Π_k N_k − Λ_d)/(A_d·Π_k N_k) in z^-1, N_k = 1 + c1 z^-1 + c0 z^-2.
   const TransferFunction n_of_q = to_transfer_function(factors);  // Π_k N_k(z)/z², in z^-1

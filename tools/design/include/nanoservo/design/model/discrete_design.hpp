@@ -42,6 +42,8 @@ using Zpk = lti::ZeroPoleGain;
 [[nodiscard]] lti::Complex evaluate(const Zpk& h, lti::Complex point);
 [[nodiscard]] lti::Complex frequency_response(const Zpk& h, double omega_rad_s);
 [[nodiscard]] Zpk multiply(const Zpk& a, const Zpk& b);
+// 1/h: zeros and poles exchanged, the reciprocal gain.
+[[nodiscard]] Zpk reciprocal(const Zpk& h);
 [[nodiscard]] Zpk delay(double sample_time);  // z^-1
 // A well-conditioned state-space realization: a cascade of first- and second-order real
 // sections, one per real pole or conjugate pair.
